@@ -1,0 +1,120 @@
+// Plain description of a planning problem: vehicle geometry, start and goal,
+// limits, obstacles, planner and simulation settings. No I/O here: the
+// command-line tools read it from YAML (tools/scenario_loader.h); the planner
+// and the MuJoCo model generator both read it, so they see the same vehicle.
+#ifndef PATHWARP_PLANNER_SCENARIO_H_
+#define PATHWARP_PLANNER_SCENARIO_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace pathwarp {
+
+enum class LengthUnit { kInch, kMeter };
+
+// Meters per one file length unit (0.0254 for inch, 1 for m).
+double MetersPerUnit(LengthUnit unit);
+// "inch" or "m".
+const char* LengthUnitName(LengthUnit unit);
+
+// All lengths in the scenario's units; all angles in radians.
+struct TractorGeometry {
+  double wheelbase = 0;      // rear axle to front axle (L)
+  double length = 0;         // body length
+  double width = 0;          // body width
+  double rear_overhang = 0;  // body's rear edge behind the rear axle
+  double wheel_radius = 0;   // used by the physics model
+  double track = 0;          // left-right wheel distance
+  std::string mesh;          // optional visual mesh (empty: none)
+};
+
+struct TrailerGeometry {
+  double hitch_offset = 0;   // hitch behind the preceding body's rear axle (d); < 0: in front
+  double length = 0;         // hitch to this trailer's axle (l)
+  double width = 0;
+  double rear_overhang = 0;  // body's rear edge behind this trailer's axle
+  double body_length = 0;    // body from its rear edge forward
+  double wheel_radius = 0;
+  double track = 0;
+  bool steerable = false;    // wheels steered by an extra input
+  std::string mesh;
+};
+
+struct VehicleGeometry {
+  TractorGeometry tractor;
+  std::vector<TrailerGeometry> trailers;  // in order from the tractor
+
+  int num_trailers() const { return static_cast<int>(trailers.size()); }
+  int num_steerable() const;
+  // state dimension: x, y, steering, heading, trailer headings, trailer wheel angles
+  int num_states() const { return 4 + num_trailers() + num_steerable(); }
+  // input dimension: speed, steering rate, one steering rate per steerable trailer
+  int num_inputs() const { return 2 + num_steerable(); }
+};
+
+// Optional limits (radians); std::nullopt: unconstrained.
+struct Limits {
+  std::optional<double> steering;          // |phi| <= steering
+  std::optional<double> jackknife;         // |theta_{i-1} - theta_i| <= jackknife at every hitch
+  std::optional<double> trailer_steering;  // |alpha_i| <= trailer_steering
+};
+
+using Polygon = std::vector<Eigen::Vector2d>;  // simple polygon, file units, either orientation
+
+// One piece of a piecewise-constant initial guess: inputs held until `until`.
+struct GuessSegment {
+  double until = 1.0;                    // normalized time in (0, 1]
+  double speed = 0;                      // file units per unit normalized time
+  double steering_rate = 0;              // rad per unit normalized time
+  std::vector<double> trailer_steering_rates;  // rad per unit time, one per steerable trailer
+};
+
+struct InitialGuess {
+  std::vector<GuessSegment> segments;  // used when from_scenario and from_plan are empty
+  std::string from_scenario;           // name of another scenario in the same folder
+  std::string from_plan;               // path to a plan.json (resolved by the loader)
+};
+
+struct PlannerSettings {
+  int harmonics = 20;        // K: 2K+1 Fourier terms per input
+  int path_points = 101;     // N
+  double tolerance = 0.01;   // end-point error and max violation
+  int max_iterations = 100;
+  bool rest_to_rest = true;  // speed zero at t = 0 and t = 1
+  InitialGuess initial_guess;
+};
+
+struct SimulationSettings {
+  double max_speed = 0.5;   // m/s at the driven wheels: sets the real duration
+  double friction = 1.0;
+  double timestep = 0.002;  // s
+  std::string controller = "tracking";
+  // thresholds (SI); see docs/scenario-format.md
+  double max_position_error = 0.05;   // m
+  double max_heading_error_deg = 2.0;
+  double max_slip = 0.02;             // m/s
+  double max_final_position_error = 0.05;  // m
+};
+
+struct Scenario {
+  std::string name;
+  std::string source_path;  // file it was read from (for messages); may be empty
+  LengthUnit units = LengthUnit::kInch;
+  VehicleGeometry vehicle;
+  // full state vectors in planner order (radians): x, y, steering, heading,
+  // trailer headings (absolute), trailer wheel angles
+  Eigen::VectorXd start;
+  Eigen::VectorXd goal;
+  Limits limits;
+  std::vector<Polygon> obstacles;
+  int collision_points = 28;
+  PlannerSettings planner;
+  SimulationSettings simulation;
+};
+
+}  // namespace pathwarp
+
+#endif  // PATHWARP_PLANNER_SCENARIO_H_

@@ -1,0 +1,68 @@
+// Newton-Raphson in path space (Divelbiss & Wen 1997, eq. 8 and 11): the
+// coefficients lambda are updated by the minimum-norm step
+//   lambda <- lambda - alpha * pinv(G) * r,
+// where r stacks the end-point residual and the constraint penalties and
+// G = dr/dlambda; alpha maximizes the decrease of |r| over a fixed set of
+// candidate step lengths.
+#ifndef PATHWARP_PLANNER_SOLVER_H_
+#define PATHWARP_PLANNER_SOLVER_H_
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace pathwarp {
+
+enum class SolverStatus {
+  kConverged,      // end-point error and max violation within tolerance
+  kMaxIterations,  // iteration limit reached
+  kStalled,        // no step length decreased the residual
+  kSingular,       // G lost rank and the damped step did not help
+};
+
+// "converged", "max_iterations", "stalled", "singular"
+const char* SolverStatusName(SolverStatus status);
+
+struct IterationRecord {
+  int iteration = 0;
+  double end_point_error = 0;  // max |x(1) - goal| over state components
+  double max_violation = 0;    // largest constraint excursion at the path points
+  double residual_norm = 0;    // |r|
+  double step = 0;             // alpha of the step that led here (0 for iteration 0)
+  bool damped = false;         // the step used the damped fallback
+};
+
+struct SolverSummary {
+  SolverStatus status = SolverStatus::kMaxIterations;
+  std::string message;
+  int iterations = 0;
+  double solve_time_ms = 0;
+  double end_point_error = 0;
+  double max_violation = 0;
+  std::vector<IterationRecord> history;  // iteration 0 is the initial guess
+};
+
+struct SolverOptions {
+  double tolerance = 0.01;  // on end-point error and max violation
+  int max_iterations = 100;
+  // candidate step lengths of the line search; the best one is taken
+  std::vector<double> step_lengths = {1.0, 0.7, 0.5, 0.35, 0.25, 0.125, 0.0625, 0.03125};
+  // G G^T is treated as rank-deficient when its smallest eigenvalue is below
+  // singular_threshold times its largest; the step is then damped by
+  // damping times the largest eigenvalue.
+  double singular_threshold = 1e-12;
+  double damping = 1e-6;
+  // iterations without relative residual decrease above this are "stalled"
+  double min_relative_decrease = 1e-6;
+  // called after every iteration (never allocates on our side)
+  std::function<void(const IterationRecord&)> callback;
+
+  // Empty when valid, otherwise a description of the first problem.
+  std::string Validate() const;
+};
+
+}  // namespace pathwarp
+
+#endif  // PATHWARP_PLANNER_SOLVER_H_

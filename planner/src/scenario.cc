@@ -1,0 +1,15 @@
+#include "pathwarp/planner/scenario.h"
+
+namespace pathwarp {
+
+double MetersPerUnit(LengthUnit unit) { return unit == LengthUnit::kInch ? 0.0254 : 1.0; }
+
+const char* LengthUnitName(LengthUnit unit) { return unit == LengthUnit::kInch ? "inch" : "m"; }
+
+int VehicleGeometry::num_steerable() const {
+  int n = 0;
+  for (const TrailerGeometry& t : trailers) n += t.steerable ? 1 : 0;
+  return n;
+}
+
+}  // namespace pathwarp

@@ -1,0 +1,18 @@
+# pathwarp::sim: MuJoCo model generation, replay, metrics and rendering.
+find_package(mujoco REQUIRED)
+
+file(GLOB PATHWARP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+if(PATHWARP_SIM_SOURCES)
+  add_library(pathwarp_sim ${PATHWARP_SIM_SOURCES})
+else()
+  add_library(pathwarp_sim INTERFACE)
+endif()
+add_library(pathwarp::sim ALIAS pathwarp_sim)
+set_target_properties(pathwarp_sim PROPERTIES EXPORT_NAME sim)
+if(PATHWARP_SIM_SOURCES)
+  target_include_directories(pathwarp_sim PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(pathwarp_sim PUBLIC pathwarp::planner mujoco::mujoco)
+  pathwarp_warnings(pathwarp_sim)
+endif()

@@ -1,0 +1,32 @@
+# pathwarp::tools: file formats (YAML scenarios, plan/report JSON, figures) and
+# the command-line front end. Depends on planner (and sim when built).
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+file(GLOB PATHWARP_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+list(FILTER PATHWARP_TOOLS_SOURCES EXCLUDE REGEX ".*/(main|cmd_[a-z_]+)\\.cc$")
+add_library(pathwarp_tools ${PATHWARP_TOOLS_SOURCES})
+add_library(pathwarp::tools ALIAS pathwarp_tools)
+set_target_properties(pathwarp_tools PROPERTIES EXPORT_NAME tools OUTPUT_NAME pathwarp_tools)
+target_include_directories(pathwarp_tools PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(pathwarp_tools PUBLIC pathwarp::planner
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+if(PATHWARP_BUILD_SIM)
+  target_link_libraries(pathwarp_tools PUBLIC pathwarp::sim)
+  target_compile_definitions(pathwarp_tools PUBLIC PATHWARP_HAVE_SIM=1)
+endif()
+pathwarp_warnings(pathwarp_tools)
+
+# the command-line tool: main.cc dispatches to cmd_*.cc
+file(GLOB PATHWARP_CLI_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cc ${CMAKE_CURRENT_SOURCE_DIR}/src/cmd_*.cc)
+add_executable(pathwarp ${PATHWARP_CLI_SOURCES})
+target_link_libraries(pathwarp PRIVATE pathwarp::tools CLI11::CLI11 nlohmann_json::nlohmann_json)
+pathwarp_warnings(pathwarp)
+
+install(TARGETS pathwarp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
