@@ -25,8 +25,9 @@ pathwarp_warnings(pathwarp_tools)
 # the command-line tool: main.cc dispatches to cmd_*.cc
 file(GLOB PATHWARP_CLI_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cc ${CMAKE_CURRENT_SOURCE_DIR}/src/cmd_*.cc)
-add_executable(pathwarp ${PATHWARP_CLI_SOURCES})
-target_link_libraries(pathwarp PRIVATE pathwarp::tools CLI11::CLI11 nlohmann_json::nlohmann_json)
-pathwarp_warnings(pathwarp)
-
-install(TARGETS pathwarp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(PATHWARP_CLI_SOURCES)
+  add_executable(pathwarp ${PATHWARP_CLI_SOURCES})
+  target_link_libraries(pathwarp PRIVATE pathwarp::tools CLI11::CLI11 nlohmann_json::nlohmann_json)
+  pathwarp_warnings(pathwarp)
+  install(TARGETS pathwarp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -1,5 +1,8 @@
 find_package(benchmark REQUIRED)
 file(GLOB PATHWARP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+if(NOT PATHWARP_BENCH_SOURCES)
+  return()
+endif()
 add_executable(pathwarp_bench ${PATHWARP_BENCH_SOURCES})
 target_link_libraries(pathwarp_bench PRIVATE pathwarp::tools benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(pathwarp_bench PRIVATE PATHWARP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,10 +2,9 @@
 #ifndef PATHWARP_PLANNER_PLAN_H_
 #define PATHWARP_PLANNER_PLAN_H_
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/planner/solver.h"

@@ -4,10 +4,9 @@
 #ifndef PATHWARP_PLANNER_PLAN_SCENARIO_H_
 #define PATHWARP_PLANNER_PLAN_SCENARIO_H_
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/scenario.h"

@@ -5,11 +5,10 @@
 #ifndef PATHWARP_PLANNER_SCENARIO_H_
 #define PATHWARP_PLANNER_SCENARIO_H_
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace pathwarp {
 
@@ -32,14 +31,14 @@ struct TractorGeometry {
 };
 
 struct TrailerGeometry {
-  double hitch_offset = 0;   // hitch behind the preceding body's rear axle (d); < 0: in front
-  double length = 0;         // hitch to this trailer's axle (l)
+  double hitch_offset = 0;  // hitch behind the preceding body's rear axle (d); < 0: in front
+  double length = 0;        // hitch to this trailer's axle (l)
   double width = 0;
   double rear_overhang = 0;  // body's rear edge behind this trailer's axle
   double body_length = 0;    // body from its rear edge forward
   double wheel_radius = 0;
   double track = 0;
-  bool steerable = false;    // wheels steered by an extra input
+  bool steerable = false;  // wheels steered by an extra input
   std::string mesh;
 };
 
@@ -66,9 +65,9 @@ using Polygon = std::vector<Eigen::Vector2d>;  // simple polygon, file units, ei
 
 // One piece of a piecewise-constant initial guess: inputs held until `until`.
 struct GuessSegment {
-  double until = 1.0;                    // normalized time in (0, 1]
-  double speed = 0;                      // file units per unit normalized time
-  double steering_rate = 0;              // rad per unit normalized time
+  double until = 1.0;                          // normalized time in (0, 1]
+  double speed = 0;                            // file units per unit normalized time
+  double steering_rate = 0;                    // rad per unit normalized time
   std::vector<double> trailer_steering_rates;  // rad per unit time, one per steerable trailer
 };
 
@@ -79,23 +78,23 @@ struct InitialGuess {
 };
 
 struct PlannerSettings {
-  int harmonics = 20;        // K: 2K+1 Fourier terms per input
-  int path_points = 101;     // N
-  double tolerance = 0.01;   // end-point error and max violation
+  int harmonics = 20;       // K: 2K+1 Fourier terms per input
+  int path_points = 101;    // N
+  double tolerance = 0.01;  // end-point error and max violation
   int max_iterations = 100;
   bool rest_to_rest = true;  // speed zero at t = 0 and t = 1
   InitialGuess initial_guess;
 };
 
 struct SimulationSettings {
-  double max_speed = 0.5;   // m/s at the driven wheels: sets the real duration
+  double max_speed = 0.5;  // m/s at the driven wheels: sets the real duration
   double friction = 1.0;
   double timestep = 0.002;  // s
   std::string controller = "tracking";
   // thresholds (SI); see docs/scenario-format.md
-  double max_position_error = 0.05;   // m
+  double max_position_error = 0.05;  // m
   double max_heading_error_deg = 2.0;
-  double max_slip = 0.02;             // m/s
+  double max_slip = 0.02;                  // m/s
   double max_final_position_error = 0.05;  // m
 };
 

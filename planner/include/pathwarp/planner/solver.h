@@ -7,11 +7,12 @@
 #ifndef PATHWARP_PLANNER_SOLVER_H_
 #define PATHWARP_PLANNER_SOLVER_H_
 
+#include <Eigen/Core>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
+#include "pathwarp/planner/path_problem.h"
 
 namespace pathwarp {
 
@@ -61,6 +62,35 @@ struct SolverOptions {
 
   // Empty when valid, otherwise a description of the first problem.
   std::string Validate() const;
+};
+
+// Newton-Raphson with the minimum-norm step on a PathProblem.
+//
+// Input scaling: the step is the minimum-norm step in the scaled coefficients
+// lambda_i / s_i with s = model.InputScale() (speed by a body length, angle
+// rates by 1), so that the step is not dominated by whichever input has the
+// larger numbers (paper-notes section 7).
+//
+// Rank loss: the pseudo-inverse of G G^T treats exactly-zero rows (inactive
+// penalties) as absent; when the remaining rows are rank-deficient, the step
+// uses the damped form G^T (G G^T + mu I)^-1 r and the record says so.
+class NewtonSolver {
+ public:
+  // Throws std::invalid_argument when options.Validate() fails.
+  NewtonSolver(const PathProblem& problem, SolverOptions options);
+
+  // Solves from the coefficients in *lambda (P) and leaves the last iterate
+  // there. Before the first iteration *lambda is projected onto the linear
+  // equalities of the problem (rest to rest). All buffers are allocated
+  // before the first iteration; the iteration loop allocates nothing.
+  SolverSummary Solve(Eigen::VectorXd* lambda) const;
+
+  const Eigen::VectorXd& parameter_scale() const { return scale_; }
+
+ private:
+  const PathProblem* problem_;
+  SolverOptions options_;
+  Eigen::VectorXd scale_;  // P: per-coefficient scale
 };
 
 }  // namespace pathwarp

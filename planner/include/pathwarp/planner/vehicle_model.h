@@ -1,0 +1,140 @@
+// Kinematic models x' = f(x) u of driftless wheeled vehicles (paper-notes
+// section 5) with analytic linearizations A = d(f(x)u)/dx and B = f(x).
+#ifndef PATHWARP_PLANNER_VEHICLE_MODEL_H_
+#define PATHWARP_PLANNER_VEHICLE_MODEL_H_
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "pathwarp/planner/scenario.h"
+
+namespace pathwarp {
+
+// Largest state dimension any model may have; derivative scratch lives on the
+// stack with this bound so that Evaluate() never allocates.
+inline constexpr int kMaxStates = 32;
+
+// A driftless system x' = f(x) u. Implementations are immutable and
+// thread-compatible: Evaluate() is const and allocates nothing.
+class KinematicModel {
+ public:
+  virtual ~KinematicModel() = default;
+
+  virtual int num_states() const = 0;  // n
+  virtual int num_inputs() const = 0;  // m
+
+  // xdot = f(x) u (n). When A is not null it receives d(f(x)u)/dx (n x n);
+  // when B is not null it receives f(x) (n x m). A and B must already have
+  // their sizes; outputs must not alias the inputs.
+  virtual void Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
+                        const Eigen::Ref<const Eigen::VectorXd>& u,
+                        Eigen::Ref<Eigen::VectorXd> xdot, Eigen::MatrixXd* A,
+                        Eigen::MatrixXd* B) const = 0;
+
+  // True for components compared modulo 2 pi (headings); false for positions
+  // and wheel angles.
+  virtual bool IsPeriodic(int i) const = 0;
+
+  // Scale per input (m) that makes the inputs comparable: the solver works on
+  // lambda_i / scale_i. Speed-like inputs scale with a body length so that a
+  // unit change of either input turns the vehicle by a similar amount.
+  virtual Eigen::VectorXd InputScale() const = 0;
+
+  virtual std::vector<std::string> StateNames() const = 0;
+  virtual std::vector<std::string> InputNames() const = 0;
+};
+
+// The unicycle: state (x, y, theta), inputs (v, omega). The simplest test model.
+class UnicycleModel final : public KinematicModel {
+ public:
+  explicit UnicycleModel(double length_scale = 1.0) : length_scale_(length_scale) {}
+  int num_states() const override { return 3; }
+  int num_inputs() const override { return 2; }
+  void Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
+                const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> xdot,
+                Eigen::MatrixXd* A, Eigen::MatrixXd* B) const override;
+  bool IsPeriodic(int i) const override { return i == 2; }
+  Eigen::VectorXd InputScale() const override;
+  std::vector<std::string> StateNames() const override { return {"x", "y", "heading"}; }
+  std::vector<std::string> InputNames() const override { return {"speed", "turn_rate"}; }
+
+ private:
+  double length_scale_;
+};
+
+// Front-wheel-drive car pulling zero or more trailers hitched off-axle, any of
+// them with steerable wheels.
+//
+// State: x, y (tractor rear-axle midpoint), phi (steering), theta_0 (tractor
+// heading), theta_1..theta_T (absolute trailer headings), then alpha_s for
+// each steerable trailer (its wheel angle relative to its own axis).
+// Inputs: u1 front-wheel speed, u2 steering rate, then alpha_s' per steerable
+// trailer.
+//
+// Recursion (paper-notes section 5), with P' the world velocity of a body's
+// axle midpoint and w its yaw rate: the tractor has P0' = u1 cos(phi) e(theta_0),
+// w0 = u1 sin(phi) / L. Trailer k hitches a distance d_k behind the preceding
+// axle, so its hitch moves with V = P'_{k-1} - d_k w_{k-1} n(theta_{k-1}); its
+// wheels roll along e(theta_k + alpha_k), which gives
+//   w_k = n(theta_k + alpha_k) . V / (l_k cos(alpha_k)),
+//   P'_k = V - l_k w_k n(theta_k),
+// where e(a) = (cos a, sin a), n(a) = (-sin a, cos a); alpha_k = 0 for a
+// trailer without steering. Singular at alpha_k = +-90 deg.
+class TractorTrailerModel final : public KinematicModel {
+ public:
+  struct Trailer {
+    double hitch_offset = 0;  // d: behind the preceding axle (< 0: in front)
+    double length = 1;        // l: hitch to this trailer's axle (> 0)
+    bool steerable = false;
+  };
+
+  // Throws std::invalid_argument for a non-positive wheelbase or trailer
+  // length, or more states than kMaxStates.
+  TractorTrailerModel(double wheelbase, std::vector<Trailer> trailers);
+  explicit TractorTrailerModel(const VehicleGeometry& geometry);
+
+  int num_states() const override { return num_states_; }
+  int num_inputs() const override { return 2 + num_steerable_; }
+  void Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
+                const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> xdot,
+                Eigen::MatrixXd* A, Eigen::MatrixXd* B) const override;
+  bool IsPeriodic(int i) const override { return i >= 3 && i < 4 + num_trailers(); }
+  Eigen::VectorXd InputScale() const override;
+  std::vector<std::string> StateNames() const override;
+  std::vector<std::string> InputNames() const override;
+
+  double wheelbase() const { return wheelbase_; }
+  const std::vector<Trailer>& trailers() const { return trailers_; }
+  int num_trailers() const { return static_cast<int>(trailers_.size()); }
+  int num_steerable() const { return num_steerable_; }
+  int num_bodies() const { return 1 + num_trailers(); }
+
+  // state indices
+  static constexpr int kX = 0, kY = 1, kSteering = 2, kHeading = 3;
+  // heading of body b (0: tractor, k: trailer k)
+  int heading_index(int body) const { return kHeading + body; }
+  // wheel-angle state of trailer k (1-based), or -1 if it does not steer
+  int trailer_steering_index(int trailer) const { return steer_state_[trailer - 1]; }
+  // input driving that wheel angle, or -1
+  int trailer_steering_input(int trailer) const {
+    return steer_state_[trailer - 1] < 0 ? -1
+                                         : steer_state_[trailer - 1] - num_states_ + num_inputs();
+  }
+
+  // Pose of body b's axle midpoint in the world: p_W (2) and heading; when
+  // dp_dx is not null it receives dp_W/dx (2 x n, preallocated).
+  void BodyPose(const Eigen::Ref<const Eigen::VectorXd>& x, int body, Eigen::Vector2d* p_W,
+                double* heading, Eigen::Matrix<double, 2, Eigen::Dynamic>* dp_dx = nullptr) const;
+
+ private:
+  double wheelbase_;
+  std::vector<Trailer> trailers_;
+  std::vector<int> steer_state_;  // per trailer: state index of alpha or -1
+  int num_steerable_ = 0;
+  int num_states_ = 4;
+};
+
+}  // namespace pathwarp
+
+#endif  // PATHWARP_PLANNER_VEHICLE_MODEL_H_

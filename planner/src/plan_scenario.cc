@@ -1,0 +1,210 @@
+#include "pathwarp/planner/plan_scenario.h"
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "pathwarp/planner/path_constraint.h"
+#include "pathwarp/planner/path_integrator.h"
+#include "pathwarp/planner/path_problem.h"
+#include "pathwarp/planner/solver.h"
+#include "pathwarp/planner/vehicle_model.h"
+
+namespace pathwarp {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::string CheckPositive(const std::string& key, double v) {
+  if (!std::isfinite(v) || !(v > 0)) return key + ": expected a positive number, got " + Num(v);
+  return "";
+}
+
+// RK4 steps between consecutive path points (accuracy: tests/planner/
+// path_integrator_test.cc compares against 256 substeps: 4e-4 at 2 substeps
+// on the docking plan, 25 times below the default tolerance).
+constexpr int kSubsteps = 2;
+
+}  // namespace
+
+std::vector<std::string> StateNames(const VehicleGeometry& vehicle) {
+  return TractorTrailerModel(vehicle).StateNames();
+}
+
+std::vector<std::string> InputNames(const VehicleGeometry& vehicle) {
+  return TractorTrailerModel(vehicle).InputNames();
+}
+
+std::string ValidateScenario(const Scenario& s) {
+  std::string e;
+  const TractorGeometry& t = s.vehicle.tractor;
+  if (!(e = CheckPositive("vehicle.tractor.wheelbase", t.wheelbase)).empty()) return e;
+  if (!(e = CheckPositive("vehicle.tractor.length", t.length)).empty()) return e;
+  if (!(e = CheckPositive("vehicle.tractor.width", t.width)).empty()) return e;
+  if (!(e = CheckPositive("vehicle.tractor.wheel_radius", t.wheel_radius)).empty()) return e;
+  if (!(e = CheckPositive("vehicle.tractor.track", t.track)).empty()) return e;
+  if (!std::isfinite(t.rear_overhang)) return "vehicle.tractor.rear_overhang: expected a number";
+  for (int k = 0; k < s.vehicle.num_trailers(); ++k) {
+    const TrailerGeometry& tr = s.vehicle.trailers[k];
+    const std::string key = "vehicle.trailers[" + std::to_string(k) + "].";
+    if (!std::isfinite(tr.hitch_offset)) return key + "hitch_offset: expected a finite number";
+    if (!(e = CheckPositive(key + "length", tr.length)).empty()) return e;
+    if (!(e = CheckPositive(key + "width", tr.width)).empty()) return e;
+    if (!(e = CheckPositive(key + "body_length", tr.body_length)).empty()) return e;
+    if (!(e = CheckPositive(key + "wheel_radius", tr.wheel_radius)).empty()) return e;
+    if (!(e = CheckPositive(key + "track", tr.track)).empty()) return e;
+  }
+  if (s.vehicle.num_states() > kMaxStates) {
+    return "vehicle.trailers: too many trailers (" + std::to_string(s.vehicle.num_states()) +
+           " states, at most " + std::to_string(kMaxStates) + ")";
+  }
+  const int n = s.vehicle.num_states();
+  for (const auto& [key, v] : {std::pair{"start", &s.start}, std::pair{"goal", &s.goal}}) {
+    if (v->size() != n) {
+      return std::string(key) + ": expected a state of " + std::to_string(n) + " components, got " +
+             std::to_string(v->size());
+    }
+    if (!v->allFinite()) return std::string(key) + ": expected finite numbers";
+  }
+  const Limits& l = s.limits;
+  for (const auto& [key, v] :
+       {std::pair{"limits.steering", l.steering}, std::pair{"limits.jackknife", l.jackknife},
+        std::pair{"limits.trailer_steering", l.trailer_steering}}) {
+    if (v && (!std::isfinite(*v) || !(*v > 0)))
+      return std::string(key) + ": expected a positive angle";
+  }
+  if (l.steering && *l.steering >= M_PI / 2)
+    return "limits.steering: expected less than 90 degrees";
+  if (l.trailer_steering && *l.trailer_steering >= M_PI / 2) {
+    return "limits.trailer_steering: expected less than 90 degrees";
+  }
+  if (s.collision_points < 0) return "collision_points: expected a non-negative integer";
+  const PlannerSettings& p = s.planner;
+  if (p.harmonics < 0) return "planner.harmonics: expected a non-negative integer";
+  if (p.path_points < 2) return "planner.path_points: expected at least 2";
+  if (!(e = CheckPositive("planner.tolerance", p.tolerance)).empty()) return e;
+  if (p.max_iterations < 0) return "planner.max_iterations: expected a non-negative integer";
+  const auto& segs = p.initial_guess.segments;
+  double prev = 0;
+  for (size_t i = 0; i < segs.size(); ++i) {
+    const std::string key = "planner.initial_guess[" + std::to_string(i) + "]";
+    if (!(segs[i].until > prev) || segs[i].until > 1) {
+      return key + ".until: expected increasing times in (0, 1], got " + Num(segs[i].until);
+    }
+    if (!std::isfinite(segs[i].speed) || !std::isfinite(segs[i].steering_rate)) {
+      return key + ": expected finite speed and steering_rate";
+    }
+    if (static_cast<int>(segs[i].trailer_steering_rates.size()) > s.vehicle.num_steerable()) {
+      return key + ".trailer_steering_rates: more entries than steerable trailers";
+    }
+    prev = segs[i].until;
+  }
+  if (!segs.empty() && segs.back().until != 1.0) {
+    return "planner.initial_guess: the last segment must end at until: 1";
+  }
+  return "";
+}
+
+Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients) {
+  if (std::string e = ValidateScenario(s); !e.empty()) throw std::invalid_argument(e);
+
+  const TractorTrailerModel model(s.vehicle);
+  const int n = model.num_states(), m = model.num_inputs();
+  const PathIntegrator integrator(model, s.planner.harmonics, s.planner.path_points, kSubsteps);
+  const FourierBasis& basis = integrator.basis();
+  const int M = basis.size();
+
+  // limits as state bounds, one penalty row per constraint
+  std::vector<StateBoundConstraint::Row> rows;
+  if (s.limits.steering)
+    rows.push_back({"steering", {{TractorTrailerModel::kSteering, 1.0}}, *s.limits.steering});
+  if (s.limits.jackknife) {
+    for (int k = 1; k <= model.num_trailers(); ++k) {
+      rows.push_back({"jackknife" + std::to_string(k),
+                      {{model.heading_index(k - 1), 1.0}, {model.heading_index(k), -1.0}},
+                      *s.limits.jackknife});
+    }
+  }
+  if (s.limits.trailer_steering) {
+    for (int k = 1; k <= model.num_trailers(); ++k) {
+      if (model.trailer_steering_index(k) < 0) continue;
+      rows.push_back({"trailer" + std::to_string(k) + "_steering",
+                      {{model.trailer_steering_index(k), 1.0}},
+                      *s.limits.trailer_steering});
+    }
+  }
+  std::unique_ptr<StateBoundConstraint> limits;
+  std::vector<const PathConstraint*> constraints;
+  if (!rows.empty()) {
+    limits = std::make_unique<StateBoundConstraint>(std::move(rows), 1.0);
+    constraints.push_back(limits.get());
+  }
+
+  PathProblem problem(integrator, s.start, s.goal, constraints);
+  if (s.planner.rest_to_rest) {
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(1, integrator.num_parameters());
+    E.row(0).head(M) = basis.EndValueFunctional();  // u1(0) = u1(1) = 0
+    problem.SetLinearEqualities(E);
+  }
+
+  // initial guess
+  Eigen::VectorXd lambda(integrator.num_parameters());
+  if (initial_coefficients) {
+    if (initial_coefficients->rows() != m || initial_coefficients->cols() != M) {
+      throw std::invalid_argument("initial coefficients: expected " + std::to_string(m) + " x " +
+                                  std::to_string(M) + ", got " +
+                                  std::to_string(initial_coefficients->rows()) + " x " +
+                                  std::to_string(initial_coefficients->cols()));
+    }
+    for (int i = 0; i < m; ++i) lambda.segment(i * M, M) = initial_coefficients->row(i).transpose();
+  } else {
+    std::vector<double> breaks;
+    std::vector<std::vector<double>> values(m);
+    for (const GuessSegment& g : s.planner.initial_guess.segments) {
+      breaks.push_back(g.until);
+      values[0].push_back(g.speed);
+      values[1].push_back(g.steering_rate);
+      for (int k = 0; k < m - 2; ++k) {
+        values[2 + k].push_back(k < static_cast<int>(g.trailer_steering_rates.size())
+                                    ? g.trailer_steering_rates[k]
+                                    : 0.0);
+      }
+    }
+    lambda.setZero();
+    if (!breaks.empty()) {
+      for (int i = 0; i < m; ++i)
+        lambda.segment(i * M, M) = basis.ProjectPiecewiseConstant(breaks, values[i]);
+    }
+  }
+
+  SolverOptions options;
+  options.tolerance = s.planner.tolerance;
+  options.max_iterations = s.planner.max_iterations;
+  const NewtonSolver solver(problem, options);
+  Plan plan;
+  plan.summary = solver.Solve(&lambda);
+
+  // sample the result at the path points
+  PathData data = integrator.CreateData();
+  integrator.Integrate(s.start, lambda, &data);
+  plan.scenario = s.name;
+  plan.units = s.units;
+  plan.state_names = model.StateNames();
+  plan.input_names = model.InputNames();
+  plan.harmonics = s.planner.harmonics;
+  plan.coefficients.resize(m, M);
+  for (int i = 0; i < m; ++i) plan.coefficients.row(i) = lambda.segment(i * M, M).transpose();
+  plan.t.resize(integrator.path_points());
+  for (int j = 0; j < integrator.path_points(); ++j) plan.t[j] = integrator.path_time(j);
+  plan.states = data.states.transpose();
+  plan.inputs = data.inputs.transpose();
+  (void)n;
+  return plan;
+}
+
+}  // namespace pathwarp

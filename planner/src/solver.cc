@@ -1,0 +1,190 @@
+#include "pathwarp/planner/solver.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace pathwarp {
+
+const char* SolverStatusName(SolverStatus status) {
+  switch (status) {
+    case SolverStatus::kConverged:
+      return "converged";
+    case SolverStatus::kMaxIterations:
+      return "max_iterations";
+    case SolverStatus::kStalled:
+      return "stalled";
+    case SolverStatus::kSingular:
+      return "singular";
+  }
+  return "unknown";
+}
+
+std::string SolverOptions::Validate() const {
+  if (!(tolerance > 0)) return "tolerance must be positive";
+  if (max_iterations < 0) return "max_iterations must be >= 0";
+  if (step_lengths.empty()) return "step_lengths must not be empty";
+  for (double a : step_lengths) {
+    if (!(a > 0) || !std::isfinite(a)) return "step_lengths must be positive and finite";
+  }
+  if (!(singular_threshold > 0 && singular_threshold < 1))
+    return "singular_threshold must be in (0, 1)";
+  if (!(damping > 0)) return "damping must be positive";
+  if (!(min_relative_decrease >= 0 && min_relative_decrease < 1)) {
+    return "min_relative_decrease must be in [0, 1)";
+  }
+  return "";
+}
+
+NewtonSolver::NewtonSolver(const PathProblem& problem, SolverOptions options)
+    : problem_(&problem), options_(std::move(options)) {
+  if (std::string e = options_.Validate(); !e.empty()) {
+    throw std::invalid_argument("SolverOptions: " + e);
+  }
+  const Eigen::VectorXd s = problem.integrator().model().InputScale();
+  const int M = problem.integrator().basis().size();
+  scale_.resize(problem.num_parameters());
+  for (int i = 0; i < s.size(); ++i) scale_.segment(i * M, M).setConstant(s[i]);
+}
+
+SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
+  const auto t_start = std::chrono::steady_clock::now();
+  const PathProblem& problem = *problem_;
+  const int R = problem.num_residuals(), P = problem.num_parameters();
+  if (lambda_io->size() != P) {
+    throw std::invalid_argument("NewtonSolver: lambda has " + std::to_string(lambda_io->size()) +
+                                " entries, expected " + std::to_string(P));
+  }
+  Eigen::VectorXd& lambda = *lambda_io;
+
+  // project onto E lambda = 0 (minimum change in scaled coordinates)
+  if (problem.num_linear_rows() > 0) {
+    const Eigen::MatrixXd Es = problem.linear_equalities() * scale_.asDiagonal();
+    const Eigen::VectorXd ls = lambda.cwiseQuotient(scale_);
+    const Eigen::VectorXd mult = (Es * Es.transpose()).ldlt().solve(Es * ls);
+    lambda -= scale_.cwiseProduct(Es.transpose() * mult);
+  }
+
+  // every buffer of the loop
+  PathWorkspace ws = problem.CreateWorkspace();
+  Eigen::VectorXd r(R), r_trial(R), y(R), f(R), tmp(R);
+  Eigen::MatrixXd G(R, P), Gs(R, P), GGt(R, R);
+  Eigen::VectorXd step(P), trial(P), best(P);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(R);
+  SolverSummary summary;
+  summary.history.reserve(options_.max_iterations + 1);
+
+  PathMetrics metrics = problem.ResidualAndJacobian(lambda, &ws, r, G);
+  const Eigen::VectorXd& scale = scale_;
+  auto record = [&](int iteration, double alpha, bool damped) {
+    IterationRecord rec;
+    rec.iteration = iteration;
+    rec.end_point_error = metrics.end_point_error;
+    rec.max_violation = metrics.max_violation;
+    rec.residual_norm = metrics.residual_norm;
+    rec.step = alpha;
+    rec.damped = damped;
+    summary.history.push_back(rec);
+    if (options_.callback) options_.callback(rec);
+  };
+  auto converged = [&]() {
+    return metrics.end_point_error <= options_.tolerance &&
+           metrics.max_violation <= options_.tolerance;
+  };
+  record(0, 0.0, false);
+
+  summary.status = SolverStatus::kMaxIterations;
+  int iteration = 0;
+  while (true) {
+    if (!std::isfinite(metrics.residual_norm)) {
+      summary.status = SolverStatus::kStalled;
+      summary.message = "the residual is not finite";
+      break;
+    }
+    if (converged()) {
+      summary.status = SolverStatus::kConverged;
+      summary.message = "end-point error and violation within tolerance";
+      break;
+    }
+    if (iteration >= options_.max_iterations) {
+      summary.message = "iteration limit reached";
+      break;
+    }
+    ++iteration;
+
+    // minimum-norm step in scaled coordinates: step = D Gs^T (Gs Gs^T)^+ r
+    Gs.noalias() = G * scale.asDiagonal();
+    GGt.setZero();
+    GGt.selfadjointView<Eigen::Lower>().rankUpdate(Gs);
+    GGt.triangularView<Eigen::StrictlyUpper>() = GGt.transpose();
+    eig.compute(GGt);
+    const Eigen::VectorXd& e = eig.eigenvalues();
+    const double emax = e.maxCoeff();
+    int nonzero_rows = 0;
+    for (int i = 0; i < R; ++i) nonzero_rows += Gs.row(i).squaredNorm() > 0 ? 1 : 0;
+    int rank = 0;
+    for (int i = 0; i < R; ++i) rank += e[i] > options_.singular_threshold * emax ? 1 : 0;
+    bool rank_deficient = rank < nonzero_rows || !(emax > 0);
+
+    double best_norm = std::numeric_limits<double>::infinity();
+    double best_alpha = 0;
+    bool damped = false;
+    for (int attempt = 0; attempt < 2 && best_alpha == 0; ++attempt) {
+      damped = rank_deficient || attempt == 1;
+      const double mu = options_.damping * std::max(emax, 1e-300);
+      for (int i = 0; i < R; ++i) {
+        if (damped) {
+          f[i] = 1.0 / (std::max(e[i], 0.0) + mu);
+        } else {
+          f[i] = e[i] > options_.singular_threshold * emax ? 1.0 / e[i] : 0.0;
+        }
+      }
+      tmp.noalias() = eig.eigenvectors().transpose() * r;
+      tmp.array() *= f.array();
+      y.noalias() = eig.eigenvectors() * tmp;
+      step.noalias() = Gs.transpose() * y;
+      step.array() *= scale.array();
+
+      // line search: the candidate step length with the largest decrease;
+      // candidates go from long to short and the search stops once |r| grows
+      // again after a decrease (|r| along the step is taken as unimodal)
+      for (double alpha : options_.step_lengths) {
+        trial = lambda - alpha * step;
+        const PathMetrics mt = problem.Residual(trial, &ws, r_trial);
+        if (!std::isfinite(mt.residual_norm)) continue;
+        if (mt.residual_norm < best_norm) {
+          best_norm = mt.residual_norm;
+          best_alpha = alpha;
+          best = trial;
+        } else if (best_norm < metrics.residual_norm) {
+          break;
+        }
+      }
+      if (best_norm >= metrics.residual_norm * (1 - options_.min_relative_decrease)) {
+        best_alpha = 0;  // no decrease: retry damped once
+        if (damped) break;
+      }
+    }
+    if (best_alpha == 0) {
+      summary.status = rank_deficient ? SolverStatus::kSingular : SolverStatus::kStalled;
+      summary.message = rank_deficient ? "G lost rank and the damped step did not decrease |r|"
+                                       : "no step length decreased |r|";
+      break;
+    }
+    lambda = best;
+    metrics = problem.ResidualAndJacobian(lambda, &ws, r, G);
+    record(iteration, best_alpha, damped);
+  }
+
+  summary.iterations = iteration;
+  summary.end_point_error = metrics.end_point_error;
+  summary.max_violation = metrics.max_violation;
+  summary.solve_time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
+  return summary;
+}
+
+}  // namespace pathwarp

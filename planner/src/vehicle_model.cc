@@ -1,0 +1,212 @@
+#include "pathwarp/planner/vehicle_model.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace pathwarp {
+namespace {
+
+using RowScratch = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxStates>;
+using PlanarScratch = Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, kMaxStates>;
+
+inline Eigen::Vector2d E(double a) { return {std::cos(a), std::sin(a)}; }
+inline Eigen::Vector2d N(double a) { return {-std::sin(a), std::cos(a)}; }
+
+}  // namespace
+
+// ---------------------------------------------------------------- unicycle
+
+void UnicycleModel::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
+                             const Eigen::Ref<const Eigen::VectorXd>& u,
+                             Eigen::Ref<Eigen::VectorXd> xdot, Eigen::MatrixXd* A,
+                             Eigen::MatrixXd* B) const {
+  const double c = std::cos(x[2]), s = std::sin(x[2]);
+  xdot << u[0] * c, u[0] * s, u[1];
+  if (A) {
+    A->setZero();
+    (*A)(0, 2) = -u[0] * s;
+    (*A)(1, 2) = u[0] * c;
+  }
+  if (B) {
+    B->setZero();
+    (*B)(0, 0) = c;
+    (*B)(1, 0) = s;
+    (*B)(2, 1) = 1;
+  }
+}
+
+Eigen::VectorXd UnicycleModel::InputScale() const { return Eigen::Vector2d(length_scale_, 1.0); }
+
+// ---------------------------------------------------------- tractor-trailer
+
+TractorTrailerModel::TractorTrailerModel(double wheelbase, std::vector<Trailer> trailers)
+    : wheelbase_(wheelbase), trailers_(std::move(trailers)) {
+  if (!(wheelbase_ > 0)) throw std::invalid_argument("wheelbase must be positive");
+  for (const Trailer& t : trailers_) {
+    if (!(t.length > 0)) throw std::invalid_argument("trailer length must be positive");
+    if (!std::isfinite(t.hitch_offset)) throw std::invalid_argument("hitch offset not finite");
+    num_steerable_ += t.steerable ? 1 : 0;
+  }
+  num_states_ = 4 + num_trailers() + num_steerable_;
+  if (num_states_ > kMaxStates) {
+    throw std::invalid_argument("too many trailers: " + std::to_string(num_states_) +
+                                " states, at most " + std::to_string(kMaxStates));
+  }
+  int next = 4 + num_trailers();
+  for (const Trailer& t : trailers_) steer_state_.push_back(t.steerable ? next++ : -1);
+}
+
+static std::vector<TractorTrailerModel::Trailer> TrailersOf(const VehicleGeometry& g) {
+  std::vector<TractorTrailerModel::Trailer> out;
+  for (const TrailerGeometry& t : g.trailers)
+    out.push_back({t.hitch_offset, t.length, t.steerable});
+  return out;
+}
+
+TractorTrailerModel::TractorTrailerModel(const VehicleGeometry& geometry)
+    : TractorTrailerModel(geometry.tractor.wheelbase, TrailersOf(geometry)) {}
+
+void TractorTrailerModel::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                   const Eigen::Ref<const Eigen::VectorXd>& u,
+                                   Eigen::Ref<Eigen::VectorXd> xdot, Eigen::MatrixXd* A,
+                                   Eigen::MatrixXd* B) const {
+  const int n = num_states_;
+  const bool want_a = A != nullptr;
+  // everything below is per unit front-wheel speed (u1 = 1): f1(x) and its
+  // Jacobian J1; then x' = u1 f1 + u2 e_phi + sum u_s e_alpha_s and A = u1 J1.
+  if (want_a) A->setZero();
+
+  // tractor: P0' = cos(phi) e(theta0), w0 = sin(phi) / L
+  const double phi = x[kSteering], th0 = x[kHeading];
+  const double cphi = std::cos(phi), sphi = std::sin(phi);
+  Eigen::Vector2d e0 = E(th0), n0 = N(th0);
+  Eigen::Vector2d P = cphi * e0;  // axle velocity of the current body
+  double w = sphi / wheelbase_;   // yaw rate of the current body
+  PlanarScratch dP(2, n);
+  RowScratch dw(1, n);
+  if (want_a) {
+    dP.setZero();
+    dw.setZero();
+    dP.col(kSteering) = -sphi * e0;
+    dP.col(kHeading) = cphi * n0;
+    dw(kSteering) = cphi / wheelbase_;
+  }
+  xdot.setZero();
+  xdot[kX] = P.x();
+  xdot[kY] = P.y();
+  xdot[kHeading] = w;
+  if (want_a) {
+    A->row(kX) = dP.row(0);
+    A->row(kY) = dP.row(1);
+    A->row(kHeading) = dw;
+  }
+
+  int prev = kHeading;  // heading index of the preceding body
+  for (int k = 0; k < num_trailers(); ++k) {
+    const Trailer& tr = trailers_[k];
+    const int ih = kHeading + 1 + k, ia = steer_state_[k];
+    const double d = tr.hitch_offset, l = tr.length;
+    const double thp = x[prev], th = x[ih], alpha = ia >= 0 ? x[ia] : 0.0;
+    const Eigen::Vector2d np = N(thp), ep = E(thp);
+    // hitch velocity V = P' - d w n(theta_prev)
+    const Eigen::Vector2d V = P - d * w * np;
+    PlanarScratch dV(2, n);
+    if (want_a) {
+      dV = dP - d * np * dw;
+      dV.col(prev) += d * w * ep;
+    }
+    // w_k = n(beta) . V / (l cos alpha), beta = theta + alpha
+    const double beta = th + alpha, ca = std::cos(alpha), sa = std::sin(alpha);
+    const Eigen::Vector2d nb = N(beta), eb = E(beta);
+    const double nv = nb.dot(V);
+    const double wk = nv / (l * ca);
+    // P'_k = V - l w_k n(theta)
+    const Eigen::Vector2d nt = N(th), et = E(th);
+    const Eigen::Vector2d Pk = V - l * wk * nt;
+    if (want_a) {
+      RowScratch dnv = nb.transpose() * dV;
+      const double ev = eb.dot(V);
+      dnv(ih) -= ev;
+      if (ia >= 0) dnv(ia) -= ev;
+      RowScratch dwk = dnv / (l * ca);
+      if (ia >= 0) dwk(ia) += nv * sa / (l * ca * ca);
+      dP = dV - l * nt * dwk;
+      dP.col(ih) += l * wk * et;
+      dw = dwk;
+      A->row(ih) = dwk;
+    }
+    xdot[ih] = wk;
+    P = Pk;
+    w = wk;
+    prev = ih;
+  }
+
+  // scale by u1 and add the directly actuated angles
+  const double u1 = u[0];
+  if (B) {
+    B->setZero();
+    B->col(0) = xdot;
+    (*B)(kSteering, 1) = 1;
+  }
+  xdot *= u1;
+  if (want_a) *A *= u1;
+  xdot[kSteering] = u[1];
+  for (int k = 0; k < num_trailers(); ++k) {
+    const int ia = steer_state_[k];
+    if (ia < 0) continue;
+    const int iu = ia - n + num_inputs();
+    xdot[ia] = u[iu];
+    if (B) (*B)(ia, iu) = 1;
+  }
+}
+
+Eigen::VectorXd TractorTrailerModel::InputScale() const {
+  Eigen::VectorXd s = Eigen::VectorXd::Ones(num_inputs());
+  s[0] = wheelbase_;
+  return s;
+}
+
+std::vector<std::string> TractorTrailerModel::StateNames() const {
+  std::vector<std::string> names = {"x", "y", "steering", "heading"};
+  for (int k = 1; k <= num_trailers(); ++k)
+    names.push_back("trailer" + std::to_string(k) + "_heading");
+  for (int k = 1; k <= num_trailers(); ++k) {
+    if (trailers_[k - 1].steerable) names.push_back("trailer" + std::to_string(k) + "_steering");
+  }
+  return names;
+}
+
+std::vector<std::string> TractorTrailerModel::InputNames() const {
+  std::vector<std::string> names = {"speed", "steering_rate"};
+  for (int k = 1; k <= num_trailers(); ++k) {
+    if (trailers_[k - 1].steerable)
+      names.push_back("trailer" + std::to_string(k) + "_steering_rate");
+  }
+  return names;
+}
+
+void TractorTrailerModel::BodyPose(const Eigen::Ref<const Eigen::VectorXd>& x, int body,
+                                   Eigen::Vector2d* p_W, double* heading,
+                                   Eigen::Matrix<double, 2, Eigen::Dynamic>* dp_dx) const {
+  // p_k = p_{k-1} - d_k e(theta_{k-1}) - l_k e(theta_k)
+  Eigen::Vector2d p(x[kX], x[kY]);
+  if (dp_dx) {
+    dp_dx->setZero();
+    (*dp_dx)(0, kX) = 1;
+    (*dp_dx)(1, kY) = 1;
+  }
+  for (int k = 1; k <= body; ++k) {
+    const Trailer& tr = trailers_[k - 1];
+    const int ip = kHeading + k - 1, ih = kHeading + k;
+    p -= tr.hitch_offset * E(x[ip]) + tr.length * E(x[ih]);
+    if (dp_dx) {
+      dp_dx->col(ip) -= tr.hitch_offset * N(x[ip]);
+      dp_dx->col(ih) -= tr.length * N(x[ih]);
+    }
+  }
+  *p_W = p;
+  if (heading) *heading = x[kHeading + body];
+}
+
+}  // namespace pathwarp
