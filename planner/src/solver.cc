@@ -124,7 +124,8 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
     const Eigen::VectorXd& e = eig.eigenvalues();
     const double emax = e.maxCoeff();
     int nonzero_rows = 0;
-    for (int i = 0; i < R; ++i) nonzero_rows += Gs.row(i).squaredNorm() > 0 ? 1 : 0;
+    // a zero row with a zero residual is an inactive penalty, not a rank loss
+    for (int i = 0; i < R; ++i) nonzero_rows += Gs.row(i).squaredNorm() > 0 || r[i] != 0 ? 1 : 0;
     int rank = 0;
     for (int i = 0; i < R; ++i) rank += e[i] > options_.singular_threshold * emax ? 1 : 0;
     bool rank_deficient = rank < nonzero_rows || !(emax > 0);

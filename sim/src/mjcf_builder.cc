@@ -1,0 +1,598 @@
+#include "pathwarp/sim/mjcf_builder.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pathwarp/planner/polygon.h"
+
+namespace pathwarp {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// largest steering joint range: short of a wheel turned sideways
+constexpr double kMaxSteerRange = 0.5 * kPi - 0.01;
+
+// 10 significant digits: sub-micrometre for the lengths used here
+std::string F(double v) {
+  if (v == 0) return "0";  // also turns -0 into 0
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.10g", v);
+  return buf;
+}
+
+std::string F3(double a, double b, double c) { return F(a) + " " + F(b) + " " + F(c); }
+
+// quaternion (w x y z) of a rotation by angle about +z
+std::string QuatZ(double angle) {
+  return F(std::cos(0.5 * angle)) + " 0 0 " + F(std::sin(0.5 * angle));
+}
+
+void RequirePositive(const std::string& field, double value) {
+  if (!(value > 0) || !std::isfinite(value)) {
+    throw std::invalid_argument("vehicle." + field + ": expected a positive length, got " +
+                                F(value));
+  }
+}
+
+void RequireNonNegative(const std::string& field, double value) {
+  if (!(value >= 0) || !std::isfinite(value)) {
+    throw std::invalid_argument("vehicle." + field + ": expected a length >= 0, got " + F(value));
+  }
+}
+
+// |inner wheel angle| for the bicycle angle `limit`, plus margin, capped
+double SteerRange(double wheelbase, double track, const std::optional<double>& limit, double margin,
+                  double unlimited) {
+  if (!limit) return std::min(unlimited, kMaxSteerRange);
+  const auto [left, right] = AckermannWheelAngles(wheelbase, track, std::abs(*limit));
+  return std::min(std::max(std::abs(left), std::abs(right)) + margin, kMaxSteerRange);
+}
+
+// SI geometry of one trailer with the scenario's defaults filled in
+struct TrailerSi {
+  double d, l, width, rear_overhang, body_length, radius, track;
+  bool steerable;
+};
+
+// the convex parts of every obstacle (file units)
+std::vector<std::vector<Polygon>> DecomposeObstacles(const Scenario& s) {
+  std::vector<std::vector<Polygon>> parts;
+  for (size_t i = 0; i < s.obstacles.size(); ++i) {
+    try {
+      parts.push_back(ConvexDecomposition(s.obstacles[i]));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("obstacles[" + std::to_string(i) + "]: " + e.what());
+    }
+  }
+  return parts;
+}
+
+VehicleLayout BuildLayout(const Scenario& s, const MjcfOptions& opt,
+                          const std::vector<std::vector<Polygon>>& parts) {
+  std::string error;
+  if (!opt.IsValid(&error)) throw std::invalid_argument("MjcfOptions: " + error);
+  const TractorGeometry& tg = s.vehicle.tractor;
+  RequirePositive("tractor.wheelbase", tg.wheelbase);
+  RequirePositive("tractor.length", tg.length);
+  RequirePositive("tractor.width", tg.width);
+  RequirePositive("tractor.wheel_radius", tg.wheel_radius);
+  RequirePositive("tractor.track", tg.track);
+  if (!std::isfinite(tg.rear_overhang)) {
+    throw std::invalid_argument("vehicle.tractor.rear_overhang: expected a number, got " +
+                                F(tg.rear_overhang));
+  }
+
+  const double mpu = MetersPerUnit(s.units);
+  VehicleLayout layout;
+  layout.meters_per_unit = mpu;
+  // MuJoCo's soft contact at rest under gravity g: impedance d = solimp[0]
+  // (0.9 for penetrations well below solimp[2] = 1 mm) and stiffness
+  // 1 / (solimp[1] tc)^2 balance at a penetration (1 - d) / d g (solimp[1] tc)^2
+  layout.contact_time_constant = std::max(opt.contact_time_constant, 2 * s.simulation.timestep);
+  const double d0 = 0.9, dmax = 0.95, g = 9.81;
+  layout.wheel_sink = (1 - d0) / d0 * g * std::pow(dmax * layout.contact_time_constant, 2);
+
+  // tractor: front wheels steered and driven, rear wheels passive
+  BodyLayout& tractor = layout.tractor;
+  tractor.body = "tractor";
+  tractor.chassis_geom = "tractor_chassis";
+  tractor.axle_site = "tractor_axle";
+  tractor.wheelbase = tg.wheelbase * mpu;
+  tractor.track = tg.track * mpu;
+  tractor.wheel_radius = tg.wheel_radius * mpu;
+  tractor.steerable = true;
+  tractor.steer_range = SteerRange(tractor.wheelbase, tractor.track, s.limits.steering,
+                                   opt.steering_margin, opt.unlimited_steering_range);
+  for (const bool front : {true, false}) {
+    for (const bool left : {true, false}) {
+      const std::string prefix =
+          std::string(front ? "front_" : "rear_") + (left ? "left" : "right");
+      WheelLayout w;
+      w.body = prefix + "_wheel";
+      w.spin_joint = prefix + "_spin";
+      if (front) {
+        w.steer_joint = prefix + "_steer";
+        w.steer_actuator = w.steer_joint;
+        w.drive_actuator = prefix + "_drive";
+      }
+      w.p_BW = {front ? tractor.wheelbase : 0.0, (left ? 0.5 : -0.5) * tractor.track};
+      w.radius = tractor.wheel_radius;
+      w.left = left;
+      tractor.wheels.push_back(w);
+    }
+  }
+
+  // trailers: passive wheels, steered by servos when steerable
+  for (int k = 1; k <= s.vehicle.num_trailers(); ++k) {
+    const TrailerGeometry& g = s.vehicle.trailers[k - 1];
+    const std::string field = "trailers[" + std::to_string(k - 1) + "].";
+    RequirePositive(field + "length", g.length);
+    RequirePositive(field + "width", g.width);
+    RequireNonNegative(field + "wheel_radius", g.wheel_radius);
+    RequireNonNegative(field + "track", g.track);
+    if (!std::isfinite(g.hitch_offset)) {
+      throw std::invalid_argument("vehicle." + field + "hitch_offset: expected a number, got " +
+                                  F(g.hitch_offset));
+    }
+    BodyLayout b;
+    const std::string name = "trailer" + std::to_string(k);
+    b.body = name;
+    b.chassis_geom = name + "_chassis";
+    b.axle_site = name + "_axle";
+    b.hitch_joint = "hitch" + std::to_string(k);
+    b.hitch_site = b.hitch_joint;
+    b.wheelbase = g.length * mpu;
+    b.hitch_offset = g.hitch_offset * mpu;
+    b.track = (g.track > 0 ? g.track : tg.track) * mpu;
+    b.wheel_radius = (g.wheel_radius > 0 ? g.wheel_radius : tg.wheel_radius) * mpu;
+    b.steerable = g.steerable;
+    if (g.steerable) {
+      b.steer_range = SteerRange(b.wheelbase, b.track, s.limits.trailer_steering,
+                                 opt.steering_margin, opt.unlimited_steering_range);
+    }
+    if (s.limits.jackknife) b.hitch_range = std::abs(*s.limits.jackknife) + opt.hitch_margin;
+    for (const bool left : {true, false}) {
+      const std::string prefix = name + (left ? "_left" : "_right");
+      WheelLayout w;
+      w.body = prefix + "_wheel";
+      w.spin_joint = prefix + "_spin";
+      if (g.steerable) {
+        w.steer_joint = prefix + "_steer";
+        w.steer_actuator = w.steer_joint;
+      }
+      w.p_BW = {0.0, (left ? 0.5 : -0.5) * b.track};
+      w.radius = b.wheel_radius;
+      w.left = left;
+      b.wheels.push_back(w);
+    }
+    layout.trailers.push_back(b);
+  }
+
+  for (size_t i = 0; i < parts.size(); ++i) {
+    std::vector<std::string> names;
+    for (size_t j = 0; j < parts[i].size(); ++j) {
+      names.push_back("obstacle" + std::to_string(i) + "_part" + std::to_string(j));
+    }
+    layout.obstacle_geoms.push_back(names);
+  }
+  return layout;
+}
+
+// a box geom's centre, half sizes and yaw when the polygon is a rectangle
+struct Rectangle {
+  Eigen::Vector2d center;
+  double half_x, half_y, yaw;
+};
+
+std::optional<Rectangle> AsRectangle(const Polygon& p) {
+  if (p.size() != 4) return std::nullopt;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector2d a = p[(i + 1) % 4] - p[i];
+    const Eigen::Vector2d b = p[(i + 2) % 4] - p[(i + 1) % 4];
+    if (std::abs(a.dot(b)) > 1e-9 * a.norm() * b.norm()) return std::nullopt;
+  }
+  const Eigen::Vector2d e0 = p[1] - p[0];
+  const Eigen::Vector2d e1 = p[2] - p[1];
+  return Rectangle{0.25 * (p[0] + p[1] + p[2] + p[3]), 0.5 * e0.norm(), 0.5 * e1.norm(),
+                   std::atan2(e0.y(), e0.x())};
+}
+
+// one actuator of the generated model, in XML order
+struct Actuator {
+  std::string xml;
+  double ctrl0;  // command that holds the initial state
+};
+
+// writes the body of trailer k (1-based) and, nested in it, the ones behind it
+class VehicleWriter {
+ public:
+  VehicleWriter(const Scenario& s, const MjcfOptions& opt, const VehicleLayout& layout,
+                const Eigen::VectorXd& x0)
+      : s_(s), opt_(opt), layout_(layout), x0_(x0) {
+    ComputeMasses();
+  }
+
+  void Write(std::ostringstream& xml) {
+    const double mpu = layout_.meters_per_unit;
+    const TractorGeometry& tg = s_.vehicle.tractor;
+    const BodyLayout& t = layout_.tractor;
+    const double r = t.wheel_radius;
+    const double heading = x0_[3];
+    const double phi = x0_[2];
+
+    xml << "    <body name=\"" << t.body << "\" pos=\""
+        << F3(x0_[0] * mpu, x0_[1] * mpu, r - layout_.wheel_sink) << "\" quat=\"" << QuatZ(heading)
+        << "\">\n";
+    xml << "      <freejoint name=\"" << layout_.free_joint << "\"/>\n";
+    const double length = tg.length * mpu;
+    const double rear = tg.rear_overhang * mpu;
+    WriteChassis(xml, "      ", t.chassis_geom, "tractor", -rear + 0.5 * length, length,
+                 tg.width * mpu, r, opt_.tractor_density);
+    xml << "      <site name=\"" << t.axle_site << "\" size=\"" << F(0.15 * r)
+        << "\" rgba=\"1 1 0 1\"/>\n";
+    // chase camera: behind and above, looking forward and down by 20 deg
+    const double back = 1.5 * length + 0.5 * TrainLength();
+    xml << "      <camera name=\"chase\" pos=\"" << F3(-back, 0, 0.6 * back)
+        << "\" xyaxes=\"0 -1 0 " << F(std::sin(0.35)) << " 0 " << F(std::cos(0.35)) << "\"/>\n";
+
+    const auto [delta_left, delta_right] = AckermannWheelAngles(t.wheelbase, t.track, phi);
+    for (const WheelLayout& w : t.wheels) {
+      const bool steered = !w.steer_joint.empty();
+      WriteWheel(xml, "      ", w, t, steered ? (w.left ? delta_left : delta_right) : 0.0,
+                 !w.drive_actuator.empty());
+    }
+    if (!layout_.trailers.empty()) WriteTrailer(xml, "      ", 1);
+    xml << "    </body>\n";
+  }
+
+  const std::vector<Actuator>& actuators() const { return actuators_; }
+
+ private:
+  // overall length of the vehicle, for camera placement (m)
+  double TrainLength() const {
+    double total = s_.vehicle.tractor.length * layout_.meters_per_unit;
+    for (const BodyLayout& b : layout_.trailers) total += b.wheelbase + std::abs(b.hitch_offset);
+    return total;
+  }
+
+  double ChassisHeight(double radius) const { return opt_.chassis_height_ratio * radius; }
+  double WheelHalfWidth(double radius) const { return 0.5 * opt_.wheel_width_ratio * radius; }
+  double WheelMass(double radius) const {
+    return opt_.wheel_density * 4.0 / 3.0 * kPi * radius * radius * WheelHalfWidth(radius);
+  }
+
+  // total mass, for the drive gains
+  void ComputeMasses() {
+    const double mpu = layout_.meters_per_unit;
+    const TractorGeometry& tg = s_.vehicle.tractor;
+    const double r = layout_.tractor.wheel_radius;
+    total_mass_ = opt_.tractor_density * tg.length * mpu * tg.width * mpu * ChassisHeight(r) +
+                  4 * WheelMass(r);
+    for (size_t k = 0; k < layout_.trailers.size(); ++k) {
+      const BodyLayout& b = layout_.trailers[k];
+      total_mass_ += opt_.trailer_density * BodyLength(k) * s_.vehicle.trailers[k].width * mpu *
+                         ChassisHeight(b.wheel_radius) +
+                     2 * WheelMass(b.wheel_radius);
+    }
+  }
+
+  // trailer k's (0-based) body length in m, defaulting to reach the hitch
+  double BodyLength(size_t k) const {
+    const TrailerGeometry& g = s_.vehicle.trailers[k];
+    const double units = g.body_length > 0 ? g.body_length : g.length + g.rear_overhang;
+    return units * layout_.meters_per_unit;
+  }
+
+  // box from `center_x - length/2` to `center_x + length/2`, its bottom half a
+  // wheel radius above the ground (the body frame is at axle height r)
+  void WriteChassis(std::ostringstream& xml, const std::string& indent, const std::string& name,
+                    const std::string& material, double center_x, double length, double width,
+                    double r, double density) const {
+    const double height = ChassisHeight(r);
+    const double bottom = -r + 0.5 * r;
+    xml << indent << "<geom name=\"" << name << "\" class=\"vehicle\" type=\"box\" pos=\""
+        << F3(center_x, 0, bottom + 0.5 * height) << "\" size=\""
+        << F3(0.5 * length, 0.5 * width, 0.5 * height) << "\" material=\"" << material
+        << "\" density=\"" << F(density) << "\"/>\n";
+  }
+
+  // a wheel body at w.p_BW, steered by `delta` at the start
+  void WriteWheel(std::ostringstream& xml, const std::string& indent, const WheelLayout& w,
+                  const BodyLayout& b, double delta, bool driven) {
+    const double r = w.radius;
+    const double half_width = WheelHalfWidth(r);
+    const double mass = WheelMass(r);
+    const double inertia_spin = 0.4 * mass * r * r;
+    const double inertia_steer = 0.2 * mass * (r * r + half_width * half_width);
+    const bool steered = !w.steer_joint.empty();
+    xml << indent << "<body name=\"" << w.body << "\" pos=\"" << F3(w.p_BW.x(), w.p_BW.y(), 0)
+        << "\"" << (steered && delta != 0 ? " quat=\"" + QuatZ(delta) + "\"" : "") << ">\n";
+    if (steered) {
+      // critically damped servo on wheel inertia + an equal armature
+      const double armature = inertia_steer;
+      const double inertia = inertia_steer + armature;
+      const double omega = opt_.steer_frequency;
+      xml << indent << "  <joint name=\"" << w.steer_joint
+          << "\" type=\"hinge\" axis=\"0 0 1\" limited=\"true\" range=\"" << F(-b.steer_range)
+          << " " << F(b.steer_range) << "\" ref=\"" << F(delta) << "\" armature=\"" << F(armature)
+          << "\" damping=\"" << F(2 * inertia * omega) << "\"/>\n";
+      std::ostringstream a;
+      a << "    <position name=\"" << w.steer_actuator << "\" joint=\"" << w.steer_joint
+        << "\" kp=\"" << F(inertia * omega * omega) << "\" ctrllimited=\"true\" ctrlrange=\""
+        << F(-b.steer_range) << " " << F(b.steer_range) << "\"/>\n";
+      actuators_.push_back({a.str(), delta});
+    }
+    double spin_armature = 0;
+    if (driven) {
+      // drive: the vehicle's inertia reflected to this wheel, shared by the
+      // driven wheels; armature a fraction of it; kv for the time constant
+      const double reflected = total_mass_ * r * r / 2.0;
+      spin_armature = opt_.drive_armature_ratio * reflected;
+      const double kv = (reflected + spin_armature + inertia_spin) / opt_.drive_time_constant;
+      std::ostringstream a;
+      a << "    <velocity name=\"" << w.drive_actuator << "\" joint=\"" << w.spin_joint
+        << "\" kv=\"" << F(kv) << "\"/>\n";
+      actuators_.push_back({a.str(), 0.0});
+    }
+    xml << indent << "  <joint name=\"" << w.spin_joint << "\" type=\"hinge\" axis=\"0 1 0\"";
+    if (spin_armature > 0) xml << " armature=\"" << F(spin_armature) << "\"";
+    xml << "/>\n";
+    xml << indent << "  <geom name=\"" << w.body
+        << "\" class=\"vehicle\" type=\"ellipsoid\" size=\"" << F3(r, half_width, r)
+        << "\" material=\"wheel\" density=\"" << F(opt_.wheel_density) << "\"/>\n";
+    xml << indent << "</body>\n";
+  }
+
+  // trailer k (1-based) in its predecessor's frame, then trailer k + 1 in it
+  void WriteTrailer(std::ostringstream& xml, const std::string& indent, int k) {
+    const BodyLayout& b = layout_.trailers[k - 1];
+    const BodyLayout& prev = k == 1 ? layout_.tractor : layout_.trailers[k - 2];
+    const TrailerGeometry& g = s_.vehicle.trailers[k - 1];
+    const double mpu = layout_.meters_per_unit;
+    const double theta_prev = x0_[2 + k];
+    const double theta = x0_[3 + k];
+    const double hitch_angle = theta - theta_prev;  // qpos of hitch<k>
+
+    // hitch a distance d behind the preceding axle; this axle l behind the hitch
+    const Eigen::Vector2d p_PH(-b.hitch_offset, 0);
+    const Eigen::Vector2d p_PA =
+        p_PH - b.wheelbase * Eigen::Vector2d(std::cos(hitch_angle), std::sin(hitch_angle));
+    xml << indent << "<body name=\"" << b.body << "\" pos=\""
+        << F3(p_PA.x(), p_PA.y(), b.wheel_radius - prev.wheel_radius) << "\" quat=\""
+        << QuatZ(hitch_angle) << "\">\n";
+    const std::string in = indent + "  ";
+    xml << in << "<joint name=\"" << b.hitch_joint << "\" type=\"hinge\" axis=\"0 0 1\" pos=\""
+        << F3(b.wheelbase, 0, 0) << "\" ref=\"" << F(hitch_angle) << "\"";
+    if (b.hitch_range > 0) {
+      xml << " limited=\"true\" range=\"" << F(-b.hitch_range) << " " << F(b.hitch_range) << "\"";
+    }
+    xml << "/>\n";
+    const double body_length = BodyLength(k - 1);
+    WriteChassis(xml, in, b.chassis_geom, "trailer", -g.rear_overhang * mpu + 0.5 * body_length,
+                 body_length, g.width * mpu, b.wheel_radius, opt_.trailer_density);
+    xml << in << "<site name=\"" << b.axle_site << "\" size=\"" << F(0.15 * b.wheel_radius)
+        << "\" rgba=\"1 1 0 1\"/>\n";
+    xml << in << "<site name=\"" << b.hitch_site << "\" pos=\"" << F3(b.wheelbase, 0, 0)
+        << "\" size=\"" << F(0.15 * b.wheel_radius) << "\" rgba=\"0 1 1 1\"/>\n";
+
+    // steerable: both wheels start at the state's wheel angle alpha
+    double alpha = 0;
+    if (b.steerable) {
+      int index = 4 + s_.vehicle.num_trailers();
+      for (int j = 0; j < k - 1; ++j) index += s_.vehicle.trailers[j].steerable ? 1 : 0;
+      alpha = x0_[index];
+    }
+    for (const WheelLayout& w : b.wheels) WriteWheel(xml, in, w, b, alpha, false);
+    if (k < static_cast<int>(layout_.trailers.size())) WriteTrailer(xml, in, k + 1);
+    xml << indent << "</body>\n";
+  }
+
+  const Scenario& s_;
+  const MjcfOptions& opt_;
+  const VehicleLayout& layout_;
+  const Eigen::VectorXd& x0_;
+  double total_mass_ = 0;
+  std::vector<Actuator> actuators_;
+};
+
+// one static geom per convex part, extruded from z = 0 to `height`
+void WriteObstacles(const std::vector<std::vector<Polygon>>& parts, const VehicleLayout& layout,
+                    double height, std::ostringstream& assets, std::ostringstream& bodies) {
+  const double mpu = layout.meters_per_unit;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    for (size_t j = 0; j < parts[i].size(); ++j) {
+      const std::string& name = layout.obstacle_geoms[i][j];
+      const Polygon& part = parts[i][j];
+      if (const std::optional<Rectangle> box = AsRectangle(part)) {
+        bodies << "    <geom name=\"" << name << "\" class=\"static\" type=\"box\" pos=\""
+               << F3(box->center.x() * mpu, box->center.y() * mpu, 0.5 * height) << "\" quat=\""
+               << QuatZ(box->yaw) << "\" size=\""
+               << F3(box->half_x * mpu, box->half_y * mpu, 0.5 * height) << "\"/>\n";
+        continue;
+      }
+      assets << "    <mesh name=\"" << name << "\" vertex=\"";
+      for (size_t v = 0; v < part.size(); ++v) {
+        for (const double z : {0.0, height}) {
+          assets << (v == 0 && z == 0 ? "" : "  ") << F3(part[v].x() * mpu, part[v].y() * mpu, z);
+        }
+      }
+      assets << "\"/>\n";
+      bodies << "    <geom name=\"" << name << "\" class=\"static\" type=\"mesh\" mesh=\"" << name
+             << "\"/>\n";
+    }
+  }
+}
+
+}  // namespace
+
+bool MjcfOptions::IsValid(std::string* error) const {
+  const auto fail = [error](const std::string& what) {
+    if (error) *error = what;
+    return false;
+  };
+  const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
+  if (!(steering_margin >= 0) || !std::isfinite(steering_margin)) {
+    return fail("steering_margin: expected >= 0, got " + F(steering_margin));
+  }
+  if (!(hitch_margin >= 0) || !std::isfinite(hitch_margin)) {
+    return fail("hitch_margin: expected >= 0, got " + F(hitch_margin));
+  }
+  if (!positive(unlimited_steering_range)) {
+    return fail("unlimited_steering_range: expected > 0, got " + F(unlimited_steering_range));
+  }
+  const std::pair<const char*, double> positives[] = {
+      {"obstacle_height", obstacle_height},
+      {"contact_time_constant", contact_time_constant},
+      {"chassis_height_ratio", chassis_height_ratio},
+      {"wheel_width_ratio", wheel_width_ratio},
+      {"tractor_density", tractor_density},
+      {"trailer_density", trailer_density},
+      {"wheel_density", wheel_density},
+      {"drive_time_constant", drive_time_constant},
+      {"steer_frequency", steer_frequency}};
+  for (const auto& [name, value] : positives) {
+    if (!positive(value)) return fail(std::string(name) + ": expected > 0, got " + F(value));
+  }
+  if (!(drive_armature_ratio >= 0) || !std::isfinite(drive_armature_ratio)) {
+    return fail("drive_armature_ratio: expected >= 0, got " + F(drive_armature_ratio));
+  }
+  if (error) error->clear();
+  return true;
+}
+
+std::pair<double, double> AckermannWheelAngles(double wheelbase, double track, double phi) {
+  const double t = std::tan(phi);
+  const double lt = wheelbase * t;
+  return {std::atan2(lt, wheelbase - 0.5 * track * t), std::atan2(lt, wheelbase + 0.5 * track * t)};
+}
+
+VehicleLayout MakeVehicleLayout(const Scenario& s, const MjcfOptions& opt) {
+  return BuildLayout(s, opt, DecomposeObstacles(s));
+}
+
+std::string BuildMjcf(const Scenario& s, const MjcfOptions& opt) {
+  return BuildMjcf(s, s.start, opt);
+}
+
+std::string BuildMjcf(const Scenario& s, const Eigen::VectorXd& x0, const MjcfOptions& opt) {
+  const std::vector<std::vector<Polygon>> parts = DecomposeObstacles(s);
+  const VehicleLayout layout = BuildLayout(s, opt, parts);
+  const double mpu = layout.meters_per_unit;
+  const double time_constant = layout.contact_time_constant;
+  const int n = s.vehicle.num_states();
+  if (x0.size() != n) {
+    throw std::invalid_argument("initial state: expected " + std::to_string(n) +
+                                " components (x, y, steering, heading, trailer headings, "
+                                "trailer wheel angles), got " +
+                                std::to_string(x0.size()));
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(x0[i])) {
+      throw std::invalid_argument("initial state: component " + std::to_string(i) +
+                                  " is not finite");
+    }
+  }
+  const double timestep = s.simulation.timestep;
+  if (!(timestep > 0) || !std::isfinite(timestep)) {
+    throw std::invalid_argument("simulation.timestep: expected a positive number, got " +
+                                F(timestep));
+  }
+  if (!(s.simulation.friction > 0) || !std::isfinite(s.simulation.friction)) {
+    throw std::invalid_argument("simulation.friction: expected a positive number, got " +
+                                F(s.simulation.friction));
+  }
+
+  // scene extent (m): obstacles, start, goal, and the vehicle around them
+  Eigen::AlignedBox2d scene;
+  scene.extend(Eigen::Vector2d(x0[0], x0[1]) * mpu);
+  if (s.goal.size() >= 2) scene.extend(Eigen::Vector2d(s.goal[0], s.goal[1]) * mpu);
+  for (const Polygon& p : s.obstacles) {
+    for (const Eigen::Vector2d& v : p) scene.extend(v * mpu);
+  }
+  double reach = s.vehicle.tractor.length * mpu;
+  for (const BodyLayout& b : layout.trailers) reach += b.wheelbase + std::abs(b.hitch_offset);
+  const Eigen::Vector2d center = scene.center();
+  const Eigen::Vector2d half = 0.5 * scene.sizes() + Eigen::Vector2d::Constant(reach);
+  const Eigen::Vector2d ground_half = half + Eigen::Vector2d::Constant(3.0);
+  const double extent = half.maxCoeff();
+
+  VehicleWriter vehicle(s, opt, layout, x0);
+  std::ostringstream vehicle_xml;
+  vehicle.Write(vehicle_xml);
+  std::ostringstream mesh_xml;
+  std::ostringstream obstacle_xml;
+  WriteObstacles(parts, layout, opt.obstacle_height, mesh_xml, obstacle_xml);
+
+  std::ostringstream xml;
+  const double mu = s.simulation.friction;
+  xml << "<!-- generated by pathwarp from scenario '" << s.name << "'; SI units -->\n";
+  xml << "<mujoco model=\"pathwarp " << s.name << "\">\n";
+  xml << "  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n";
+  xml << "  <option timestep=\"" << F(timestep)
+      << "\" integrator=\"Euler\" solver=\"Newton\" cone=\"elliptic\" iterations=\"50\""
+         " tolerance=\"1e-10\"/>\n";
+  xml << "  <visual>\n"
+         "    <global offwidth=\"1920\" offheight=\"1080\"/>\n"
+         "    <quality shadowsize=\"4096\"/>\n"
+         "    <headlight ambient=\"0.3 0.3 0.3\" diffuse=\"0.5 0.5 0.5\"/>\n"
+         "  </visual>\n";
+  xml << "  <statistic center=\"" << F3(center.x(), center.y(), 0) << "\" extent=\"" << F(extent)
+      << "\"/>\n";
+  // vehicle geoms (contype 2) touch the ground and obstacles (contype 1),
+  // never each other; static geoms never touch each other either
+  xml << "  <default>\n"
+      << "    <geom friction=\"" << F3(mu, 0.005, 0.0001) << "\" solref=\"" << F(time_constant)
+      << " 1\" solimp=\"0.9 0.95 0.001\" condim=\"3\"/>\n"
+      << "    <default class=\"vehicle\">\n"
+         "      <geom contype=\"2\" conaffinity=\"1\"/>\n"
+         "    </default>\n"
+         "    <default class=\"static\">\n"
+         "      <geom contype=\"1\" conaffinity=\"2\" material=\"obstacle\"/>\n"
+         "    </default>\n"
+         "  </default>\n";
+  xml << "  <asset>\n"
+         "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.82 0.82 0.80\""
+         " rgb2=\"0.66 0.68 0.70\" width=\"512\" height=\"512\" mark=\"edge\""
+         " markrgb=\"0.5 0.5 0.5\"/>\n"
+         "    <material name=\"grid\" texture=\"grid\" texrepeat=\"2 2\" texuniform=\"true\""
+         " reflectance=\"0.05\"/>\n"
+         "    <material name=\"tractor\" rgba=\"0.85 0.33 0.18 1\"/>\n"
+         "    <material name=\"trailer\" rgba=\"0.20 0.45 0.80 1\"/>\n"
+         "    <material name=\"wheel\" rgba=\"0.12 0.12 0.12 1\"/>\n"
+         "    <material name=\"obstacle\" rgba=\"0.62 0.60 0.55 1\"/>\n"
+      << mesh_xml.str() << "  </asset>\n";
+  const double camera_height = 1.1 * extent / std::tan(22.5 * kPi / 180);
+  xml << "  <worldbody>\n"
+      << "    <light name=\"sun\" directional=\"true\" pos=\"" << F3(center.x(), center.y(), 10)
+      << "\" dir=\"0.3 0.2 -1\" diffuse=\"0.6 0.6 0.6\" castshadow=\"true\"/>\n"
+      << "    <geom name=\"" << layout.ground_geom << "\" class=\"static\" type=\"plane\" pos=\""
+      << F3(center.x(), center.y(), 0) << "\" size=\"" << F3(ground_half.x(), ground_half.y(), 0.25)
+      << "\" material=\"grid\"/>\n"
+      << "    <camera name=\"top\" pos=\"" << F3(center.x(), center.y(), camera_height)
+      << "\" xyaxes=\"1 0 0 0 1 0\"/>\n"
+      << obstacle_xml.str() << vehicle_xml.str() << "  </worldbody>\n";
+  xml << "  <actuator>\n";
+  std::string ctrl0;
+  for (const Actuator& a : vehicle.actuators()) {
+    xml << a.xml;
+    if (!ctrl0.empty()) ctrl0 += ' ';
+    ctrl0 += F(a.ctrl0);
+  }
+  xml << "  </actuator>\n";
+  xml << "  <keyframe>\n"
+      << "    <key name=\"" << layout.start_key << "\" ctrl=\"" << ctrl0 << "\"/>\n"
+      << "  </keyframe>\n";
+  xml << "</mujoco>\n";
+  return xml.str();
+}
+
+}  // namespace pathwarp

@@ -1,0 +1,147 @@
+#include "pathwarp/planner/solver.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "pathwarp/planner/path_constraint.h"
+#include "pathwarp/planner/path_integrator.h"
+#include "pathwarp/planner/path_problem.h"
+#include "pathwarp/planner/vehicle_model.h"
+#include "planner/test_scenarios.h"
+
+// counting global allocator: the iteration loop must not allocate
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace pathwarp {
+namespace {
+
+TEST(SolverOptions, ValidateNamesTheProblem) {
+  EXPECT_EQ(SolverOptions().Validate(), "");
+  SolverOptions o;
+  o.tolerance = -1;
+  EXPECT_NE(o.Validate().find("tolerance"), std::string::npos);
+  o = SolverOptions();
+  o.step_lengths = {};
+  EXPECT_NE(o.Validate().find("step_lengths"), std::string::npos);
+  o = SolverOptions();
+  o.max_iterations = -2;
+  EXPECT_NE(o.Validate().find("max_iterations"), std::string::npos);
+}
+
+TEST(SolverStatus, Names) {
+  EXPECT_STREQ(SolverStatusName(SolverStatus::kConverged), "converged");
+  EXPECT_STREQ(SolverStatusName(SolverStatus::kMaxIterations), "max_iterations");
+  EXPECT_STREQ(SolverStatusName(SolverStatus::kStalled), "stalled");
+  EXPECT_STREQ(SolverStatusName(SolverStatus::kSingular), "singular");
+}
+
+TEST(NewtonSolver, RejectsInvalidOptions) {
+  const UnicycleModel model;
+  const PathIntegrator in(model, 3, 11, 2);
+  const PathProblem problem(in, Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 1, 0));
+  SolverOptions o;
+  o.tolerance = 0;
+  EXPECT_THROW(NewtonSolver(problem, o), std::invalid_argument);
+}
+
+// Parallel parking of a unicycle: converges quadratically near the end.
+TEST(NewtonSolver, UnicycleSidewaysConverges) {
+  const UnicycleModel model;
+  const PathIntegrator in(model, 3, 21, 2);
+  const PathProblem problem(in, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 1, 0));
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(in.num_parameters());
+  lambda[0] = 0.5;                      // drive forward ...
+  lambda[in.basis().size() + 2] = 1.0;  // ... turning left, then right
+  SolverOptions o;
+  o.tolerance = 1e-8;
+  const SolverSummary s = NewtonSolver(problem, o).Solve(&lambda);
+  EXPECT_EQ(s.status, SolverStatus::kConverged) << s.message;
+  EXPECT_LE(s.end_point_error, 1e-8);
+  ASSERT_GE(s.history.size(), 3u);
+  // the last steps are full Newton steps with a fast decrease
+  const IterationRecord& last = s.history.back();
+  const IterationRecord& prev = s.history[s.history.size() - 2];
+  EXPECT_LT(last.end_point_error, 0.1 * prev.end_point_error);
+  EXPECT_EQ(static_cast<int>(s.history.size()), s.iterations + 1);
+}
+
+// From rest the linearization only reaches the directions of B(x0): y is not
+// reachable, G loses rank and the damped step is taken (and reported).
+TEST(NewtonSolver, DampedFallbackWhenTheJacobianLosesRank) {
+  const UnicycleModel model;
+  const PathIntegrator in(model, 3, 21, 2);
+  const PathProblem problem(in, Eigen::Vector3d::Zero(), Eigen::Vector3d(2, 1, 0.5));
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(in.num_parameters());
+  SolverOptions o;
+  o.max_iterations = 30;
+  const SolverSummary s = NewtonSolver(problem, o).Solve(&lambda);
+  ASSERT_GE(s.history.size(), 2u);
+  EXPECT_TRUE(s.history[1].damped);
+  EXPECT_EQ(s.status, SolverStatus::kConverged) << s.message;
+}
+
+// A goal that no path reaches inside the constraints: the solver stops with
+// a status other than converged, never loops forever or throws.
+TEST(NewtonSolver, ImpossibleGoalEndsWithAStatus) {
+  const UnicycleModel model;
+  const PathIntegrator in(model, 2, 21, 2);
+  // |theta| <= 0.05 everywhere yet the goal heading is 1 rad
+  const StateBoundConstraint bound({{"heading", {{2, 1.0}}, 0.05}}, 1.0);
+  const PathProblem problem(in, Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 1.0), {&bound});
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(in.num_parameters());
+  lambda[0] = 1;
+  SolverOptions o;
+  o.max_iterations = 40;
+  const SolverSummary s = NewtonSolver(problem, o).Solve(&lambda);
+  EXPECT_NE(s.status, SolverStatus::kConverged);
+  EXPECT_FALSE(s.message.empty());
+  EXPECT_GT(s.max_violation, 0.01);
+}
+
+TEST(NewtonSolver, IterationLoopDoesNotAllocate) {
+  const Scenario sc = testing::PaperDockFree();
+  const TractorTrailerModel model(sc.vehicle);
+  const PathIntegrator in(model, 20, 101, 2);
+  const StateBoundConstraint limits(
+      {{"steering", {{2, 1.0}}, 0.6}, {"jackknife1", {{3, 1.0}, {4, -1.0}}, 1.2}}, 1.0);
+  PathProblem problem(in, sc.start, sc.goal, {&limits});
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(1, in.num_parameters());
+  E.row(0).head(in.basis().size()) = in.basis().EndValueFunctional();
+  problem.SetLinearEqualities(E);
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(in.num_parameters());
+  lambda.head(in.basis().size()) =
+      in.basis().ProjectPiecewiseConstant({0.333, 0.667, 1.0}, {150, -150, 150});
+  long at_first = -1, at_last = -1;
+  int calls = 0;
+  SolverOptions o;
+  o.max_iterations = 5;
+  o.callback = [&](const IterationRecord&) {
+    if (calls++ == 0) at_first = g_allocations.load();
+    at_last = g_allocations.load();
+  };
+  const NewtonSolver solver(problem, o);
+  const SolverSummary s = solver.Solve(&lambda);
+  ASSERT_GE(calls, 3) << SolverStatusName(s.status);
+  EXPECT_EQ(at_last - at_first, 0) << "allocations inside the iteration loop";
+}
+
+TEST(AllocationCounter, CountsAllocations) {
+  const long before = g_allocations.load();
+  void* p = ::operator new(64);
+  ::operator delete(p);
+  EXPECT_EQ(g_allocations.load() - before, 1);
+}
+
+}  // namespace
+}  // namespace pathwarp

@@ -1,0 +1,75 @@
+#include "pathwarp/tools/plan_chain.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "pathwarp/planner/solver.h"
+#include "pathwarp/tools/input_error.h"
+#include "tools/temp_dir.h"
+
+namespace pathwarp {
+namespace {
+
+using ::pathwarp::testing::TempDir;
+
+// a car scenario whose planner.initial_guess is `guess`
+std::string Car(const std::string& guess) {
+  return "units: m\n"
+         "vehicle: {tractor: {wheelbase: 2.5, length: 4, width: 1.8}}\n"
+         "start: {x: 0, y: 0, heading: 0}\n"
+         "goal: {x: 10, y: 2, heading: 0}\n"
+         "planner:\n"
+         "  harmonics: 3\n"
+         "  initial_guess: " +
+         guess + "\n";
+}
+
+std::string ChainError(const std::string& path) {
+  try {
+    PlanScenarioFile(path);
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    return std::string("not an InputError: ") + e.what();
+  }
+  return "";
+}
+
+TEST(PlanChainTest, PlansTheFromScenarioFirst) {
+  TempDir dir;
+  dir.Write("base.yaml", Car("[{until: 1, speed: 10}]"));
+  const std::string path = dir.Write("next.yaml", Car("{from: base}"));
+  Scenario scenario;
+  const Plan plan = PlanScenarioFile(path, &scenario);
+  EXPECT_EQ(scenario.name, "next");
+  EXPECT_EQ(plan.scenario, "next");
+  EXPECT_EQ(plan.coefficients.rows(), 2);
+  EXPECT_EQ(plan.coefficients.cols(), 7);
+  EXPECT_EQ(plan.states.cols(), 4);
+}
+
+TEST(PlanChainTest, CycleIsAnInputError) {
+  TempDir dir;
+  const std::string a = dir.Write("a.yaml", Car("{from: b}"));
+  const std::string b = dir.Write("b.yaml", Car("{from: a}"));
+  const std::string message = ChainError(a);
+  EXPECT_EQ(message.rfind(b + ": planner.initial_guess.from: cycle of initial guesses: ", 0), 0u)
+      << message;
+  EXPECT_NE(message.find(a + " -> " + b + " -> " + a), std::string::npos) << message;
+
+  const std::string self = dir.Write("self.yaml", Car("{from: self}"));
+  EXPECT_NE(ChainError(self).find("cycle"), std::string::npos) << ChainError(self);
+}
+
+TEST(PlanChainTest, BadFileInTheChainNamesThatFile) {
+  TempDir dir;
+  const std::string base = dir.Write("base.yaml", Car("[{until: 0.5, speed: 10}]"));
+  const std::string path = dir.Write("next.yaml", Car("{from: base}"));
+  const std::string message = ChainError(path);
+  EXPECT_EQ(message.rfind(base + ":", 0), 0u) << message;
+  EXPECT_NE(message.find("planner.initial_guess[0].until"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace pathwarp

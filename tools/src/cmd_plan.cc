@@ -1,0 +1,75 @@
+// pathwarp plan SCENARIO.yaml [-o DIR] [--figures]
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "commands.h"
+#include "pathwarp/planner/plan.h"
+#include "pathwarp/planner/scenario.h"
+#include "pathwarp/planner/solver.h"
+#include "pathwarp/tools/plan_chain.h"
+#include "pathwarp/tools/plan_io.h"
+
+namespace pathwarp::cli {
+namespace {
+
+struct PlanOptions {
+  std::string scenario;
+  std::string output_dir;  // empty: out/<scenario name>/
+  bool figures = false;
+};
+
+std::string Format(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.3g", value);
+  return buffer;
+}
+
+int RunPlan(const PlanOptions& options) {
+  Scenario scenario;
+  const Plan plan = PlanScenarioFile(options.scenario, &scenario);
+
+  // write the files
+  const std::filesystem::path dir = options.output_dir.empty()
+                                        ? std::filesystem::path("out") / scenario.name
+                                        : std::filesystem::path(options.output_dir);
+  const std::string json_path = (dir / "plan.json").string();
+  const std::string csv_path = (dir / "plan.csv").string();
+  WritePlanJson(plan, json_path);
+  WritePlanCsv(plan, csv_path);
+
+  // summary
+  const SolverSummary& s = plan.summary;
+  std::cout << scenario.name << ": " << SolverStatusName(s.status);
+  if (!s.message.empty()) std::cout << " (" << s.message << ")";
+  std::cout << "\n  " << s.iterations << (s.iterations == 1 ? " iteration, " : " iterations, ")
+            << Format(s.solve_time_ms) << " ms; end-point error " << Format(s.end_point_error)
+            << ", max violation " << Format(s.max_violation) << " (tolerance "
+            << Format(scenario.planner.tolerance) << ", " << LengthUnitName(scenario.units)
+            << " and rad)\n";
+  std::cout << "  wrote " << json_path << " and " << csv_path << "\n";
+
+  if (options.figures) {
+    std::cerr << "figures: not implemented yet\n";
+    return kExitInternal;
+  }
+  return s.status == SolverStatus::kConverged ? kExitSuccess : kExitInfeasible;
+}
+
+}  // namespace
+
+Command AddPlanCommand(CLI::App& app) {
+  auto options = std::make_shared<PlanOptions>();
+  CLI::App* sub =
+      app.add_subcommand("plan", "Plan a scenario; write DIR/plan.json and DIR/plan.csv");
+  sub->add_option("scenario", options->scenario, "Scenario file (YAML)")->required();
+  sub->add_option("-o,--output", options->output_dir,
+                  "Output folder (default: out/<scenario name>/)");
+  sub->add_flag("--figures", options->figures,
+                "Also draw DIR/path.svg, path.png, angles.svg, angles.png");
+  return {sub, [options] { return RunPlan(*options); }};
+}
+
+}  // namespace pathwarp::cli

@@ -1,0 +1,34 @@
+// The subcommands of the pathwarp command-line tool. Each cmd_NAME.cc
+// defines one Add*Command; main.cc registers it with one line.
+#ifndef PATHWARP_TOOLS_SRC_COMMANDS_H_
+#define PATHWARP_TOOLS_SRC_COMMANDS_H_
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace pathwarp::cli {
+
+// Exit codes (INTERFACES.md section 2).
+inline constexpr int kExitSuccess = 0;
+inline constexpr int kExitBadInput = 1;    // bad usage or bad input
+inline constexpr int kExitInfeasible = 2;  // not converged, or the replay found the plan infeasible
+inline constexpr int kExitInternal = 3;    // anything else
+
+// A subcommand added to the main CLI::App. After parsing, main calls `run`
+// of the one whose `app` was selected. `run` returns the exit code; it may
+// throw InputError (exit 1, its message on stderr) or any other exception
+// (exit 3).
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+// pathwarp plan SCENARIO.yaml [-o DIR] [--figures]
+Command AddPlanCommand(CLI::App& app);
+
+// pathwarp model SCENARIO.yaml [-o FILE.xml]
+Command AddModelCommand(CLI::App& app);
+
+}  // namespace pathwarp::cli
+
+#endif  // PATHWARP_TOOLS_SRC_COMMANDS_H_

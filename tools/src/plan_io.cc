@@ -1,0 +1,462 @@
+#include "pathwarp/tools/plan_io.h"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "pathwarp/planner/solver.h"
+#include "pathwarp/tools/atomic_file.h"
+#include "pathwarp/tools/input_error.h"
+#include "pathwarp/tools/text_file.h"
+
+namespace pathwarp {
+namespace {
+
+using nlohmann::json;
+
+constexpr SolverStatus kAllStatuses[] = {SolverStatus::kConverged, SolverStatus::kMaxIterations,
+                                         SolverStatus::kStalled, SolverStatus::kSingular};
+
+// ---------------------------------------------------------------- writing
+
+// keys in the order of INTERFACES.md
+using OrderedJson = nlohmann::ordered_json;
+
+OrderedJson Number(double value) {
+  return std::isfinite(value) ? OrderedJson(value) : OrderedJson(nullptr);
+}
+
+OrderedJson Row(const Eigen::MatrixXd& matrix, Eigen::Index row) {
+  OrderedJson out = OrderedJson::array();
+  for (Eigen::Index j = 0; j < matrix.cols(); ++j) out.push_back(Number(matrix(row, j)));
+  return out;
+}
+
+OrderedJson Rows(const Eigen::MatrixXd& matrix) {
+  OrderedJson out = OrderedJson::array();
+  for (Eigen::Index i = 0; i < matrix.rows(); ++i) out.push_back(Row(matrix, i));
+  return out;
+}
+
+void CheckShapes(const Plan& plan) {
+  const Eigen::Index n = static_cast<Eigen::Index>(plan.state_names.size());
+  const Eigen::Index m = static_cast<Eigen::Index>(plan.input_names.size());
+  const Eigen::Index num_points = plan.t.size();
+  auto fail = [](const std::string& what, Eigen::Index rows, Eigen::Index cols,
+                 Eigen::Index expected_rows, Eigen::Index expected_cols) {
+    throw std::invalid_argument(
+        "plan: " + what + " is " + std::to_string(rows) + " x " + std::to_string(cols) +
+        ", expected " + std::to_string(expected_rows) + " x " + std::to_string(expected_cols));
+  };
+  // an empty coefficient matrix is allowed (no solution at all)
+  if (plan.coefficients.size() != 0 &&
+      (plan.coefficients.rows() != m || plan.coefficients.cols() != 2 * plan.harmonics + 1)) {
+    fail("coefficients", plan.coefficients.rows(), plan.coefficients.cols(), m,
+         2 * plan.harmonics + 1);
+  }
+  // no path points: empty matrices of any shape will do
+  if (num_points == 0 && plan.states.size() == 0 && plan.inputs.size() == 0) return;
+  if (plan.states.rows() != num_points || plan.states.cols() != n) {
+    fail("states", plan.states.rows(), plan.states.cols(), num_points, n);
+  }
+  if (plan.inputs.rows() != num_points || plan.inputs.cols() != m) {
+    fail("inputs", plan.inputs.rows(), plan.inputs.cols(), num_points, m);
+  }
+}
+
+OrderedJson PlanToJsonValue(const Plan& plan) {
+  CheckShapes(plan);
+  const SolverSummary& s = plan.summary;
+  OrderedJson j = OrderedJson::object();
+  j["format"] = kPlanFormat;
+  j["scenario"] = plan.scenario;
+  j["units"] = LengthUnitName(plan.units);
+  j["status"] = SolverStatusName(s.status);
+  j["message"] = s.message;
+  j["iterations"] = s.iterations;
+  j["solve_time_ms"] = Number(s.solve_time_ms);
+  j["end_point_error"] = Number(s.end_point_error);
+  j["max_violation"] = Number(s.max_violation);
+  j["state_names"] = plan.state_names;
+  j["input_names"] = plan.input_names;
+  j["basis"] = {{"type", "fourier"}, {"harmonics", plan.harmonics}};
+  j["coefficients"] = Rows(plan.coefficients);
+  OrderedJson t = OrderedJson::array();
+  for (Eigen::Index i = 0; i < plan.t.size(); ++i) t.push_back(Number(plan.t(i)));
+  j["t"] = std::move(t);
+  j["states"] = Rows(plan.states);
+  j["inputs"] = Rows(plan.inputs);
+  OrderedJson history = OrderedJson::array();
+  for (const IterationRecord& r : s.history) {
+    OrderedJson h = OrderedJson::object();
+    h["iteration"] = r.iteration;
+    h["end_point_error"] = Number(r.end_point_error);
+    h["max_violation"] = Number(r.max_violation);
+    h["residual_norm"] = Number(r.residual_norm);
+    h["step"] = Number(r.step);
+    h["damped"] = r.damped;
+    history.push_back(std::move(h));
+  }
+  j["history"] = std::move(history);
+  return j;
+}
+
+bool IsFlat(const OrderedJson& j) {
+  for (const OrderedJson& element : j) {
+    if (element.is_structured()) return false;
+  }
+  return true;
+}
+
+template <typename Json>
+std::string Dump(const Json& j) {
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+// readable layout: containers of scalars on one line, others one element per line
+void Emit(const OrderedJson& j, int indent, std::string* out) {
+  if (!j.is_structured() || j.empty() || IsFlat(j)) {
+    if (j.is_object() && !j.empty()) {
+      // one line, with a space after the separators
+      *out += "{";
+      bool first = true;
+      for (auto it = j.begin(); it != j.end(); ++it) {
+        if (!first) *out += ", ";
+        first = false;
+        *out += Dump(OrderedJson(it.key())) + ": " + Dump(it.value());
+      }
+      *out += "}";
+    } else if (j.is_array() && !j.empty()) {
+      *out += "[";
+      bool first = true;
+      for (const OrderedJson& element : j) {
+        if (!first) *out += ", ";
+        first = false;
+        *out += Dump(element);
+      }
+      *out += "]";
+    } else {
+      *out += Dump(j);
+    }
+    return;
+  }
+  const std::string pad(indent + 2, ' ');
+  const bool object = j.is_object();
+  *out += object ? "{\n" : "[\n";
+  bool first = true;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (!first) *out += ",\n";
+    first = false;
+    *out += pad;
+    if (object) *out += Dump(OrderedJson(it.key())) + ": ";
+    Emit(it.value(), indent + 2, out);
+  }
+  *out += "\n" + std::string(indent, ' ') + (object ? "}" : "]");
+}
+
+void AppendCsvNumber(double value, std::string* out) {
+  if (std::isnan(value)) {
+    *out += "nan";
+  } else if (std::isinf(value)) {
+    *out += value > 0 ? "inf" : "-inf";
+  } else {
+    std::array<char, 32> buffer;
+    const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+    out->append(buffer.data(), result.ptr);
+  }
+}
+
+void AppendCsvField(const std::string& field, std::string* out) {
+  if (field.find_first_of(",\"\n\r") == std::string::npos) {
+    *out += field;
+    return;
+  }
+  *out += '"';
+  for (char c : field) {
+    if (c == '"') *out += '"';
+    *out += c;
+  }
+  *out += '"';
+}
+
+// ---------------------------------------------------------------- reading
+
+class PlanReader {
+ public:
+  explicit PlanReader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& problem) const {
+    throw InputError(path_, key, problem);
+  }
+
+  static std::string Describe(const json& j) {
+    switch (j.type()) {
+      case json::value_t::null:
+        return "null";
+      case json::value_t::object:
+        return "an object";
+      case json::value_t::array:
+        return "an array";
+      case json::value_t::boolean:
+        return j.get<bool>() ? "true" : "false";
+      default: {
+        std::string text = Dump(j);
+        if (text.size() > 40) text = text.substr(0, 37) + "...";
+        return text;
+      }
+    }
+  }
+
+  const json& Field(const json& object, const std::string& key) const {
+    const auto it = object.find(key);
+    if (it == object.end()) Fail(key, "missing required key");
+    return *it;
+  }
+
+  // a number or null (NaN)
+  double Double(const json& j, const std::string& key) const {
+    if (j.is_null()) return std::numeric_limits<double>::quiet_NaN();
+    if (!j.is_number()) Fail(key, "expected a number, got " + Describe(j));
+    return j.get<double>();
+  }
+
+  int Int(const json& j, const std::string& key, int min_value) const {
+    double value = 0;
+    if (j.is_number_integer()) {
+      const std::int64_t v = j.get<std::int64_t>();
+      value = static_cast<double>(v);
+    } else if (j.is_number_float()) {
+      value = j.get<double>();
+    } else {
+      Fail(key, "expected an integer, got " + Describe(j));
+    }
+    if (!std::isfinite(value) || value != std::floor(value) || value < min_value ||
+        value > std::numeric_limits<int>::max()) {
+      Fail(key, "expected an integer >= " + std::to_string(min_value) + ", got " + Describe(j));
+    }
+    return static_cast<int>(value);
+  }
+
+  std::string String(const json& j, const std::string& key) const {
+    if (!j.is_string()) Fail(key, "expected a string, got " + Describe(j));
+    return j.get<std::string>();
+  }
+
+  std::vector<std::string> Strings(const json& j, const std::string& key) const {
+    if (!j.is_array()) Fail(key, "expected an array of strings, got " + Describe(j));
+    std::vector<std::string> out;
+    for (size_t i = 0; i < j.size(); ++i) {
+      out.push_back(String(j[i], key + "[" + std::to_string(i) + "]"));
+    }
+    return out;
+  }
+
+  Eigen::VectorXd Vector(const json& j, const std::string& key) const {
+    if (!j.is_array()) Fail(key, "expected an array of numbers, got " + Describe(j));
+    Eigen::VectorXd out(static_cast<Eigen::Index>(j.size()));
+    for (size_t i = 0; i < j.size(); ++i) {
+      out(static_cast<Eigen::Index>(i)) = Double(j[i], key + "[" + std::to_string(i) + "]");
+    }
+    return out;
+  }
+
+  // rows x cols, one JSON array per row
+  Eigen::MatrixXd Matrix(const json& j, const std::string& key, size_t rows, size_t cols,
+                         const std::string& rows_what, const std::string& cols_what) const {
+    if (!j.is_array()) Fail(key, "expected an array of rows, got " + Describe(j));
+    if (j.size() != rows) {
+      Fail(key, "expected " + std::to_string(rows) + " rows (" + rows_what + "), got " +
+                    std::to_string(j.size()));
+    }
+    Eigen::MatrixXd out(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+    for (size_t i = 0; i < rows; ++i) {
+      const std::string row_key = key + "[" + std::to_string(i) + "]";
+      const json& row = j[i];
+      if (!row.is_array()) Fail(row_key, "expected an array of numbers, got " + Describe(row));
+      if (row.size() != cols) {
+        Fail(row_key, "expected " + std::to_string(cols) + " numbers (" + cols_what + "), got " +
+                          std::to_string(row.size()));
+      }
+      for (size_t c = 0; c < cols; ++c) {
+        out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) =
+            Double(row[c], row_key + "[" + std::to_string(c) + "]");
+      }
+    }
+    return out;
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+std::string PlanToJson(const Plan& plan) {
+  std::string out;
+  Emit(PlanToJsonValue(plan), 0, &out);
+  out += "\n";
+  return out;
+}
+
+std::string PlanToCsv(const Plan& plan) {
+  CheckShapes(plan);
+  std::string out = "t";
+  for (const std::string& name : plan.state_names) {
+    out += ',';
+    AppendCsvField(name, &out);
+  }
+  for (const std::string& name : plan.input_names) {
+    out += ',';
+    AppendCsvField(name, &out);
+  }
+  out += '\n';
+  for (Eigen::Index i = 0; i < plan.t.size(); ++i) {
+    AppendCsvNumber(plan.t(i), &out);
+    for (Eigen::Index j = 0; j < plan.states.cols(); ++j) {
+      out += ',';
+      AppendCsvNumber(plan.states(i, j), &out);
+    }
+    for (Eigen::Index j = 0; j < plan.inputs.cols(); ++j) {
+      out += ',';
+      AppendCsvNumber(plan.inputs(i, j), &out);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void WritePlanJson(const Plan& plan, const std::string& path) {
+  WriteFileAtomically(path, PlanToJson(plan));
+}
+
+void WritePlanCsv(const Plan& plan, const std::string& path) {
+  WriteFileAtomically(path, PlanToCsv(plan));
+}
+
+Plan ReadPlanJson(const std::string& path) {
+  const std::string text = ReadTextFile(path);
+  const PlanReader r(path);
+
+  // parse; the parser names the line and column of a syntax error
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    const size_t bracket = what.find("] ");
+    if (what.rfind("[json.exception", 0) == 0 && bracket != std::string::npos) {
+      what = what.substr(bracket + 2);
+    }
+    throw InputError(path, "", "invalid JSON: " + what);
+  }
+  if (!j.is_object()) r.Fail("", "expected a JSON object, got " + PlanReader::Describe(j));
+
+  const std::string format = r.String(r.Field(j, "format"), "format");
+  if (format != kPlanFormat) {
+    r.Fail("format", std::string("expected \"") + kPlanFormat + "\", got \"" + format + "\"");
+  }
+
+  Plan plan;
+  plan.scenario = r.String(r.Field(j, "scenario"), "scenario");
+  const std::string units = r.String(r.Field(j, "units"), "units");
+  if (units == "inch") {
+    plan.units = LengthUnit::kInch;
+  } else if (units == "m") {
+    plan.units = LengthUnit::kMeter;
+  } else {
+    r.Fail("units", "expected \"inch\" or \"m\", got \"" + units + "\"");
+  }
+
+  // summary
+  SolverSummary& s = plan.summary;
+  const std::string status = r.String(r.Field(j, "status"), "status");
+  bool known_status = false;
+  for (SolverStatus candidate : kAllStatuses) {
+    if (status == SolverStatusName(candidate)) {
+      s.status = candidate;
+      known_status = true;
+    }
+  }
+  if (!known_status) {
+    std::string names;
+    for (SolverStatus candidate : kAllStatuses) {
+      names += std::string(names.empty() ? "" : ", ") + SolverStatusName(candidate);
+    }
+    r.Fail("status", "expected one of " + names + ", got \"" + status + "\"");
+  }
+  if (j.contains("message")) s.message = r.String(j["message"], "message");
+  s.iterations = r.Int(r.Field(j, "iterations"), "iterations", 0);
+  s.solve_time_ms = r.Double(r.Field(j, "solve_time_ms"), "solve_time_ms");
+  s.end_point_error = r.Double(r.Field(j, "end_point_error"), "end_point_error");
+  s.max_violation = r.Double(r.Field(j, "max_violation"), "max_violation");
+
+  // names and basis
+  plan.state_names = r.Strings(r.Field(j, "state_names"), "state_names");
+  plan.input_names = r.Strings(r.Field(j, "input_names"), "input_names");
+  const json& basis = r.Field(j, "basis");
+  if (!basis.is_object()) r.Fail("basis", "expected an object, got " + PlanReader::Describe(basis));
+  if (!basis.contains("type")) r.Fail("basis.type", "missing required key");
+  const std::string type = r.String(basis["type"], "basis.type");
+  if (type != "fourier") r.Fail("basis.type", "expected \"fourier\", got \"" + type + "\"");
+  if (!basis.contains("harmonics")) r.Fail("basis.harmonics", "missing required key");
+  plan.harmonics = r.Int(basis["harmonics"], "basis.harmonics", 1);
+
+  // arrays
+  const size_t n = plan.state_names.size();
+  const size_t m = plan.input_names.size();
+  const size_t num_terms = 2 * static_cast<size_t>(plan.harmonics) + 1;
+  const json& coefficients = r.Field(j, "coefficients");
+  if (coefficients.is_array() && coefficients.empty()) {
+    plan.coefficients.resize(0, 0);  // no solution was written
+  } else {
+    plan.coefficients =
+        r.Matrix(coefficients, "coefficients", m, num_terms, "one per input", "2 * harmonics + 1");
+  }
+  plan.t = r.Vector(r.Field(j, "t"), "t");
+  const size_t num_points = static_cast<size_t>(plan.t.size());
+  plan.states = r.Matrix(r.Field(j, "states"), "states", num_points, n, "one per entry of t",
+                         "one per state name");
+  plan.inputs = r.Matrix(r.Field(j, "inputs"), "inputs", num_points, m, "one per entry of t",
+                         "one per input name");
+
+  // history
+  const json& history = r.Field(j, "history");
+  if (!history.is_array()) {
+    r.Fail("history", "expected an array of objects, got " + PlanReader::Describe(history));
+  }
+  for (size_t i = 0; i < history.size(); ++i) {
+    const std::string key = "history[" + std::to_string(i) + "]";
+    const json& h = history[i];
+    if (!h.is_object()) r.Fail(key, "expected an object, got " + PlanReader::Describe(h));
+    auto field = [&](const char* name) -> const json& {
+      if (!h.contains(name)) r.Fail(key + "." + name, "missing required key");
+      return h[name];
+    };
+    IterationRecord record;
+    record.iteration = r.Int(field("iteration"), key + ".iteration", 0);
+    record.end_point_error = r.Double(field("end_point_error"), key + ".end_point_error");
+    record.max_violation = r.Double(field("max_violation"), key + ".max_violation");
+    record.step = r.Double(field("step"), key + ".step");
+    if (h.contains("residual_norm")) {
+      record.residual_norm = r.Double(h["residual_norm"], key + ".residual_norm");
+    }
+    if (h.contains("damped")) {
+      if (!h["damped"].is_boolean()) {
+        r.Fail(key + ".damped", "expected true or false, got " + PlanReader::Describe(h["damped"]));
+      }
+      record.damped = h["damped"].get<bool>();
+    }
+    s.history.push_back(record);
+  }
+  return plan;
+}
+
+}  // namespace pathwarp

@@ -1,0 +1,597 @@
+#include "pathwarp/tools/scenario_loader.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <initializer_list>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pathwarp/planner/plan_scenario.h"
+#include "pathwarp/tools/initial_guess.h"
+#include "pathwarp/tools/input_error.h"
+#include "pathwarp/tools/plan_io.h"
+#include "pathwarp/tools/text_file.h"
+
+namespace pathwarp {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+
+// 1-based line of a parsed node; 0 when unknown
+int LineOf(const YAML::Node& node) {
+  if (!node.IsDefined()) return 0;
+  const YAML::Mark mark = node.Mark();
+  return mark.line >= 0 ? mark.line + 1 : 0;
+}
+
+std::string Join(const std::string& parent, const std::string& name) {
+  return parent.empty() ? name : parent + "." + name;
+}
+
+std::string Index(const std::string& parent, size_t i) {
+  return parent + "[" + std::to_string(i) + "]";
+}
+
+// what a node holds, for messages
+std::string Describe(const YAML::Node& node) {
+  if (!node.IsDefined() || node.IsNull()) return "null";
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a mapping";
+  std::string text = node.Scalar();
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  double number = 0;
+  const bool plain_number = node.Tag() != "!" && YAML::convert<double>::decode(node, number);
+  return plain_number ? text : "\"" + text + "\"";
+}
+
+std::string FormatNumber(double value) {
+  std::string text = std::to_string(value);
+  // trim trailing zeros of the fixed notation
+  if (text.find('.') != std::string::npos) {
+    text.erase(text.find_last_not_of('0') + 1);
+    if (text.back() == '.') text.pop_back();
+  }
+  return text;
+}
+
+// a mapping node with its values by key, in file order checked for unknown
+// and duplicate keys
+struct Map {
+  std::string key;  // dotted path of the mapping; empty at the top level
+  YAML::Node node;
+  std::map<std::string, YAML::Node> values;
+
+  bool Has(const std::string& name) const { return values.count(name) > 0; }
+  // the value, or an undefined node when absent
+  YAML::Node Get(const std::string& name) const {
+    const auto it = values.find(name);
+    return it == values.end() ? YAML::Node(YAML::NodeType::Undefined) : it->second;
+  }
+};
+
+class Loader {
+ public:
+  explicit Loader(std::string path) : path_(std::move(path)) {
+    dir_ = fs::path(path_).parent_path();
+  }
+
+  Scenario Load();
+
+ private:
+  [[noreturn]] void Fail(const YAML::Node& where, const std::string& key,
+                         const std::string& problem) const {
+    throw InputError(path_, key, problem, LineOf(where));
+  }
+
+  // checks the node is a mapping whose keys are all in `allowed`
+  Map OpenMap(const YAML::Node& node, const std::string& key,
+              std::initializer_list<const char*> allowed);
+  YAML::Node Required(const Map& map, const char* name) const;
+
+  // scalars; each records the line of `key`
+  double Number(const YAML::Node& node, const std::string& key);
+  double Positive(const YAML::Node& node, const std::string& key);
+  double NonNegative(const YAML::Node& node, const std::string& key);
+  int Integer(const YAML::Node& node, const std::string& key, int min_value);
+  bool Bool(const YAML::Node& node, const std::string& key);
+  std::string String(const YAML::Node& node, const std::string& key);
+  std::vector<YAML::Node> List(const YAML::Node& node, const std::string& key);
+  // a list of `count` numbers (degrees when `degrees`, stored in radians)
+  std::vector<double> Numbers(const YAML::Node& node, const std::string& key, size_t count,
+                              const std::string& what, bool degrees);
+  // a file path resolved against the scenario's folder
+  std::string ResolvePath(const std::string& file) const;
+
+  void LoadVehicle(const YAML::Node& node, VehicleGeometry* vehicle);
+  Eigen::VectorXd LoadState(const YAML::Node& node, const std::string& key,
+                            const VehicleGeometry& vehicle);
+  void LoadLimits(const YAML::Node& node, Limits* limits);
+  void LoadObstacles(const YAML::Node& node, std::vector<Polygon>* obstacles);
+  void LoadPlanner(const YAML::Node& node, const VehicleGeometry& vehicle, Scenario* scenario);
+  void LoadInitialGuess(const YAML::Node& node, const VehicleGeometry& vehicle, Scenario* scenario);
+  void LoadSimulation(const YAML::Node& node, SimulationSettings* simulation);
+  void CheckGuessPlan(const Scenario& scenario);
+  [[noreturn]] void FailValidation(const std::string& problem) const;
+
+  std::string path_;
+  fs::path dir_;
+  std::map<std::string, int> lines_;  // key -> line, for ValidateScenario's messages
+  YAML::Node from_plan_node_;         // where initial_guess.from_plan was given
+};
+
+Map Loader::OpenMap(const YAML::Node& node, const std::string& key,
+                    std::initializer_list<const char*> allowed) {
+  if (!node.IsMap()) {
+    Fail(node, key, "expected a mapping, got " + Describe(node));
+  }
+  lines_[key] = LineOf(node);
+  Map map;
+  map.key = key;
+  map.node = node;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const YAML::Node name_node = it->first;  // a copy: the iterator yields temporaries
+    if (!name_node.IsScalar()) {
+      Fail(name_node, key, "expected keys to be names, got " + Describe(name_node));
+    }
+    const std::string name = name_node.Scalar();
+    bool known = false;
+    for (const char* a : allowed) known = known || name == a;
+    if (!known) {
+      std::string names;
+      for (const char* a : allowed) names += std::string(names.empty() ? "" : ", ") + a;
+      Fail(name_node, Join(key, name), "unknown key (expected one of: " + names + ")");
+    }
+    if (map.Has(name)) Fail(name_node, Join(key, name), "duplicate key");
+    map.values[name] = it->second;
+  }
+  return map;
+}
+
+YAML::Node Loader::Required(const Map& map, const char* name) const {
+  if (!map.Has(name)) {
+    // the line of the enclosing mapping, except at the top level
+    throw InputError(path_, Join(map.key, name), "missing required key",
+                     map.key.empty() ? 0 : LineOf(map.node));
+  }
+  return map.Get(name);
+}
+
+double Loader::Number(const YAML::Node& node, const std::string& key) {
+  lines_[key] = LineOf(node);
+  double value = 0;
+  if (!node.IsScalar() || node.Tag() == "!" || !YAML::convert<double>::decode(node, value)) {
+    Fail(node, key, "expected a number, got " + Describe(node));
+  }
+  if (!std::isfinite(value)) Fail(node, key, "expected a finite number, got " + Describe(node));
+  return value;
+}
+
+double Loader::Positive(const YAML::Node& node, const std::string& key) {
+  const double value = Number(node, key);
+  if (!(value > 0)) Fail(node, key, "expected a positive number, got " + Describe(node));
+  return value;
+}
+
+double Loader::NonNegative(const YAML::Node& node, const std::string& key) {
+  const double value = Number(node, key);
+  if (value < 0) Fail(node, key, "expected a number >= 0, got " + Describe(node));
+  return value;
+}
+
+int Loader::Integer(const YAML::Node& node, const std::string& key, int min_value) {
+  lines_[key] = LineOf(node);
+  double value = 0;
+  if (!node.IsScalar() || node.Tag() == "!" || !YAML::convert<double>::decode(node, value) ||
+      !std::isfinite(value) || value != std::floor(value)) {
+    Fail(node, key, "expected an integer, got " + Describe(node));
+  }
+  if (value < min_value || value > std::numeric_limits<int>::max()) {
+    Fail(node, key,
+         "expected an integer >= " + std::to_string(min_value) + ", got " + Describe(node));
+  }
+  return static_cast<int>(value);
+}
+
+bool Loader::Bool(const YAML::Node& node, const std::string& key) {
+  lines_[key] = LineOf(node);
+  bool value = false;
+  if (!node.IsScalar() || node.Tag() == "!" || !YAML::convert<bool>::decode(node, value)) {
+    Fail(node, key, "expected true or false, got " + Describe(node));
+  }
+  return value;
+}
+
+std::string Loader::String(const YAML::Node& node, const std::string& key) {
+  lines_[key] = LineOf(node);
+  if (!node.IsScalar()) Fail(node, key, "expected a string, got " + Describe(node));
+  return node.Scalar();
+}
+
+std::vector<YAML::Node> Loader::List(const YAML::Node& node, const std::string& key) {
+  lines_[key] = LineOf(node);
+  if (!node.IsSequence()) Fail(node, key, "expected a list, got " + Describe(node));
+  std::vector<YAML::Node> items;
+  for (const YAML::Node& item : node) items.push_back(item);
+  return items;
+}
+
+std::vector<double> Loader::Numbers(const YAML::Node& node, const std::string& key, size_t count,
+                                    const std::string& what, bool degrees) {
+  const std::vector<YAML::Node> items = List(node, key);
+  if (items.size() != count) {
+    Fail(
+        node, key,
+        "expected " + std::to_string(count) + " " + what + ", got " + std::to_string(items.size()));
+  }
+  std::vector<double> values;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const double v = Number(items[i], Index(key, i));
+    values.push_back(degrees ? v * kRadPerDeg : v);
+  }
+  return values;
+}
+
+std::string Loader::ResolvePath(const std::string& file) const {
+  const fs::path p(file);
+  return (p.is_absolute() ? p : dir_ / p).lexically_normal().string();
+}
+
+void Loader::LoadVehicle(const YAML::Node& node, VehicleGeometry* vehicle) {
+  const Map v = OpenMap(node, "vehicle", {"tractor", "trailers"});
+
+  // tractor
+  const Map m =
+      OpenMap(Required(v, "tractor"), "vehicle.tractor",
+              {"wheelbase", "length", "width", "rear_overhang", "wheel_radius", "track", "mesh"});
+  TractorGeometry& t = vehicle->tractor;
+  t.wheelbase = Positive(Required(m, "wheelbase"), "vehicle.tractor.wheelbase");
+  t.length = Positive(Required(m, "length"), "vehicle.tractor.length");
+  t.width = Positive(Required(m, "width"), "vehicle.tractor.width");
+  t.rear_overhang = m.Has("rear_overhang")
+                        ? NonNegative(m.Get("rear_overhang"), "vehicle.tractor.rear_overhang")
+                        : (t.length - t.wheelbase) / 2;
+  t.wheel_radius = m.Has("wheel_radius")
+                       ? Positive(m.Get("wheel_radius"), "vehicle.tractor.wheel_radius")
+                       : 0.18 * t.width;
+  t.track = m.Has("track") ? Positive(m.Get("track"), "vehicle.tractor.track") : 0.8 * t.width;
+  if (m.Has("mesh")) {
+    t.mesh = ResolvePath(String(m.Get("mesh"), "vehicle.tractor.mesh"));
+    if (!fs::is_regular_file(t.mesh)) {
+      Fail(m.Get("mesh"), "vehicle.tractor.mesh", "no such file: " + t.mesh);
+    }
+  }
+
+  // trailers
+  if (!v.Has("trailers")) return;
+  const std::vector<YAML::Node> items = List(v.Get("trailers"), "vehicle.trailers");
+  for (size_t i = 0; i < items.size(); ++i) {
+    const std::string key = Index("vehicle.trailers", i);
+    const Map r = OpenMap(items[i], key,
+                          {"hitch_offset", "length", "width", "rear_overhang", "body_length",
+                           "steerable", "wheel_radius", "track", "mesh"});
+    TrailerGeometry trailer;
+    trailer.hitch_offset = Number(Required(r, "hitch_offset"), key + ".hitch_offset");
+    trailer.length = Positive(Required(r, "length"), key + ".length");
+    trailer.width = Positive(Required(r, "width"), key + ".width");
+    trailer.rear_overhang =
+        r.Has("rear_overhang") ? NonNegative(r.Get("rear_overhang"), key + ".rear_overhang") : 0;
+    trailer.body_length = r.Has("body_length")
+                              ? Positive(r.Get("body_length"), key + ".body_length")
+                              : trailer.length + trailer.rear_overhang;
+    trailer.steerable = r.Has("steerable") ? Bool(r.Get("steerable"), key + ".steerable") : false;
+    trailer.wheel_radius = r.Has("wheel_radius")
+                               ? Positive(r.Get("wheel_radius"), key + ".wheel_radius")
+                               : t.wheel_radius;
+    trailer.track = r.Has("track") ? Positive(r.Get("track"), key + ".track") : t.track;
+    if (r.Has("mesh")) {
+      trailer.mesh = ResolvePath(String(r.Get("mesh"), key + ".mesh"));
+      if (!fs::is_regular_file(trailer.mesh)) {
+        Fail(r.Get("mesh"), key + ".mesh", "no such file: " + trailer.mesh);
+      }
+    }
+    vehicle->trailers.push_back(trailer);
+  }
+}
+
+Eigen::VectorXd Loader::LoadState(const YAML::Node& node, const std::string& key,
+                                  const VehicleGeometry& vehicle) {
+  const Map m =
+      OpenMap(node, key, {"x", "y", "heading", "steering", "trailers", "trailer_steering"});
+  const int num_trailers = vehicle.num_trailers();
+  const int num_steerable = vehicle.num_steerable();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(vehicle.num_states());
+  x(0) = Number(Required(m, "x"), key + ".x");
+  x(1) = Number(Required(m, "y"), key + ".y");
+  x(2) = m.Has("steering") ? Number(m.Get("steering"), key + ".steering") * kRadPerDeg : 0;
+  x(3) = Number(Required(m, "heading"), key + ".heading") * kRadPerDeg;
+
+  // trailer headings: absolute; default: in line with the tractor
+  for (int i = 0; i < num_trailers; ++i) x(4 + i) = x(3);
+  if (m.Has("trailers")) {
+    const std::vector<double> headings =
+        Numbers(m.Get("trailers"), key + ".trailers", static_cast<size_t>(num_trailers),
+                "headings (one per trailer in vehicle.trailers)", true);
+    for (int i = 0; i < num_trailers; ++i) x(4 + i) = headings[static_cast<size_t>(i)];
+  }
+
+  // wheel angles of the steerable trailers
+  if (m.Has("trailer_steering")) {
+    const std::vector<double> angles = Numbers(
+        m.Get("trailer_steering"), key + ".trailer_steering", static_cast<size_t>(num_steerable),
+        "angles (one per steerable trailer in vehicle.trailers)", true);
+    for (int j = 0; j < num_steerable; ++j) {
+      x(4 + num_trailers + j) = angles[static_cast<size_t>(j)];
+    }
+  }
+  return x;
+}
+
+void Loader::LoadLimits(const YAML::Node& node, Limits* limits) {
+  const Map m = OpenMap(node, "limits", {"steering", "jackknife", "trailer_steering"});
+  // a limit in degrees in (0, max) or (0, max]; null or absent: unconstrained
+  auto angle = [&](const char* name, double max_deg, bool max_allowed) -> std::optional<double> {
+    const YAML::Node value = m.Get(name);
+    if (!value.IsDefined() || value.IsNull()) return std::nullopt;
+    const std::string key = Join("limits", name);
+    const double deg = Number(value, key);
+    if (!(deg > 0 && (deg < max_deg || (max_allowed && deg == max_deg)))) {
+      Fail(value, key,
+           "expected an angle in (0, " + FormatNumber(max_deg) + (max_allowed ? "]" : ")") +
+               " degrees, got " + Describe(value));
+    }
+    return deg * kRadPerDeg;
+  };
+  limits->steering = angle("steering", 90, false);
+  limits->jackknife = angle("jackknife", 180, true);
+  limits->trailer_steering = angle("trailer_steering", 90, false);
+}
+
+void Loader::LoadObstacles(const YAML::Node& node, std::vector<Polygon>* obstacles) {
+  const std::vector<YAML::Node> polygons = List(node, "obstacles");
+  for (size_t i = 0; i < polygons.size(); ++i) {
+    const std::string key = Index("obstacles", i);
+    const std::vector<YAML::Node> points = List(polygons[i], key);
+    if (points.size() < 3) {
+      Fail(polygons[i], key,
+           "expected a polygon of at least 3 points [[x, y], ...], got " +
+               std::to_string(points.size()) + " points");
+    }
+    Polygon polygon;
+    for (size_t j = 0; j < points.size(); ++j) {
+      const std::vector<double> p =
+          Numbers(points[j], Index(key, j), 2, "coordinates [x, y]", false);
+      polygon.emplace_back(p[0], p[1]);
+    }
+    obstacles->push_back(std::move(polygon));
+  }
+}
+
+void Loader::LoadPlanner(const YAML::Node& node, const VehicleGeometry& vehicle,
+                         Scenario* scenario) {
+  const Map m = OpenMap(
+      node, "planner",
+      {"harmonics", "path_points", "tolerance", "max_iterations", "rest_to_rest", "initial_guess"});
+  PlannerSettings& p = scenario->planner;
+  if (m.Has("harmonics")) p.harmonics = Integer(m.Get("harmonics"), "planner.harmonics", 1);
+  if (m.Has("path_points")) {
+    p.path_points = Integer(m.Get("path_points"), "planner.path_points", 2);
+  }
+  if (m.Has("tolerance")) p.tolerance = Positive(m.Get("tolerance"), "planner.tolerance");
+  if (m.Has("max_iterations")) {
+    p.max_iterations = Integer(m.Get("max_iterations"), "planner.max_iterations", 0);
+  }
+  if (m.Has("rest_to_rest")) p.rest_to_rest = Bool(m.Get("rest_to_rest"), "planner.rest_to_rest");
+  if (m.Has("initial_guess")) LoadInitialGuess(m.Get("initial_guess"), vehicle, scenario);
+}
+
+void Loader::LoadInitialGuess(const YAML::Node& node, const VehicleGeometry& vehicle,
+                              Scenario* scenario) {
+  const std::string key = "planner.initial_guess";
+  InitialGuess& guess = scenario->planner.initial_guess;
+
+  // {from: NAME} or {from_plan: FILE}
+  if (node.IsMap()) {
+    const Map m = OpenMap(node, key, {"from", "from_plan"});
+    if (m.Has("from") == m.Has("from_plan")) {
+      Fail(node, key, "expected exactly one of from: NAME or from_plan: FILE");
+    }
+    if (m.Has("from")) {
+      const std::string name = String(m.Get("from"), key + ".from");
+      if (name.empty() || name == "." || name == ".." ||
+          name.find_first_of("/\\") != std::string::npos) {
+        Fail(m.Get("from"), key + ".from",
+             "expected the name of a scenario in the same folder, got \"" + name + "\"");
+      }
+      guess.from_scenario = name;
+      const std::string file = InitialGuessScenarioPath(*scenario);
+      if (!fs::is_regular_file(file)) {
+        Fail(m.Get("from"), key + ".from", "no scenario file " + file);
+      }
+    } else {
+      const std::string file = String(m.Get("from_plan"), key + ".from_plan");
+      if (file.empty()) Fail(m.Get("from_plan"), key + ".from_plan", "expected a file name");
+      guess.from_plan = ResolvePath(file);
+      from_plan_node_ = m.Get("from_plan");  // checked once the vehicle is validated
+    }
+    return;
+  }
+
+  // piecewise-constant inputs
+  if (!node.IsSequence()) {
+    Fail(node, key,
+         "expected a list of segments {until, speed, steering_rate} or {from: NAME} or "
+         "{from_plan: FILE}, got " +
+             Describe(node));
+  }
+  const std::vector<YAML::Node> items = List(node, key);
+  if (items.empty()) Fail(node, key, "expected at least one segment");
+  const size_t num_steerable = static_cast<size_t>(vehicle.num_steerable());
+  double previous = 0;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const std::string k = Index(key, i);
+    const Map m =
+        OpenMap(items[i], k, {"until", "speed", "steering_rate", "trailer_steering_rates"});
+    GuessSegment segment;
+    const YAML::Node until = Required(m, "until");
+    segment.until = Number(until, k + ".until");
+    if (!(segment.until > previous && segment.until <= 1)) {
+      Fail(until, k + ".until",
+           "expected a time in (" + FormatNumber(previous) + ", 1] (increasing), got " +
+               Describe(until));
+    }
+    if (i + 1 == items.size() && segment.until != 1) {
+      Fail(until, k + ".until", "expected the last segment to end at 1, got " + Describe(until));
+    }
+    previous = segment.until;
+    if (m.Has("speed")) segment.speed = Number(m.Get("speed"), k + ".speed");
+    if (m.Has("steering_rate")) {
+      segment.steering_rate = Number(m.Get("steering_rate"), k + ".steering_rate") * kRadPerDeg;
+    }
+    segment.trailer_steering_rates.assign(num_steerable, 0.0);
+    if (m.Has("trailer_steering_rates")) {
+      segment.trailer_steering_rates =
+          Numbers(m.Get("trailer_steering_rates"), k + ".trailer_steering_rates", num_steerable,
+                  "rates (one per steerable trailer in vehicle.trailers)", true);
+    }
+    guess.segments.push_back(std::move(segment));
+  }
+}
+
+void Loader::LoadSimulation(const YAML::Node& node, SimulationSettings* simulation) {
+  const Map m = OpenMap(node, "simulation",
+                        {"max_speed", "friction", "timestep", "controller", "max_position_error",
+                         "max_heading_error_deg", "max_slip", "max_final_position_error"});
+  SimulationSettings& s = *simulation;
+  auto positive = [&](const char* name, double* value) {
+    if (m.Has(name)) *value = Positive(m.Get(name), Join("simulation", name));
+  };
+  positive("max_speed", &s.max_speed);
+  positive("friction", &s.friction);
+  positive("timestep", &s.timestep);
+  positive("max_position_error", &s.max_position_error);
+  positive("max_heading_error_deg", &s.max_heading_error_deg);
+  positive("max_slip", &s.max_slip);
+  positive("max_final_position_error", &s.max_final_position_error);
+  if (m.Has("controller")) {
+    s.controller = String(m.Get("controller"), "simulation.controller");
+    if (s.controller != "tracking" && s.controller != "open-loop") {
+      Fail(m.Get("controller"), "simulation.controller",
+           "expected tracking or open-loop, got \"" + s.controller + "\"");
+    }
+  }
+}
+
+void Loader::CheckGuessPlan(const Scenario& scenario) {
+  const std::string key = "planner.initial_guess.from_plan";
+  const std::string& file = scenario.planner.initial_guess.from_plan;
+  Plan plan;
+  try {
+    plan = ReadPlanJson(file);
+  } catch (const InputError& e) {
+    Fail(from_plan_node_, key, e.what());
+  }
+  GuessFromPlan(plan, scenario, file, key, LineOf(from_plan_node_));
+}
+
+void Loader::FailValidation(const std::string& problem) const {
+  // split "key: problem" and find the key's line, or that of its closest parent
+  const size_t colon = problem.find(": ");
+  if (colon == std::string::npos) throw InputError(path_, "", problem);
+  const std::string key = problem.substr(0, colon);
+  int line = 0;
+  for (std::string k = key; !k.empty() && line == 0;) {
+    const auto it = lines_.find(k);
+    if (it != lines_.end()) line = it->second;
+    const size_t cut = k.find_last_of(".[");
+    k = cut == std::string::npos ? "" : k.substr(0, cut);
+  }
+  throw InputError(path_, key, problem.substr(colon + 2), line);
+}
+
+Scenario Loader::Load() {
+  const std::string text = ReadTextFile(path_);
+
+  // parse
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path_, "", "malformed YAML: " + e.msg, e.mark.line >= 0 ? e.mark.line + 1 : 0);
+  }
+  if (!root.IsDefined() || root.IsNull()) {
+    throw InputError(path_, "", "empty file; expected a scenario mapping");
+  }
+  if (!root.IsMap()) {
+    throw InputError(path_, "", "expected a mapping at the top level, got " + Describe(root),
+                     LineOf(root));
+  }
+  const Map top = OpenMap(root, "",
+                          {"name", "units", "vehicle", "start", "goal", "limits", "obstacles",
+                           "collision_points", "planner", "simulation"});
+
+  Scenario s;
+  s.source_path = path_;
+
+  // name: usable as a folder name
+  if (top.Has("name")) {
+    s.name = String(top.Get("name"), "name");
+    bool usable = !s.name.empty() && s.name != "." && s.name != ".." &&
+                  s.name.find_first_of("/\\") == std::string::npos;
+    for (char c : s.name) usable = usable && static_cast<unsigned char>(c) >= 0x20;
+    if (!usable) {
+      Fail(top.Get("name"), "name",
+           "expected a name usable as a folder name (no '/'), got " + Describe(top.Get("name")));
+    }
+  } else {
+    s.name = fs::path(path_).stem().string();
+  }
+
+  const YAML::Node units = Required(top, "units");
+  const std::string unit_name = String(units, "units");
+  if (unit_name == "inch") {
+    s.units = LengthUnit::kInch;
+  } else if (unit_name == "m") {
+    s.units = LengthUnit::kMeter;
+  } else {
+    Fail(units, "units", "expected inch or m, got " + Describe(units));
+  }
+
+  LoadVehicle(Required(top, "vehicle"), &s.vehicle);
+  s.start = LoadState(Required(top, "start"), "start", s.vehicle);
+  s.goal = LoadState(Required(top, "goal"), "goal", s.vehicle);
+  if (top.Has("limits")) LoadLimits(top.Get("limits"), &s.limits);
+  if (top.Has("obstacles")) LoadObstacles(top.Get("obstacles"), &s.obstacles);
+  if (top.Has("collision_points")) {
+    s.collision_points = Integer(top.Get("collision_points"), "collision_points", 0);
+  }
+  if (top.Has("planner")) LoadPlanner(top.Get("planner"), s.vehicle, &s);
+  if (top.Has("simulation")) LoadSimulation(top.Get("simulation"), &s.simulation);
+
+  // semantic checks, then the plan named as initial guess
+  const std::string problem = ValidateScenario(s);
+  if (!problem.empty()) FailValidation(problem);
+  if (!s.planner.initial_guess.from_plan.empty()) CheckGuessPlan(s);
+  return s;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& path) {
+  Loader loader(path);
+  try {
+    return loader.Load();
+  } catch (const YAML::Exception& e) {
+    // a safety net: yaml-cpp errors not caught above
+    throw InputError(path, "", "malformed YAML: " + e.msg, e.mark.line >= 0 ? e.mark.line + 1 : 0);
+  }
+}
+
+}  // namespace pathwarp
