@@ -70,6 +70,9 @@ Plan PlanChain(const std::string& path, std::vector<std::string>* chain,
   } catch (const std::invalid_argument& e) {
     throw InputError(path, "", e.what());
   }
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(path, ec);
+  plan.scenario_file = ec ? path : abs.lexically_normal().string();
   if (scenario_out != nullptr) *scenario_out = scenario;
   return plan;
 }

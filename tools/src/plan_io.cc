@@ -76,6 +76,7 @@ OrderedJson PlanToJsonValue(const Plan& plan) {
   OrderedJson j = OrderedJson::object();
   j["format"] = kPlanFormat;
   j["scenario"] = plan.scenario;
+  if (!plan.scenario_file.empty()) j["scenario_file"] = plan.scenario_file;
   j["units"] = LengthUnitName(plan.units);
   j["status"] = SolverStatusName(s.status);
   j["message"] = s.message;
@@ -366,6 +367,7 @@ Plan ReadPlanJson(const std::string& path) {
 
   Plan plan;
   plan.scenario = r.String(r.Field(j, "scenario"), "scenario");
+  if (j.contains("scenario_file")) plan.scenario_file = r.String(j["scenario_file"], "scenario_file");
   const std::string units = r.String(r.Field(j, "units"), "units");
   if (units == "inch") {
     plan.units = LengthUnit::kInch;

@@ -12,7 +12,8 @@
 namespace pathwarp {
 
 struct Plan {
-  std::string scenario;  // scenario name
+  std::string scenario;       // scenario name
+  std::string scenario_file;  // absolute path of the scenario file it came from (may be empty)
   LengthUnit units = LengthUnit::kInch;
   std::vector<std::string> state_names;
   std::vector<std::string> input_names;
