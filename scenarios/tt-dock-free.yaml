@@ -22,6 +22,9 @@ vehicle:
 start: {x: 0, y: 0, heading: 0, steering: 0, trailers: [0]}
 # trailer axle at (80, -31.25), its rear edge at y = -39.25: inside the bay
 goal: {x: 80, y: 20, heading: 90, steering: 0, trailers: [90]}
+obstacles:                   # the loading dock: a U with a 34 in wide bay at x 63..97
+  - [[-80, -60], [220, -60], [220, -14], [97, -14], [97, -42], [63, -42], [63, -14], [-80, -14]]
+collision_points: 0          # the planner ignores the dock; the replay does not
 planner:
   harmonics: 20              # 41 terms per input
   path_points: 101

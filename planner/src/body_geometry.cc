@@ -68,18 +68,40 @@ std::vector<BodyPoint> OutlinePoints(const std::vector<BodyRectangle>& rects, in
   return points;
 }
 
+namespace {
+
+// q = p + a e(th) + b n(th) for body point (a, b)
+Eigen::Vector2d PointInWorld(const Eigen::Vector2d& p, double th, const Eigen::Vector2d& p_B) {
+  const double c = std::cos(th), s = std::sin(th);
+  return p + Eigen::Vector2d(p_B.x() * c - p_B.y() * s, p_B.x() * s + p_B.y() * c);
+}
+
+}  // namespace
+
+void BodyPointPosition(const TractorTrailerModel& model, const BodyPoint& point,
+                       const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Vector2d* q_W,
+                       Eigen::Ref<Eigen::Matrix2Xd> dq_dx) {
+  Eigen::Vector2d p;
+  double th = 0;
+  model.BodyPose(x, point.body, &p, &th);
+  *q_W = PointInWorld(p, th, point.p_B);
+  model.BodyPoseJacobian(x, point.body, dq_dx);
+  const double c = std::cos(th), s = std::sin(th);
+  const double a = point.p_B.x(), b = point.p_B.y();
+  dq_dx.col(model.heading_index(point.body)) += Eigen::Vector2d(-a * s - b * c, a * c - b * s);
+}
+
 void BodyPointPosition(const TractorTrailerModel& model, const BodyPoint& point,
                        const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Vector2d* q_W,
                        Eigen::Matrix<double, 2, Eigen::Dynamic>* dq_dx) {
+  if (dq_dx) {
+    BodyPointPosition(model, point, x, q_W, Eigen::Ref<Eigen::Matrix2Xd>(*dq_dx));
+    return;
+  }
   Eigen::Vector2d p;
   double th = 0;
-  model.BodyPose(x, point.body, &p, &th, dq_dx);
-  const double c = std::cos(th), s = std::sin(th);
-  const double a = point.p_B.x(), b = point.p_B.y();
-  // q = p + a e(th) + b n(th)
-  *q_W = p + Eigen::Vector2d(a * c - b * s, a * s + b * c);
-  if (dq_dx)
-    dq_dx->col(model.heading_index(point.body)) += Eigen::Vector2d(-a * s - b * c, a * c - b * s);
+  model.BodyPose(x, point.body, &p, &th);
+  *q_W = PointInWorld(p, th, point.p_B);
 }
 
 Polygon BodyOutline(const TractorTrailerModel& model, const BodyRectangle& rect,

@@ -15,8 +15,9 @@ double ExteriorPenalty(double c, double* dg) {
   return (1 - e) * (1 - e);
 }
 
-StateBoundConstraint::StateBoundConstraint(std::vector<Row> rows, double weight)
-    : rows_(std::move(rows)), weight_(weight) {
+StateBoundConstraint::StateBoundConstraint(std::vector<Row> rows, double weight, double margin)
+    : rows_(std::move(rows)), weight_(weight), margin_(margin) {
+  if (!(margin >= 0)) throw std::invalid_argument("state bound margin must be >= 0");
   for (const Row& r : rows_) {
     if (!(r.bound > 0)) throw std::invalid_argument("state bound must be positive: " + r.name);
   }

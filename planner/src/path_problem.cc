@@ -84,9 +84,11 @@ PathMetrics PathProblem::Evaluate(const Eigen::VectorXd& lambda, PathWorkspace* 
         const double c = ws->c[row];
         m.max_violation = std::max(m.max_violation, c);
         double dg = 0;
-        z[row] += con->weight() * ExteriorPenalty(c, jac ? &dg : nullptr);
+        const double inv_scale = 1.0 / con->penalty_scale();
+        z[row] +=
+            con->weight() * ExteriorPenalty((c + con->margin()) * inv_scale, jac ? &dg : nullptr);
         if (jac) {
-          ws->D.row(row) = (con->weight() * dg) * ws->dc.row(row);
+          ws->D.row(row) = (con->weight() * dg * inv_scale) * ws->dc.row(row);
           active = active || dg != 0;
         }
       }

@@ -5,9 +5,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pathwarp/planner/body_geometry.h"
+#include "pathwarp/planner/collision_constraint.h"
+#include "pathwarp/planner/contour_map.h"
+#include "pathwarp/planner/dense_check.h"
 #include "pathwarp/planner/path_constraint.h"
 #include "pathwarp/planner/path_integrator.h"
 #include "pathwarp/planner/path_problem.h"
+#include "pathwarp/planner/polygon.h"
 #include "pathwarp/planner/solver.h"
 #include "pathwarp/planner/vehicle_model.h"
 
@@ -29,6 +34,20 @@ std::string CheckPositive(const std::string& key, double v) {
 // path_integrator_test.cc compares against 256 substeps: 4e-4 at 2 substeps
 // on the docking plan, 25 times below the default tolerance).
 constexpr int kSubsteps = 2;
+
+// penalty weights gamma and back-offs (docs/method.md)
+constexpr double kLimitWeight = 1.0;
+constexpr double kLimitMargin = 0.0;  // rad
+constexpr double kCollisionWeight = 1.0;
+// collision depths enter the penalty in units of half the tractor width
+constexpr double kCollisionScalePerWidth = 0.5;
+// the path points must be within this share of the tolerance, leaving the
+// rest for excursions between them (checked densely afterwards)
+constexpr double kPathPointViolationShare = 0.5;
+// contour map grid spacing and clearance margin, per tractor width (1 in and
+// 0.5 in for the paper's 22 in wide vehicle)
+constexpr double kMapResolutionPerWidth = 1.0 / 22.0;
+constexpr double kClearancePerWidth = 0.5 / 22.0;
 
 }  // namespace
 
@@ -84,6 +103,11 @@ std::string ValidateScenario(const Scenario& s) {
     return "limits.trailer_steering: expected less than 90 degrees";
   }
   if (s.collision_points < 0) return "collision_points: expected a non-negative integer";
+  for (size_t i = 0; i < s.obstacles.size(); ++i) {
+    if (std::string p = ValidatePolygon(s.obstacles[i]); !p.empty()) {
+      return "obstacles[" + std::to_string(i) + "]: expected a simple polygon: " + p;
+    }
+  }
   const PlannerSettings& p = s.planner;
   if (p.harmonics < 0) return "planner.harmonics: expected a non-negative integer";
   if (p.path_points < 2) return "planner.path_points: expected at least 2";
@@ -141,8 +165,35 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
   std::unique_ptr<StateBoundConstraint> limits;
   std::vector<const PathConstraint*> constraints;
   if (!rows.empty()) {
-    limits = std::make_unique<StateBoundConstraint>(std::move(rows), 1.0);
+    limits = std::make_unique<StateBoundConstraint>(std::move(rows), kLimitWeight, kLimitMargin);
     constraints.push_back(limits.get());
+  }
+
+  // start and goal must be feasible themselves
+  for (const auto& [key, x] : {std::pair{"start", &s.start}, std::pair{"goal", &s.goal}}) {
+    const DenseCheckResult r = CheckState(s, model, *x);
+    if (r.max_violation > 0) {
+      throw std::invalid_argument(std::string(key) + ": infeasible: " + r.worst + " by " +
+                                  Num(r.max_violation) +
+                                  (r.max_penetration > 0 ? " (overlap)" : " rad"));
+    }
+  }
+
+  // obstacles: contour map + body points + obstacle corners
+  ContourMap map;
+  std::unique_ptr<CollisionConstraint> collision;
+  if (!s.obstacles.empty() && s.collision_points > 0) {
+    ContourMapOptions mo;
+    mo.resolution = s.vehicle.tractor.width * kMapResolutionPerWidth;
+    mo.margin = s.vehicle.tractor.width * kClearancePerWidth;
+    map = ContourMap(s.obstacles, mo);
+    std::vector<Eigen::Vector2d> vertices;
+    for (const Polygon& p : s.obstacles) vertices.insert(vertices.end(), p.begin(), p.end());
+    const std::vector<BodyRectangle> rects = BodyRectangles(s.vehicle);
+    collision = std::make_unique<CollisionConstraint>(
+        model, map, OutlinePoints(rects, s.collision_points), rects, std::move(vertices),
+        kCollisionWeight, mo.margin, kCollisionScalePerWidth * s.vehicle.tractor.width);
+    constraints.push_back(collision.get());
   }
 
   PathProblem problem(integrator, s.start, s.goal, constraints);
@@ -185,9 +236,22 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
   SolverOptions options;
   options.tolerance = s.planner.tolerance;
   options.max_iterations = s.planner.max_iterations;
+  options.violation_tolerance = kPathPointViolationShare * s.planner.tolerance;
   const NewtonSolver solver(problem, options);
   Plan plan;
   plan.summary = solver.Solve(&lambda);
+
+  // verify between the path points: max_violation is the dense figure, and
+  // a plan is converged only when that is within tolerance too
+  const DenseCheckResult dense = DenseCheck(s, model, lambda);
+  plan.summary.max_violation = dense.max_violation;
+  if (plan.summary.status == SolverStatus::kConverged &&
+      dense.max_violation > s.planner.tolerance) {
+    plan.summary.status = SolverStatus::kStalled;
+    plan.summary.message = "converged at the path points, but the dense check found " +
+                           dense.worst + " violated by " + Num(dense.max_violation) +
+                           " at t = " + Num(dense.worst_time);
+  }
 
   // sample the result at the path points
   PathData data = integrator.CreateData();

@@ -72,7 +72,7 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
   PathWorkspace ws = problem.CreateWorkspace();
   Eigen::VectorXd r(R), r_trial(R), y(R), f(R), tmp(R);
   Eigen::MatrixXd G(R, P), Gs(R, P), GGt(R, R);
-  Eigen::VectorXd step(P), trial(P), best(P);
+  Eigen::VectorXd step(P), step_damped(P), trial(P), best(P);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(R);
   SolverSummary summary;
   summary.history.reserve(options_.max_iterations + 1);
@@ -91,8 +91,9 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
     if (options_.callback) options_.callback(rec);
   };
   auto converged = [&]() {
-    return metrics.end_point_error <= options_.tolerance &&
-           metrics.max_violation <= options_.tolerance;
+    const double vt =
+        options_.violation_tolerance > 0 ? options_.violation_tolerance : options_.tolerance;
+    return metrics.end_point_error <= options_.tolerance && metrics.max_violation <= vt;
   };
   record(0, 0.0, false);
 
@@ -130,12 +131,11 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
     for (int i = 0; i < R; ++i) rank += e[i] > options_.singular_threshold * emax ? 1 : 0;
     bool rank_deficient = rank < nonzero_rows || !(emax > 0);
 
-    double best_norm = std::numeric_limits<double>::infinity();
-    double best_alpha = 0;
-    bool damped = false;
-    for (int attempt = 0; attempt < 2 && best_alpha == 0; ++attempt) {
-      damped = rank_deficient || attempt == 1;
-      const double mu = options_.damping * std::max(emax, 1e-300);
+    // directions: the minimum-norm step and the damped step (the latter
+    // alone when G lost rank)
+    const double mu = options_.damping * std::max(emax, 1e-300);
+    for (int d = 0; d < 2; ++d) {
+      const bool damped = rank_deficient || d == 1;
       for (int i = 0; i < R; ++i) {
         if (damped) {
           f[i] = 1.0 / (std::max(e[i], 0.0) + mu);
@@ -146,29 +146,44 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
       tmp.noalias() = eig.eigenvectors().transpose() * r;
       tmp.array() *= f.array();
       y.noalias() = eig.eigenvectors() * tmp;
-      step.noalias() = Gs.transpose() * y;
-      step.array() *= scale.array();
+      Eigen::VectorXd& dir = d == 0 ? step : step_damped;
+      dir.noalias() = Gs.transpose() * y;
+      dir.array() *= scale.array();
+    }
 
-      // line search: the candidate step length with the largest decrease;
-      // candidates go from long to short and the search stops once |r| grows
-      // again after a decrease (|r| along the step is taken as unimodal)
-      for (double alpha : options_.step_lengths) {
-        trial = lambda - alpha * step;
+    // line search, in stages until one decreases |r| enough: the step, then
+    // the damped step, over the usual step lengths; then both over the short
+    // fallback lengths. Within a stage the length with the largest decrease
+    // wins; lengths go from long to short and the stage stops once |r| grows
+    // again after a decrease (|r| along a direction is taken as unimodal).
+    double best_norm = std::numeric_limits<double>::infinity();
+    double best_alpha = 0;
+    bool damped = false;
+    const double wanted = metrics.residual_norm * (1 - options_.min_relative_decrease);
+    for (int stage = 0; stage < 4 && !(best_norm < wanted); ++stage) {
+      const bool use_damped = rank_deficient || stage % 2 == 1;
+      const Eigen::VectorXd& dir = use_damped ? step_damped : step;
+      const std::vector<double>& lengths =
+          stage < 2 ? options_.step_lengths : options_.fallback_step_lengths;
+      double stage_best = std::numeric_limits<double>::infinity();
+      for (double alpha : lengths) {
+        trial = lambda - alpha * dir;
         const PathMetrics mt = problem.Residual(trial, &ws, r_trial);
         if (!std::isfinite(mt.residual_norm)) continue;
-        if (mt.residual_norm < best_norm) {
-          best_norm = mt.residual_norm;
-          best_alpha = alpha;
-          best = trial;
-        } else if (best_norm < metrics.residual_norm) {
+        if (mt.residual_norm < stage_best) {
+          stage_best = mt.residual_norm;
+          if (mt.residual_norm < best_norm) {
+            best_norm = mt.residual_norm;
+            best_alpha = alpha;
+            damped = use_damped;
+            best = trial;
+          }
+        } else if (stage_best < metrics.residual_norm) {
           break;
         }
       }
-      if (best_norm >= metrics.residual_norm * (1 - options_.min_relative_decrease)) {
-        best_alpha = 0;  // no decrease: retry damped once
-        if (damped) break;
-      }
     }
+    if (!(best_norm < wanted)) best_alpha = 0;
     if (best_alpha == 0) {
       summary.status = rank_deficient ? SolverStatus::kSingular : SolverStatus::kStalled;
       summary.message = rank_deficient ? "G lost rank and the damped step did not decrease |r|"

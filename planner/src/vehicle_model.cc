@@ -191,22 +191,26 @@ void TractorTrailerModel::BodyPose(const Eigen::Ref<const Eigen::VectorXd>& x, i
                                    Eigen::Matrix<double, 2, Eigen::Dynamic>* dp_dx) const {
   // p_k = p_{k-1} - d_k e(theta_{k-1}) - l_k e(theta_k)
   Eigen::Vector2d p(x[kX], x[kY]);
-  if (dp_dx) {
-    dp_dx->setZero();
-    (*dp_dx)(0, kX) = 1;
-    (*dp_dx)(1, kY) = 1;
-  }
   for (int k = 1; k <= body; ++k) {
     const Trailer& tr = trailers_[k - 1];
-    const int ip = kHeading + k - 1, ih = kHeading + k;
-    p -= tr.hitch_offset * E(x[ip]) + tr.length * E(x[ih]);
-    if (dp_dx) {
-      dp_dx->col(ip) -= tr.hitch_offset * N(x[ip]);
-      dp_dx->col(ih) -= tr.length * N(x[ih]);
-    }
+    p -= tr.hitch_offset * E(x[kHeading + k - 1]) + tr.length * E(x[kHeading + k]);
   }
   *p_W = p;
   if (heading) *heading = x[kHeading + body];
+  if (dp_dx) BodyPoseJacobian(x, body, *dp_dx);
+}
+
+void TractorTrailerModel::BodyPoseJacobian(const Eigen::Ref<const Eigen::VectorXd>& x, int body,
+                                           Eigen::Ref<Eigen::Matrix2Xd> dp_dx) const {
+  dp_dx.setZero();
+  dp_dx(0, kX) = 1;
+  dp_dx(1, kY) = 1;
+  for (int k = 1; k <= body; ++k) {
+    const Trailer& tr = trailers_[k - 1];
+    const int ip = kHeading + k - 1, ih = kHeading + k;
+    dp_dx.col(ip) -= tr.hitch_offset * N(x[ip]);
+    dp_dx.col(ih) -= tr.length * N(x[ih]);
+  }
 }
 
 }  // namespace pathwarp

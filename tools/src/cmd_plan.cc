@@ -9,6 +9,7 @@
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/planner/solver.h"
+#include "pathwarp/tools/figures.h"
 #include "pathwarp/tools/plan_chain.h"
 #include "pathwarp/tools/plan_io.h"
 
@@ -52,8 +53,9 @@ int RunPlan(const PlanOptions& options) {
   std::cout << "  wrote " << json_path << " and " << csv_path << "\n";
 
   if (options.figures) {
-    std::cerr << "figures: not implemented yet\n";
-    return kExitInternal;
+    WritePlanFigures(scenario, plan, dir.string());
+    std::cout << "  wrote " << (dir / "path.png").string() << ", " << (dir / "angles.png").string()
+              << " (and .svg)\n";
   }
   return s.status == SolverStatus::kConverged ? kExitSuccess : kExitInfeasible;
 }

@@ -15,6 +15,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pathwarp/planner/body_geometry.h"
@@ -258,8 +259,8 @@ void DrawGrid(cairo_t* cr, const Frame& f, double x_step, double y_step, const L
 }
 
 // frame, ticks, tick labels and axis labels (over the data)
-void DrawAxes(cairo_t* cr, const Frame& f, double x_step, double y_step,
-              const std::string& x_label, const std::string& y_label, const Layout& layout) {
+void DrawAxes(cairo_t* cr, const Frame& f, double x_step, double y_step, const std::string& x_label,
+              const std::string& y_label, const Layout& layout) {
   cairo_save(cr);
   SetColor(cr, kAxis);
   cairo_set_line_width(cr, 1.2 * layout.u);
@@ -331,8 +332,7 @@ void DrawLegend(cairo_t* cr, const Frame& f, const std::vector<LegendEntry>& ent
     cairo_restore(cr);
     SetColor(cr, kText);
     SetFont(cr, layout.legend_size);
-    DrawText(cr, e.label, x + sample_w + 8 * layout.u, y + row / 2, HAlign::kLeft,
-             VAlign::kMiddle);
+    DrawText(cr, e.label, x + sample_w + 8 * layout.u, y + row / 2, HAlign::kLeft, VAlign::kMiddle);
     y += row;
   }
   if (!note.empty()) {
@@ -365,6 +365,17 @@ void DrawLegend(cairo_t* cr, const Frame& f, const std::vector<LegendEntry>& ent
   }
 }
 
+// widens layout->right so that the longest legend label fits, within 14% to
+// 40% of the figure's width
+void FitLegend(cairo_t* cr, const std::vector<LegendEntry>& entries, const FigureOptions& options,
+               Layout* layout) {
+  SetFont(cr, layout->legend_size);
+  double text = 0;
+  for (const LegendEntry& e : entries) text = std::max(text, TextWidth(cr, e.label));
+  const double needed = (14 + 26 + 8 + 14) * layout->u + text;
+  layout->right = std::clamp(needed, 0.14 * options.width, 0.4 * options.width);
+}
+
 // "converged, 9 iterations, end-point error 0.004, max violation 0 (inch)"
 std::string StatusLine(const Scenario& scenario, const Plan& plan) {
   const SolverSummary& s = plan.summary;
@@ -389,9 +400,8 @@ void CheckInput(const Scenario& scenario, const Plan& plan, const FigureOptions&
   };
   if (plan.t.size() < 1) throw std::invalid_argument("figures: the plan has no path points");
   if (plan.states.rows() != plan.t.size() || plan.states.cols() != n) {
-    throw std::invalid_argument("figures: plan.states: expected " +
-                                std::to_string(plan.t.size()) + " x " + std::to_string(n) +
-                                ", got " + shape(plan.states));
+    throw std::invalid_argument("figures: plan.states: expected " + std::to_string(plan.t.size()) +
+                                " x " + std::to_string(n) + ", got " + shape(plan.states));
   }
   if (scenario.start.size() != n) {
     throw std::invalid_argument("figures: scenario.start: expected " + std::to_string(n) +
@@ -425,22 +435,24 @@ void PolygonPath(cairo_t* cr, const Frame& f, const Polygon& p) {
 // the path figure
 
 // everything the path figure shows, in data coordinates
-struct PathData {
+struct PathFigureData {
   int num_bodies = 1;
-  std::vector<int> outline_rows;                 // path points with an outline
-  std::vector<std::vector<Polygon>> outlines;    // [row][body], empty polygon: not finite
+  std::vector<int> outline_rows;                     // path points with an outline
+  std::vector<std::vector<Polygon>> outlines;        // [row][body], empty polygon: not finite
   std::vector<std::vector<Eigen::Vector2d>> traces;  // [body]: finite axle midpoints
-  std::vector<Polygon> start, goal;              // [body]
-  Eigen::AlignedBox2d frame;                     // data range to show
+  // arrows on the tractor's trace: position and unit direction of motion
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> arrows;
+  std::vector<Polygon> start, goal;  // [body]
+  Eigen::AlignedBox2d frame;         // data range to show
 };
 
-PathData ComputePathData(const Scenario& scenario, const Plan& plan,
-                         const FigureOptions& options) {
+PathFigureData ComputePathData(const Scenario& scenario, const Plan& plan,
+                               const FigureOptions& options) {
   const TractorTrailerModel model(scenario.vehicle);
   const std::vector<BodyRectangle> rects = BodyRectangles(scenario.vehicle);
   const int n = model.num_states();
   const int rows = static_cast<int>(plan.states.rows());
-  PathData d;
+  PathFigureData d;
   d.num_bodies = model.num_bodies();
 
   // outlines at every path point (for the swept area) and the traces
@@ -465,6 +477,18 @@ PathData ComputePathData(const Scenario& scenario, const Plan& plan,
   }
   for (int i = 0; i < rows; i += options.outline_interval) d.outline_rows.push_back(i);
   if (d.outline_rows.back() != rows - 1) d.outline_rows.push_back(rows - 1);
+
+  // direction arrows at every other outline, from central differences of the
+  // tractor's axle midpoint; none where it stands still
+  const int arrow_interval = std::max(2, options.outline_interval * 2);
+  for (int i = arrow_interval / 2; i + 1 < rows; i += arrow_interval) {
+    const Eigen::Vector2d a = plan.states.block<1, 2>(i - 1, 0).transpose();
+    const Eigen::Vector2d b = plan.states.block<1, 2>(i + 1, 0).transpose();
+    const Eigen::Vector2d p = plan.states.block<1, 2>(i, 0).transpose();
+    const Eigen::Vector2d direction = b - a;
+    if (!direction.allFinite() || !p.allFinite() || direction.norm() < 1e-9) continue;
+    d.arrows.emplace_back(p, direction.normalized());
+  }
 
   // start and goal poses
   for (int b = 0; b < d.num_bodies; ++b) {
@@ -516,12 +540,88 @@ Frame EqualAspectFrame(Frame f, const Eigen::AlignedBox2d& box) {
   return f;
 }
 
-void DrawPath(cairo_t* cr, const Scenario& scenario, const Plan& plan,
-              const FigureOptions& options, const PathData& d) {
-  const Layout layout(options);
+void DrawPath(cairo_t* cr, const Scenario& scenario, const Plan& plan, const FigureOptions& options,
+              const PathFigureData& d) {
+  Layout layout(options);
+  const double u = layout.u;
+  const int rows = static_cast<int>(plan.states.rows());
+
+  // the legend, first: its width sets the plot's
+  std::vector<LegendEntry> entries;
+  for (int b = 0; b < d.num_bodies; ++b) {
+    const FigureColor c = BodyColor(b);
+    const std::string name = b > 0               ? "trailer " + std::to_string(b)
+                             : d.num_bodies == 1 ? "car"
+                                                 : "tractor";
+    entries.push_back({name, [c, u](cairo_t* cr, double x, double y, double w, double h) {
+                         cairo_rectangle(cr, x + 0.5 * u, y, w - u, h);
+                         SetColor(cr, c);
+                         cairo_set_line_width(cr, 1.5 * u);
+                         cairo_stroke(cr);
+                       }});
+  }
+  entries.push_back(
+      {"axle midpoint paths",
+       [u, bodies = d.num_bodies](cairo_t* cr, double x, double y, double w, double h) {
+         const int count = std::min(bodies, 2);
+         for (int b = 0; b < count; ++b) {
+           const double yy = count == 1 ? y + h / 2 : y + h * (b == 0 ? 0.3 : 0.7);
+           cairo_move_to(cr, x, yy);
+           cairo_line_to(cr, x + w, yy);
+           SetColor(cr, BodyColor(b), 0.9);
+           cairo_set_line_width(cr, 1.8 * u);
+           cairo_stroke(cr);
+         }
+       }});
+  if (!d.arrows.empty()) {
+    entries.push_back(
+        {"direction of motion", [u](cairo_t* cr, double x, double y, double w, double h) {
+           const double yy = y + h / 2;
+           cairo_move_to(cr, x, yy);
+           cairo_line_to(cr, x + w - 6 * u, yy);
+           SetColor(cr, BodyColor(0), 0.9);
+           cairo_set_line_width(cr, 1.8 * u);
+           cairo_stroke(cr);
+           cairo_move_to(cr, x + w, yy);
+           cairo_line_to(cr, x + w - 11 * u, yy - 4.5 * u);
+           cairo_line_to(cr, x + w - 11 * u, yy + 4.5 * u);
+           cairo_close_path(cr);
+           SetColor(cr, BodyColor(0));
+           cairo_fill(cr);
+         }});
+  }
+  entries.push_back({"start", [u](cairo_t* cr, double x, double y, double w, double h) {
+                       cairo_rectangle(cr, x + 0.5 * u, y, w - u, h);
+                       SetColor(cr, kStartColor, 0.25);
+                       cairo_fill_preserve(cr);
+                       SetColor(cr, kStartColor, 0.9);
+                       cairo_set_line_width(cr, 1.5 * u);
+                       cairo_stroke(cr);
+                     }});
+  entries.push_back({"goal", [u](cairo_t* cr, double x, double y, double w, double h) {
+                       const double dashes[] = {5 * u, 3 * u};
+                       cairo_rectangle(cr, x + 0.5 * u, y, w - u, h);
+                       SetColor(cr, kGoalColor);
+                       cairo_set_line_width(cr, 1.8 * u);
+                       cairo_set_dash(cr, dashes, 2, 0);
+                       cairo_stroke(cr);
+                     }});
+  if (!scenario.obstacles.empty()) {
+    entries.push_back({"obstacle", [u](cairo_t* cr, double x, double y, double w, double h) {
+                         cairo_rectangle(cr, x + 0.5 * u, y, w - u, h);
+                         SetColor(cr, kObstacleFill);
+                         cairo_fill_preserve(cr);
+                         SetColor(cr, kObstacleEdge);
+                         cairo_set_line_width(cr, 1.5 * u);
+                         cairo_stroke(cr);
+                       }});
+  }
+  const std::string note = "outlines at " + std::to_string(d.outline_rows.size()) + " of " +
+                           std::to_string(rows) +
+                           " path points, fainter earlier; the last one wide";
+  FitLegend(cr, entries, options, &layout);
   const Frame f = EqualAspectFrame(layout.PlotArea(options), d.frame);
   const double step = NiceStep(std::max(f.x1 - f.x0, f.y1 - f.y0), 9);
-  const double u = layout.u;
 
   FillBackground(cr);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
@@ -570,29 +670,52 @@ void DrawPath(cairo_t* cr, const Scenario& scenario, const Plan& plan,
     cairo_stroke(cr);
   }
 
-  // outlines at intervals, fainter early on so that the direction of motion shows
-  const int rows = static_cast<int>(plan.states.rows());
+  // outlines at intervals, fainter early on so that the direction of motion
+  // shows; the last one wide and filled
   for (int i : d.outline_rows) {
     const double progress = rows > 1 ? static_cast<double>(i) / (rows - 1) : 1.0;
+    const bool last = i == rows - 1;
     for (int b = 0; b < d.num_bodies; ++b) {
       const Polygon& p = d.outlines[i][b];
       if (!AllFinite(p)) continue;
       PolygonPath(cr, f, p);
-      SetColor(cr, BodyColor(b), 0.35 + 0.65 * progress);
-      cairo_set_line_width(cr, (i == rows - 1 ? 2.0 : 1.2) * u);
+      if (last) {
+        SetColor(cr, BodyColor(b), 0.12);
+        cairo_fill_preserve(cr);
+      }
+      SetColor(cr, BodyColor(b), 0.3 + 0.7 * progress);
+      cairo_set_line_width(cr, (last ? 3.2 : 1.2) * u);
       cairo_stroke(cr);
     }
   }
 
-  // the goal, dashed on top
-  const double dashes[] = {6 * u, 4 * u};
+  // the goal, dashed and narrower than the last outline: when the plan
+  // reaches it, the red dashes run along the middle of that outline
+  const double dashes[] = {7 * u, 4 * u};
   for (const Polygon& p : d.goal) {
     if (!AllFinite(p)) continue;
     PolygonPath(cr, f, p);
     SetColor(cr, kGoalColor);
-    cairo_set_line_width(cr, 1.8 * u);
+    cairo_set_line_width(cr, 1.6 * u);
     cairo_set_dash(cr, dashes, 2, 0);
     cairo_stroke(cr);
+  }
+  cairo_set_dash(cr, nullptr, 0, 0);
+
+  // direction-of-motion arrowheads on the tractor's trace
+  for (const auto& [p, e] : d.arrows) {
+    const Eigen::Vector2d tip(f.X(p.x()), f.Y(p.y()));
+    const Eigen::Vector2d along(e.x(), -e.y());  // device frame: y down
+    const Eigen::Vector2d across(-along.y(), along.x());
+    const double length = 11 * u, half_width = 4.5 * u;
+    const Eigen::Vector2d front = tip + 0.5 * length * along;
+    const Eigen::Vector2d back = tip - 0.5 * length * along;
+    cairo_move_to(cr, front.x(), front.y());
+    cairo_line_to(cr, back.x() + half_width * across.x(), back.y() + half_width * across.y());
+    cairo_line_to(cr, back.x() - half_width * across.x(), back.y() - half_width * across.y());
+    cairo_close_path(cr);
+    SetColor(cr, BodyColor(0));
+    cairo_fill(cr);
   }
   cairo_set_dash(cr, nullptr, 0, 0);
   cairo_restore(cr);
@@ -602,58 +725,6 @@ void DrawPath(cairo_t* cr, const Scenario& scenario, const Plan& plan,
   DrawTitle(cr, ScenarioName(scenario, plan) + ": path", StatusLine(scenario, plan), options,
             layout);
 
-  // legend
-  std::vector<LegendEntry> entries;
-  for (int b = 0; b < d.num_bodies; ++b) {
-    const FigureColor c = BodyColor(b);
-    entries.push_back({b == 0 ? "tractor" : "trailer " + std::to_string(b),
-                       [c, u](cairo_t* cr, double x, double y, double w, double h) {
-                         cairo_rectangle(cr, x + 0.5 * u, y, w - u, h);
-                         SetColor(cr, c);
-                         cairo_set_line_width(cr, 1.5 * u);
-                         cairo_stroke(cr);
-                       }});
-  }
-  entries.push_back({"axle midpoint paths", [u](cairo_t* cr, double x, double y, double w,
-                                                double h) {
-                       for (int b = 0; b < 2; ++b) {
-                         const double yy = y + h * (b == 0 ? 0.3 : 0.7);
-                         cairo_move_to(cr, x, yy);
-                         cairo_line_to(cr, x + w, yy);
-                         SetColor(cr, BodyColor(b), 0.9);
-                         cairo_set_line_width(cr, 1.8 * u);
-                         cairo_stroke(cr);
-                       }
-                     }});
-  entries.push_back({"start", [u](cairo_t* cr, double x, double y, double w, double h) {
-                       cairo_rectangle(cr, x + 0.5 * u, y, w - u, h);
-                       SetColor(cr, kStartColor, 0.25);
-                       cairo_fill_preserve(cr);
-                       SetColor(cr, kStartColor, 0.9);
-                       cairo_set_line_width(cr, 1.5 * u);
-                       cairo_stroke(cr);
-                     }});
-  entries.push_back({"goal", [u](cairo_t* cr, double x, double y, double w, double h) {
-                       const double dashes[] = {5 * u, 3 * u};
-                       cairo_rectangle(cr, x + 0.5 * u, y, w - u, h);
-                       SetColor(cr, kGoalColor);
-                       cairo_set_line_width(cr, 1.8 * u);
-                       cairo_set_dash(cr, dashes, 2, 0);
-                       cairo_stroke(cr);
-                     }});
-  if (!scenario.obstacles.empty()) {
-    entries.push_back({"obstacle", [u](cairo_t* cr, double x, double y, double w, double h) {
-                         cairo_rectangle(cr, x + 0.5 * u, y, w - u, h);
-                         SetColor(cr, kObstacleFill);
-                         cairo_fill_preserve(cr);
-                         SetColor(cr, kObstacleEdge);
-                         cairo_set_line_width(cr, 1.5 * u);
-                         cairo_stroke(cr);
-                       }});
-  }
-  const std::string note = "outlines at " + std::to_string(d.outline_rows.size()) + " of " +
-                           std::to_string(rows) +
-                           " path points, fainter earlier; the last one bold";
   DrawLegend(cr, f, entries, note, layout);
 }
 
@@ -691,15 +762,15 @@ std::vector<AngleSeries> ComputeAngles(const Scenario& scenario, const Plan& pla
   series.push_back(std::move(steering));
 
   for (int k = 1; k <= model.num_trailers(); ++k) {
-    AngleSeries jackknife{"jackknife \u03b8" + std::to_string(k - 1) + " \u2212 \u03b8" +
-                              std::to_string(k),
-                          BodyColor(k),
-                          {},
-                          to_degrees(limits.jackknife),
-                          1};
+    AngleSeries jackknife{
+        "jackknife \u03b8" + std::to_string(k - 1) + " \u2212 \u03b8" + std::to_string(k),
+        BodyColor(k),
+        {},
+        to_degrees(limits.jackknife),
+        1};
     for (int i = 0; i < rows; ++i) {
-      const double diff = plan.states(i, model.heading_index(k - 1)) -
-                          plan.states(i, model.heading_index(k));
+      const double diff =
+          plan.states(i, model.heading_index(k - 1)) - plan.states(i, model.heading_index(k));
       jackknife.degrees.push_back(WrapAngle(diff) * kDeg);
     }
     series.push_back(std::move(jackknife));
@@ -729,8 +800,51 @@ std::string FormatDegrees(double deg) {
 
 void DrawAngles(cairo_t* cr, const Scenario& scenario, const Plan& plan,
                 const FigureOptions& options, const std::vector<AngleSeries>& series) {
-  const Layout layout(options);
+  Layout layout(options);
   const double u = layout.u;
+
+  // legend: the curves, then each limit once
+  std::vector<LegendEntry> entries;
+  for (const AngleSeries& s : series) {
+    const FigureColor c = s.color;
+    entries.push_back({s.label, [c, u](cairo_t* cr, double x, double y, double w, double h) {
+                         cairo_move_to(cr, x, y + h / 2);
+                         cairo_line_to(cr, x + w, y + h / 2);
+                         SetColor(cr, c);
+                         cairo_set_line_width(cr, 2.2 * u);
+                         cairo_stroke(cr);
+                       }});
+  }
+  const char* group_names[] = {"steering", "jackknife", "trailer steering"};
+  for (int group = 0; group < 3; ++group) {
+    std::vector<FigureColor> colors;
+    std::optional<double> limit;
+    for (const AngleSeries& s : series) {
+      if (s.limit_group != group || !s.limit || !std::isfinite(*s.limit)) continue;
+      colors.push_back(s.color);
+      limit = std::abs(*s.limit);
+    }
+    if (!limit) continue;
+    entries.push_back({std::string(group_names[group]) + " limit \u00b1" + FormatDegrees(*limit),
+                       [colors, u](cairo_t* cr, double x, double y, double w, double h) {
+                         const double on = 6 * u, off = 3 * u;
+                         const int count = static_cast<int>(colors.size());
+                         for (int i = 0; i < count; ++i) {
+                           const double dashes[] = {on, off + (count - 1) * (on + off)};
+                           cairo_set_dash(cr, dashes, 2, -i * (on + off));
+                           cairo_move_to(cr, x, y + h / 2);
+                           cairo_line_to(cr, x + w, y + h / 2);
+                           SetColor(cr, colors[i]);
+                           cairo_set_line_width(cr, 1.6 * u);
+                           cairo_stroke(cr);
+                         }
+                       }});
+  }
+  std::string note;
+  bool any_limit = false;
+  for (const AngleSeries& s : series) any_limit = any_limit || s.limit.has_value();
+  if (!any_limit) note = "no angle limits in this scenario";
+  FitLegend(cr, entries, options, &layout);
   Frame f = layout.PlotArea(options);
   const int rows = static_cast<int>(plan.states.rows());
 
@@ -829,48 +943,6 @@ void DrawAngles(cairo_t* cr, const Scenario& scenario, const Plan& plan,
   DrawTitle(cr, ScenarioName(scenario, plan) + ": angles", StatusLine(scenario, plan), options,
             layout);
 
-  // legend: the curves, then each limit once
-  std::vector<LegendEntry> entries;
-  for (const AngleSeries& s : series) {
-    const FigureColor c = s.color;
-    entries.push_back({s.label, [c, u](cairo_t* cr, double x, double y, double w, double h) {
-                         cairo_move_to(cr, x, y + h / 2);
-                         cairo_line_to(cr, x + w, y + h / 2);
-                         SetColor(cr, c);
-                         cairo_set_line_width(cr, 2.2 * u);
-                         cairo_stroke(cr);
-                       }});
-  }
-  const char* group_names[] = {"steering", "jackknife", "trailer steering"};
-  for (int group = 0; group < 3; ++group) {
-    std::vector<FigureColor> colors;
-    std::optional<double> limit;
-    for (const AngleSeries& s : series) {
-      if (s.limit_group != group || !s.limit || !std::isfinite(*s.limit)) continue;
-      colors.push_back(s.color);
-      limit = std::abs(*s.limit);
-    }
-    if (!limit) continue;
-    entries.push_back(
-        {std::string(group_names[group]) + " limit \u00b1" + FormatDegrees(*limit),
-         [colors, u](cairo_t* cr, double x, double y, double w, double h) {
-           const double on = 6 * u, off = 3 * u;
-           const int count = static_cast<int>(colors.size());
-           for (int i = 0; i < count; ++i) {
-             const double dashes[] = {on, off + (count - 1) * (on + off)};
-             cairo_set_dash(cr, dashes, 2, -i * (on + off));
-             cairo_move_to(cr, x, y + h / 2);
-             cairo_line_to(cr, x + w, y + h / 2);
-             SetColor(cr, colors[i]);
-             cairo_set_line_width(cr, 1.6 * u);
-             cairo_stroke(cr);
-           }
-         }});
-  }
-  std::string note;
-  bool any_limit = false;
-  for (const AngleSeries& s : series) any_limit = any_limit || s.limit.has_value();
-  if (!any_limit) note = "no angle limits in this scenario";
   DrawLegend(cr, f, entries, note, layout);
 }
 
@@ -897,7 +969,7 @@ FigureColor BodyColor(int body) {
 RenderedFigure RenderPathFigure(const Scenario& scenario, const Plan& plan,
                                 const FigureOptions& options) {
   CheckInput(scenario, plan, options);
-  const PathData data = ComputePathData(scenario, plan, options);
+  const PathFigureData data = ComputePathData(scenario, plan, options);
   return Render([&](cairo_t* cr) { DrawPath(cr, scenario, plan, options, data); }, options,
                 "path figure");
 }

@@ -39,6 +39,10 @@ std::vector<BodyPoint> OutlinePoints(const std::vector<BodyRectangle>& rects, in
 void BodyPointPosition(const TractorTrailerModel& model, const BodyPoint& point,
                        const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Vector2d* q_W,
                        Eigen::Matrix<double, 2, Eigen::Dynamic>* dq_dx = nullptr);
+// The same with dq_dx (2 x n) into any buffer; allocates nothing.
+void BodyPointPosition(const TractorTrailerModel& model, const BodyPoint& point,
+                       const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Vector2d* q_W,
+                       Eigen::Ref<Eigen::Matrix2Xd> dq_dx);
 
 // The four world corners of body `body` at state x, counter-clockwise.
 Polygon BodyOutline(const TractorTrailerModel& model, const BodyRectangle& rect,

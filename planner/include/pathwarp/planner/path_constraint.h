@@ -24,6 +24,14 @@ class PathConstraint {
   virtual std::string RowName(int row) const = 0;
   // Penalty weight gamma of the rows.
   virtual double weight() const = 0;
+  // Back-off delta >= 0: the penalty acts on c + delta, so that its flat
+  // bottom (g'(0) = 0) lands inside the feasible set, while feasibility is
+  // still judged on c itself (paper-notes section 7).
+  virtual double margin() const { return 0; }
+  // Scale s > 0 of c: the penalty is g((c + delta) / s), so that a unit of
+  // excursion means the same for lengths and angles (g saturates beyond
+  // about 3, where its slope vanishes).
+  virtual double penalty_scale() const { return 1; }
   // c (num_rows) at state x; when jacobian is true, dc_dx (num_rows x n)
   // too. c > 0 is the excursion into the infeasible region in the
   // constraint's own units (radians, scenario lengths). Allocates nothing.
@@ -41,17 +49,19 @@ class StateBoundConstraint final : public PathConstraint {
     std::vector<std::pair<int, double>> terms;  // (state index, coefficient)
     double bound = 0;                           // > 0
   };
-  StateBoundConstraint(std::vector<Row> rows, double weight);
+  StateBoundConstraint(std::vector<Row> rows, double weight, double margin = 0);
 
   int num_rows() const override { return static_cast<int>(rows_.size()); }
   std::string RowName(int row) const override { return rows_[row].name; }
   double weight() const override { return weight_; }
+  double margin() const override { return margin_; }
   void Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> c,
                 Eigen::Ref<Eigen::MatrixXd> dc_dx, bool jacobian) const override;
 
  private:
   std::vector<Row> rows_;
   double weight_;
+  double margin_;
 };
 
 }  // namespace pathwarp

@@ -47,9 +47,15 @@ struct SolverSummary {
 
 struct SolverOptions {
   double tolerance = 0.01;  // on end-point error and max violation
+  // on max violation at the path points, when positive (default: tolerance);
+  // a tighter value leaves room for excursions between the path points
+  double violation_tolerance = 0;
   int max_iterations = 100;
-  // candidate step lengths of the line search; the best one is taken
+  // candidate step lengths of the line search (long to short); the best one
+  // is taken. When neither the step nor the damped step decreases |r| over
+  // these, the fallback lengths are tried.
   std::vector<double> step_lengths = {1.0, 0.7, 0.5, 0.35, 0.25, 0.125, 0.0625, 0.03125};
+  std::vector<double> fallback_step_lengths = {1.0 / 64, 1.0 / 128, 1.0 / 256, 1.0 / 1024};
   // G G^T is treated as rank-deficient when its smallest eigenvalue is below
   // singular_threshold times its largest; the step is then damped by
   // damping times the largest eigenvalue.

@@ -126,6 +126,10 @@ class TractorTrailerModel final : public KinematicModel {
   // dp_dx is not null it receives dp_W/dx (2 x n, preallocated).
   void BodyPose(const Eigen::Ref<const Eigen::VectorXd>& x, int body, Eigen::Vector2d* p_W,
                 double* heading, Eigen::Matrix<double, 2, Eigen::Dynamic>* dp_dx = nullptr) const;
+  // dp_W/dx of body b's axle midpoint (2 x n) into any 2 x n buffer (e.g. on
+  // the stack); allocates nothing.
+  void BodyPoseJacobian(const Eigen::Ref<const Eigen::VectorXd>& x, int body,
+                        Eigen::Ref<Eigen::Matrix2Xd> dp_dx) const;
 
  private:
   double wheelbase_;

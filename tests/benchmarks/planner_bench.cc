@@ -1,0 +1,85 @@
+// Planner benchmarks: one Jacobian evaluation (state + forward sensitivities
+// of the docking vehicle), the whole solves of the paper's cases, and the
+// contour-map build. Run: build/bin/pathwarp_bench --benchmark_filter=Plan
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "pathwarp/planner/contour_map.h"
+#include "pathwarp/planner/path_integrator.h"
+#include "pathwarp/planner/path_problem.h"
+#include "pathwarp/planner/plan_scenario.h"
+#include "pathwarp/planner/vehicle_model.h"
+#include "pathwarp/tools/plan_chain.h"
+#include "pathwarp/tools/scenario_loader.h"
+
+namespace pathwarp {
+namespace {
+
+std::string ScenarioPath(const std::string& name) {
+  return std::string(PATHWARP_SOURCE_DIR) + "/scenarios/" + name + ".yaml";
+}
+
+// dx(t_j)/dlambda at all 101 path points, 41 terms per input, 5 states
+void BM_PlanJacobianEvaluation(benchmark::State& state) {
+  const Scenario s = LoadScenario(ScenarioPath("tt-dock-free"));
+  const TractorTrailerModel model(s.vehicle);
+  const PathIntegrator in(model, s.planner.harmonics, s.planner.path_points, 2);
+  const PathProblem problem(in, s.start, s.goal);
+  PathWorkspace ws = problem.CreateWorkspace();
+  const Plan plan = PlanScenario(s);
+  Eigen::VectorXd lambda(in.num_parameters());
+  for (int i = 0; i < in.num_inputs(); ++i) {
+    lambda.segment(i * in.basis().size(), in.basis().size()) = plan.coefficients.row(i).transpose();
+  }
+  Eigen::VectorXd r(problem.num_residuals());
+  Eigen::MatrixXd G(problem.num_residuals(), problem.num_parameters());
+  for (auto _ : state) {
+    problem.ResidualAndJacobian(lambda, &ws, r, G);
+    benchmark::DoNotOptimize(G.data());
+  }
+}
+BENCHMARK(BM_PlanJacobianEvaluation)->Unit(benchmark::kMicrosecond);
+
+// a whole solve from the scenario's initial guess (chained scenarios plan
+// their source first, outside the timing)
+void BM_PlanSolve(benchmark::State& state, const std::string& name) {
+  Scenario s = LoadScenario(ScenarioPath(name));
+  Eigen::MatrixXd initial;
+  const bool chained = !s.planner.initial_guess.from_scenario.empty();
+  if (chained)
+    initial = PlanScenarioFile(ScenarioPath(s.planner.initial_guess.from_scenario)).coefficients;
+  int iterations = 0;
+  for (auto _ : state) {
+    const Plan p = PlanScenario(s, chained ? &initial : nullptr);
+    iterations = p.summary.iterations;
+    benchmark::DoNotOptimize(p.coefficients.data());
+  }
+  state.counters["iterations"] = iterations;
+}
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_free, std::string("tt-dock-free"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_limits, std::string("tt-dock-limits"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_collision, std::string("tt-dock-collision"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_limits, std::string("stt-dock-limits"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_collision, std::string("stt-dock-collision"))
+    ->Unit(benchmark::kMillisecond);
+
+// the dock's contour map at the planner's resolution (1 in) and margin
+void BM_PlanContourMapBuild(benchmark::State& state) {
+  const Scenario s = LoadScenario(ScenarioPath("tt-dock-collision"));
+  ContourMapOptions o;
+  o.resolution = s.vehicle.tractor.width / 22.0;
+  o.margin = s.vehicle.tractor.width * 0.5 / 22.0;
+  for (auto _ : state) {
+    const ContourMap map(s.obstacles, o);
+    benchmark::DoNotOptimize(&map);
+  }
+}
+BENCHMARK(BM_PlanContourMapBuild)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace pathwarp
