@@ -11,6 +11,7 @@ vehicle:
     rear_overhang: 11
     wheel_radius: 4
     track: 18
+    max_steering: 30         # the steering linkage stops at 30 deg (bicycle angle)
   trailers:
     - hitch_offset: 12.25
       length: 39
@@ -18,6 +19,7 @@ vehicle:
       rear_overhang: 8
       body_length: 47
       steerable: true
+      max_steering: 30
 start: {x: 0, y: 0, heading: 0, steering: 0, trailers: [0], trailer_steering: [0]}
 # trailer axle at (80, -31.25), its rear edge at y = -39.25: inside the bay
 goal: {x: 80, y: 20, heading: 90, steering: 0, trailers: [90], trailer_steering: [0]}

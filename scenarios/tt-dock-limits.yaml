@@ -12,6 +12,7 @@ vehicle:
     rear_overhang: 11
     wheel_radius: 4
     track: 18
+    max_steering: 30         # the steering linkage stops at 30 deg (bicycle angle)
   trailers:
     - hitch_offset: 12.25
       length: 39

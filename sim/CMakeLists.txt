@@ -1,5 +1,10 @@
 # pathwarp::sim: MuJoCo model generation, replay, metrics and rendering.
 find_package(mujoco REQUIRED)
+# off-screen rendering (OSMesa), video (FFmpeg libraries) and stills (libpng)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
+find_package(PNG REQUIRED)
 
 file(GLOB PATHWARP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 if(PATHWARP_SIM_SOURCES)
@@ -13,6 +18,7 @@ if(PATHWARP_SIM_SOURCES)
   target_include_directories(pathwarp_sim PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(pathwarp_sim PUBLIC pathwarp::planner mujoco::mujoco)
+  target_link_libraries(pathwarp_sim PUBLIC pathwarp::planner mujoco::mujoco
+    PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG)
   pathwarp_warnings(pathwarp_sim)
 endif()

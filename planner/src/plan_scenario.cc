@@ -16,8 +16,10 @@
 #include "pathwarp/planner/solver.h"
 #include "pathwarp/planner/vehicle_model.h"
 
+#include <cstdlib>
 namespace pathwarp {
 namespace {
+double TUNE(const char* n, double d) { const char* v = std::getenv(n); return v ? std::atof(v) : d; }
 
 std::string Num(double v) {
   std::ostringstream s;
@@ -165,7 +167,7 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
   std::unique_ptr<StateBoundConstraint> limits;
   std::vector<const PathConstraint*> constraints;
   if (!rows.empty()) {
-    limits = std::make_unique<StateBoundConstraint>(std::move(rows), kLimitWeight, kLimitMargin);
+    limits = std::make_unique<StateBoundConstraint>(std::move(rows), TUNE("LW", kLimitWeight), TUNE("LM", kLimitMargin));
     constraints.push_back(limits.get());
   }
 
@@ -192,7 +194,7 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
     const std::vector<BodyRectangle> rects = BodyRectangles(s.vehicle);
     collision = std::make_unique<CollisionConstraint>(
         model, map, OutlinePoints(rects, s.collision_points), rects, std::move(vertices),
-        kCollisionWeight, mo.margin, kCollisionScalePerWidth * s.vehicle.tractor.width);
+        TUNE("CW", kCollisionWeight), mo.margin, TUNE("CS", kCollisionScalePerWidth) * s.vehicle.tractor.width);
     constraints.push_back(collision.get());
   }
 
@@ -237,6 +239,8 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
   options.tolerance = s.planner.tolerance;
   options.max_iterations = s.planner.max_iterations;
   options.violation_tolerance = kPathPointViolationShare * s.planner.tolerance;
+  options.penalty_newton_factor = TUNE("PF", 1.0);
+  if (const char* v = std::getenv("NUS")) { options.damping_factors.clear(); std::string t(v); size_t p0 = 0; while (p0 < t.size()) { size_t q = t.find(',', p0); if (q == std::string::npos) q = t.size(); options.damping_factors.push_back(std::atof(t.substr(p0, q - p0).c_str())); p0 = q + 1; } }
   const NewtonSolver solver(problem, options);
   Plan plan;
   plan.summary = solver.Solve(&lambda);

@@ -33,6 +33,10 @@ std::string SolverOptions::Validate() const {
   if (!(singular_threshold > 0 && singular_threshold < 1))
     return "singular_threshold must be in (0, 1)";
   if (!(damping > 0)) return "damping must be positive";
+  if (damping_factors.empty()) return "damping_factors must not be empty";
+  for (double nu : damping_factors) {
+    if (!(nu >= 0) || !std::isfinite(nu)) return "damping_factors must be >= 0 and finite";
+  }
   if (!(min_relative_decrease >= 0 && min_relative_decrease < 1)) {
     return "min_relative_decrease must be in [0, 1)";
   }
@@ -70,9 +74,10 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
 
   // every buffer of the loop
   PathWorkspace ws = problem.CreateWorkspace();
-  Eigen::VectorXd r(R), r_trial(R), y(R), f(R), tmp(R);
+  Eigen::VectorXd r(R), r_trial(R), y(R), f(R), tmp(R), rhs(R), w(R);
+  const int pen0 = problem.num_end_rows(), pen_rows = problem.num_penalty_rows();
   Eigen::MatrixXd G(R, P), Gs(R, P), GGt(R, R);
-  Eigen::VectorXd step(P), step_damped(P), trial(P), best(P);
+  Eigen::VectorXd step(P), trial(P), best(P);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(R);
   SolverSummary summary;
   summary.history.reserve(options_.max_iterations + 1);
@@ -131,56 +136,68 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
     for (int i = 0; i < R; ++i) rank += e[i] > options_.singular_threshold * emax ? 1 : 0;
     bool rank_deficient = rank < nonzero_rows || !(emax > 0);
 
-    // directions: the minimum-norm step and the damped step (the latter
-    // alone when G lost rank)
-    const double mu = options_.damping * std::max(emax, 1e-300);
-    for (int d = 0; d < 2; ++d) {
-      const bool damped = rank_deficient || d == 1;
+    // directions d(nu) = D Gs^T (Gs Gs^T + nu emax I)^+ rhs: nu = 0 is the
+    // minimum-norm Newton step (pseudo-inverse; the damped form with
+    // `damping` when G lost rank), nu > 0 the Levenberg-Marquardt steps
+    // between it and the gradient direction
+    rhs = r;
+    rhs.segment(pen0, pen_rows) *= options_.penalty_newton_factor;
+    w.noalias() = eig.eigenvectors().transpose() * rhs;
+    auto direction = [&](double nu, Eigen::VectorXd& dir) {
+      double mu = nu * std::max(emax, 1e-300);
+      if (nu == 0 && rank_deficient) mu = options_.damping * std::max(emax, 1e-300);
       for (int i = 0; i < R; ++i) {
-        if (damped) {
+        if (mu > 0) {
           f[i] = 1.0 / (std::max(e[i], 0.0) + mu);
         } else {
           f[i] = e[i] > options_.singular_threshold * emax ? 1.0 / e[i] : 0.0;
         }
       }
-      tmp.noalias() = eig.eigenvectors().transpose() * r;
-      tmp.array() *= f.array();
+      tmp = w.cwiseProduct(f);
       y.noalias() = eig.eigenvectors() * tmp;
-      Eigen::VectorXd& dir = d == 0 ? step : step_damped;
       dir.noalias() = Gs.transpose() * y;
       dir.array() *= scale.array();
-    }
+      return mu > 0;
+    };
 
-    // line search, in stages until one decreases |r| enough: the step, then
-    // the damped step, over the usual step lengths; then both over the short
-    // fallback lengths. Within a stage the length with the largest decrease
-    // wins; lengths go from long to short and the stage stops once |r| grows
-    // again after a decrease (|r| along a direction is taken as unimodal).
+    // line search that maximizes the decrease of |r| over the directions and
+    // the step lengths; along each direction the lengths go from long to short
+    // and stop once |r| grows again after a decrease (|r| along a direction is
+    // taken as unimodal). When nothing decreases |r| enough, the Newton and
+    // the damped step are tried over the short fallback lengths.
     double best_norm = std::numeric_limits<double>::infinity();
     double best_alpha = 0;
     bool damped = false;
     const double wanted = metrics.residual_norm * (1 - options_.min_relative_decrease);
-    for (int stage = 0; stage < 4 && !(best_norm < wanted); ++stage) {
-      const bool use_damped = rank_deficient || stage % 2 == 1;
-      const Eigen::VectorXd& dir = use_damped ? step_damped : step;
-      const std::vector<double>& lengths =
-          stage < 2 ? options_.step_lengths : options_.fallback_step_lengths;
-      double stage_best = std::numeric_limits<double>::infinity();
+    auto search = [&](const Eigen::VectorXd& dir, bool dir_damped,
+                      const std::vector<double>& lengths) {
+      double dir_best = std::numeric_limits<double>::infinity();
       for (double alpha : lengths) {
         trial = lambda - alpha * dir;
         const PathMetrics mt = problem.Residual(trial, &ws, r_trial);
         if (!std::isfinite(mt.residual_norm)) continue;
-        if (mt.residual_norm < stage_best) {
-          stage_best = mt.residual_norm;
+        if (mt.residual_norm < dir_best) {
+          dir_best = mt.residual_norm;
           if (mt.residual_norm < best_norm) {
             best_norm = mt.residual_norm;
             best_alpha = alpha;
-            damped = use_damped;
+            damped = dir_damped;
             best = trial;
           }
-        } else if (stage_best < metrics.residual_norm) {
+        } else if (dir_best < metrics.residual_norm) {
           break;
         }
+      }
+    };
+    for (double nu : options_.damping_factors) {
+      if (best_norm < wanted) break;
+      const bool d = direction(nu, step);
+      search(step, d, options_.step_lengths);
+    }
+    if (!(best_norm < wanted)) {
+      for (double nu : {0.0, options_.damping}) {
+        const bool d = direction(nu, step);
+        search(step, d, options_.fallback_step_lengths);
       }
     }
     if (!(best_norm < wanted)) best_alpha = 0;

@@ -110,7 +110,11 @@ VehicleLayout BuildLayout(const Scenario& s, const MjcfOptions& opt,
   tractor.track = tg.track * mpu;
   tractor.wheel_radius = tg.wheel_radius * mpu;
   tractor.steerable = true;
-  tractor.steer_range = SteerRange(tractor.wheelbase, tractor.track, s.limits.steering,
+  // the vehicle's physical steering range when given, else the planner's limit
+  const std::optional<double> steering_range =
+      s.vehicle.tractor.max_steering > 0 ? std::optional<double>(s.vehicle.tractor.max_steering)
+                                         : s.limits.steering;
+  tractor.steer_range = SteerRange(tractor.wheelbase, tractor.track, steering_range,
                                    opt.steering_margin, opt.unlimited_steering_range);
   for (const bool front : {true, false}) {
     for (const bool left : {true, false}) {
@@ -156,8 +160,10 @@ VehicleLayout BuildLayout(const Scenario& s, const MjcfOptions& opt,
     b.wheel_radius = (g.wheel_radius > 0 ? g.wheel_radius : tg.wheel_radius) * mpu;
     b.steerable = g.steerable;
     if (g.steerable) {
-      b.steer_range = SteerRange(b.wheelbase, b.track, s.limits.trailer_steering,
-                                 opt.steering_margin, opt.unlimited_steering_range);
+      b.steer_range = SteerRange(
+          b.wheelbase, b.track,
+          g.max_steering > 0 ? std::optional<double>(g.max_steering) : s.limits.trailer_steering,
+          opt.steering_margin, opt.unlimited_steering_range);
     }
     if (s.limits.jackknife) b.hitch_range = std::abs(*s.limits.jackknife) + opt.hitch_margin;
     for (const bool left : {true, false}) {
@@ -543,7 +549,8 @@ std::string BuildMjcf(const Scenario& s, const Eigen::VectorXd& x0, const MjcfOp
   xml << "  <visual>\n"
          "    <global offwidth=\"1920\" offheight=\"1080\"/>\n"
          "    <quality shadowsize=\"4096\"/>\n"
-         "    <headlight ambient=\"0.3 0.3 0.3\" diffuse=\"0.5 0.5 0.5\"/>\n"
+         "    <headlight ambient=\"0.25 0.25 0.25\" diffuse=\"0.35 0.35 0.35\""
+         " specular=\"0.05 0.05 0.05\"/>\n"
          "  </visual>\n";
   xml << "  <statistic center=\"" << F3(center.x(), center.y(), 0) << "\" extent=\"" << F(extent)
       << "\"/>\n";
@@ -560,20 +567,26 @@ std::string BuildMjcf(const Scenario& s, const Eigen::VectorXd& x0, const MjcfOp
          "    </default>\n"
          "  </default>\n";
   xml << "  <asset>\n"
+         "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.55 0.70 0.88\""
+         " rgb2=\"0.95 0.96 0.98\" width=\"64\" height=\"64\"/>\n"
          "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.82 0.82 0.80\""
          " rgb2=\"0.66 0.68 0.70\" width=\"512\" height=\"512\" mark=\"edge\""
          " markrgb=\"0.5 0.5 0.5\"/>\n"
          "    <material name=\"grid\" texture=\"grid\" texrepeat=\"2 2\" texuniform=\"true\""
          " reflectance=\"0.05\"/>\n"
-         "    <material name=\"tractor\" rgba=\"0.85 0.33 0.18 1\"/>\n"
-         "    <material name=\"trailer\" rgba=\"0.20 0.45 0.80 1\"/>\n"
-         "    <material name=\"wheel\" rgba=\"0.12 0.12 0.12 1\"/>\n"
-         "    <material name=\"obstacle\" rgba=\"0.62 0.60 0.55 1\"/>\n"
+         // chassis half translucent: the wheels sit inside the body box
+         "    <material name=\"tractor\" rgba=\"0.85 0.33 0.18 0.5\" specular=\"0.2\""
+         " shininess=\"0.3\"/>\n"
+         "    <material name=\"trailer\" rgba=\"0.20 0.45 0.80 0.5\" specular=\"0.2\""
+         " shininess=\"0.3\"/>\n"
+         "    <material name=\"wheel\" rgba=\"0.03 0.03 0.03 1\" specular=\"0.1\"/>\n"
+         "    <material name=\"obstacle\" rgba=\"0.70 0.62 0.48 1\" specular=\"0.1\"/>\n"
       << mesh_xml.str() << "  </asset>\n";
   const double camera_height = 1.1 * extent / std::tan(22.5 * kPi / 180);
   xml << "  <worldbody>\n"
       << "    <light name=\"sun\" directional=\"true\" pos=\"" << F3(center.x(), center.y(), 10)
-      << "\" dir=\"0.3 0.2 -1\" diffuse=\"0.6 0.6 0.6\" castshadow=\"true\"/>\n"
+      << "\" dir=\"0.3 0.2 -1\" diffuse=\"0.55 0.55 0.55\" specular=\"0.2 0.2 0.2\""
+         " castshadow=\"true\"/>\n"
       << "    <geom name=\"" << layout.ground_geom << "\" class=\"static\" type=\"plane\" pos=\""
       << F3(center.x(), center.y(), 0) << "\" size=\"" << F3(ground_half.x(), ground_half.y(), 0.25)
       << "\" material=\"grid\"/>\n"

@@ -71,3 +71,44 @@ TEST(PlanScenario, PaperDockingUnconstrainedConverges) {
 
 }  // namespace
 }  // namespace pathwarp
+
+namespace pathwarp {
+namespace {
+
+TEST(PlanScenario, StartInsideAnObstacleIsAClearError) {
+  Scenario s = testing::PaperDockFree();
+  s.obstacles = {{{-5, -5}, {5, -5}, {5, 5}, {-5, 5}}};
+  try {
+    PlanScenario(s);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("start: infeasible"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PlanScenario, GoalBeyondTheSteeringLimitIsAClearError) {
+  Scenario s = testing::PaperDockFree();
+  s.limits.steering = testing::Deg(30);
+  s.goal[2] = testing::Deg(40);
+  try {
+    PlanScenario(s);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("goal: infeasible: steering"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(PlanScenario, SelfIntersectingObstacleIsAClearError) {
+  Scenario s = testing::PaperDockFree();
+  s.obstacles = {{{100, 100}, {120, 120}, {120, 100}, {100, 120}}};  // bow tie
+  try {
+    PlanScenario(s);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("obstacles[0]"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pathwarp

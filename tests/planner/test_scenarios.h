@@ -18,7 +18,7 @@ inline Scenario PaperDockFree() {
   Scenario s;
   s.name = "tt-dock-free";
   s.units = LengthUnit::kInch;
-  s.vehicle.tractor = {26.5, 48, 22, 11, 4, 18, ""};
+  s.vehicle.tractor = {26.5, 48, 22, 11, 4, 18, 0, ""};
   TrailerGeometry tr;
   tr.hitch_offset = 12.25;
   tr.length = 39;

@@ -57,6 +57,7 @@ Scenario DockScenario() {
   s.limits.jackknife = 60 * kDeg;
   s.obstacles = {
       {{63, -42}, {97, -42}, {97, -14}, {92, -14}, {92, -37}, {68, -37}, {68, -14}, {63, -14}}};
+  s.collision_points = 0;  // the dock is scenery: the planner ignores it
   s.planner.harmonics = 20;
   s.planner.path_points = 101;
   for (const auto& [until, speed] : {std::pair{0.333, 150.0}, {0.667, -150.0}, {1.0, 150.0}}) {
@@ -163,6 +164,8 @@ class FiguresTest : public ::testing::Test {
     delete plan_;
     delete scenario_;
   }
+  // a failed SetUpTestSuite must fail every test, not skip it
+  void SetUp() override { ASSERT_NE(plan_, nullptr) << "planning the test scenario failed"; }
   static const Scenario* scenario_;
   static const Plan* plan_;
 };

@@ -29,6 +29,9 @@ Command AddPlanCommand(CLI::App& app);
 // pathwarp model SCENARIO.yaml [-o FILE.xml]
 Command AddModelCommand(CLI::App& app);
 
+// pathwarp replay PLAN.json [-o DIR] [--controller tracking|open-loop] [--timestep S] [--video ...]
+Command AddReplayCommand(CLI::App& app);
+
 }  // namespace pathwarp::cli
 
 #endif  // PATHWARP_TOOLS_SRC_COMMANDS_H_

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   const std::vector<cli::Command> commands = {
       cli::AddPlanCommand(app),
       cli::AddModelCommand(app),
+      cli::AddReplayCommand(app),
   };
 
   try {

@@ -100,6 +100,8 @@ class Loader {
   double Number(const YAML::Node& node, const std::string& key);
   double Positive(const YAML::Node& node, const std::string& key);
   double NonNegative(const YAML::Node& node, const std::string& key);
+  // an angle in degrees in (0, 90), returned in radians
+  double SteeringRange(const YAML::Node& node, const std::string& key);
   int Integer(const YAML::Node& node, const std::string& key, int min_value);
   bool Bool(const YAML::Node& node, const std::string& key);
   std::string String(const YAML::Node& node, const std::string& key);
@@ -180,6 +182,14 @@ double Loader::Positive(const YAML::Node& node, const std::string& key) {
   return value;
 }
 
+double Loader::SteeringRange(const YAML::Node& node, const std::string& key) {
+  const double value = Number(node, key);
+  if (!(value > 0 && value < 90)) {
+    Fail(node, key, "expected an angle in degrees between 0 and 90, got " + Describe(node));
+  }
+  return value * kRadPerDeg;
+}
+
 double Loader::NonNegative(const YAML::Node& node, const std::string& key) {
   const double value = Number(node, key);
   if (value < 0) Fail(node, key, "expected a number >= 0, got " + Describe(node));
@@ -248,9 +258,9 @@ void Loader::LoadVehicle(const YAML::Node& node, VehicleGeometry* vehicle) {
   const Map v = OpenMap(node, "vehicle", {"tractor", "trailers"});
 
   // tractor
-  const Map m =
-      OpenMap(Required(v, "tractor"), "vehicle.tractor",
-              {"wheelbase", "length", "width", "rear_overhang", "wheel_radius", "track", "mesh"});
+  const Map m = OpenMap(Required(v, "tractor"), "vehicle.tractor",
+                        {"wheelbase", "length", "width", "rear_overhang", "wheel_radius", "track",
+                         "max_steering", "mesh"});
   TractorGeometry& t = vehicle->tractor;
   t.wheelbase = Positive(Required(m, "wheelbase"), "vehicle.tractor.wheelbase");
   t.length = Positive(Required(m, "length"), "vehicle.tractor.length");
@@ -262,6 +272,8 @@ void Loader::LoadVehicle(const YAML::Node& node, VehicleGeometry* vehicle) {
                        ? Positive(m.Get("wheel_radius"), "vehicle.tractor.wheel_radius")
                        : 0.18 * t.width;
   t.track = m.Has("track") ? Positive(m.Get("track"), "vehicle.tractor.track") : 0.8 * t.width;
+  if (m.Has("max_steering"))
+    t.max_steering = SteeringRange(m.Get("max_steering"), "vehicle.tractor.max_steering");
   if (m.Has("mesh")) {
     t.mesh = ResolvePath(String(m.Get("mesh"), "vehicle.tractor.mesh"));
     if (!fs::is_regular_file(t.mesh)) {
@@ -276,7 +288,7 @@ void Loader::LoadVehicle(const YAML::Node& node, VehicleGeometry* vehicle) {
     const std::string key = Index("vehicle.trailers", i);
     const Map r = OpenMap(items[i], key,
                           {"hitch_offset", "length", "width", "rear_overhang", "body_length",
-                           "steerable", "wheel_radius", "track", "mesh"});
+                           "steerable", "wheel_radius", "track", "max_steering", "mesh"});
     TrailerGeometry trailer;
     trailer.hitch_offset = Number(Required(r, "hitch_offset"), key + ".hitch_offset");
     trailer.length = Positive(Required(r, "length"), key + ".length");
@@ -291,6 +303,8 @@ void Loader::LoadVehicle(const YAML::Node& node, VehicleGeometry* vehicle) {
                                ? Positive(r.Get("wheel_radius"), key + ".wheel_radius")
                                : t.wheel_radius;
     trailer.track = r.Has("track") ? Positive(r.Get("track"), key + ".track") : t.track;
+    if (r.Has("max_steering"))
+      trailer.max_steering = SteeringRange(r.Get("max_steering"), key + ".max_steering");
     if (r.Has("mesh")) {
       trailer.mesh = ResolvePath(String(r.Get("mesh"), key + ".mesh"));
       if (!fs::is_regular_file(trailer.mesh)) {

@@ -27,7 +27,11 @@ struct TractorGeometry {
   double rear_overhang = 0;  // body's rear edge behind the rear axle
   double wheel_radius = 0;   // used by the physics model
   double track = 0;          // left-right wheel distance
-  std::string mesh;          // optional visual mesh (empty: none)
+  // physical steering range of the vehicle (bicycle angle, radians; 0: not
+  // given, the physics model then uses limits.steering); the planner's own
+  // limit is limits.steering
+  double max_steering = 0;
+  std::string mesh;  // optional visual mesh (empty: none)
 };
 
 struct TrailerGeometry {
@@ -38,7 +42,8 @@ struct TrailerGeometry {
   double body_length = 0;    // body from its rear edge forward
   double wheel_radius = 0;
   double track = 0;
-  bool steerable = false;  // wheels steered by an extra input
+  bool steerable = false;   // wheels steered by an extra input
+  double max_steering = 0;  // physical wheel-angle range of a steerable trailer (rad; 0: not given)
   std::string mesh;
 };
 

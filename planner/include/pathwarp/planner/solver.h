@@ -54,13 +54,20 @@ struct SolverOptions {
   // candidate step lengths of the line search (long to short); the best one
   // is taken. When neither the step nor the damped step decreases |r| over
   // these, the fallback lengths are tried.
-  std::vector<double> step_lengths = {1.0, 0.7, 0.5, 0.35, 0.25, 0.125, 0.0625, 0.03125};
+  std::vector<double> step_lengths = {2.0, 1.4, 1.0, 0.7, 0.5, 0.35, 0.25, 0.125, 0.0625, 0.03125};
   std::vector<double> fallback_step_lengths = {1.0 / 64, 1.0 / 128, 1.0 / 256, 1.0 / 1024};
   // G G^T is treated as rank-deficient when its smallest eigenvalue is below
   // singular_threshold times its largest; the step is then damped by
   // damping times the largest eigenvalue.
   double singular_threshold = 1e-12;
   double damping = 1e-6;
+  // relative Levenberg-Marquardt damping nu of the search directions
+  // D Gs^T (Gs Gs^T + nu emax I)^+ r (emax: the largest eigenvalue of
+  // Gs Gs^T); 0 is the minimum-norm Newton step. The line search goes over
+  // every direction and every step length.
+  std::vector<double> damping_factors = {0.0, 1e-6};
+  // the penalty rows' right-hand side is multiplied by this
+  double penalty_newton_factor = 2.0;
   // iterations without relative residual decrease above this are "stalled"
   double min_relative_decrease = 1e-6;
   // called after every iteration (never allocates on our side)

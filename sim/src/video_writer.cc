@@ -1,0 +1,294 @@
+#include "pathwarp/sim/video_writer.h"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/imgutils.h>
+#include <libavutil/opt.h>
+#include <libavutil/pixdesc.h>
+#include <libswscale/swscale.h>
+}
+#include <unistd.h>
+
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+namespace pathwarp {
+namespace {
+
+std::string AvError(int code) {
+  char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
+  av_strerror(code, buf, sizeof(buf));
+  return buf;
+}
+
+// the requested encoder, or the best available one for MP4
+const AVCodec* FindEncoder(const std::string& name) {
+  if (!name.empty()) return avcodec_find_encoder_by_name(name.c_str());
+  if (const AVCodec* c = avcodec_find_encoder_by_name("libx264")) return c;
+  if (const AVCodec* c = avcodec_find_encoder(AV_CODEC_ID_H264)) return c;
+  return avcodec_find_encoder(AV_CODEC_ID_MPEG4);
+}
+
+}  // namespace
+
+bool VideoOptions::IsValid(std::string* error) const {
+  const auto fail = [error](const std::string& what) {
+    if (error) *error = what;
+    return false;
+  };
+  for (const auto& [name, value] :
+       {std::pair<const char*, int>{"width", width}, {"height", height}}) {
+    if (value < 16 || value > 4096 || value % 2 != 0) {
+      return fail(std::string(name) + ": expected an even number of pixels in 16..4096, got " +
+                  std::to_string(value));
+    }
+  }
+  if (fps < 1 || fps > 240) return fail("fps: expected 1..240, got " + std::to_string(fps));
+  if (crf < 0 || crf > 51) return fail("crf: expected 0..51, got " + std::to_string(crf));
+  if (error) error->clear();
+  return true;
+}
+
+struct VideoWriter::Impl {
+  AVFormatContext* format = nullptr;
+  AVCodecContext* codec = nullptr;
+  AVStream* stream = nullptr;
+  AVFrame* frame = nullptr;
+  AVPacket* packet = nullptr;
+  SwsContext* sws = nullptr;
+
+  ~Impl() {
+    sws_freeContext(sws);
+    av_packet_free(&packet);
+    av_frame_free(&frame);
+    avcodec_free_context(&codec);
+    if (format) {
+      if (format->pb) avio_closep(&format->pb);
+      avformat_free_context(format);
+    }
+  }
+};
+
+VideoWriter::VideoWriter(const std::string& path, const VideoOptions& opt)
+    : path_(path), opt_(opt), impl_(std::make_unique<Impl>()) {
+  std::string error;
+  if (!opt.IsValid(&error)) throw std::invalid_argument("video options: " + error);
+  const AVCodec* encoder = FindEncoder(opt.codec);
+  if (!encoder) {
+    throw std::invalid_argument("video: encoder '" + (opt.codec.empty() ? "h264" : opt.codec) +
+                                "' is not available in this FFmpeg build");
+  }
+  codec_name_ = encoder->name;
+  av_log_set_level(AV_LOG_ERROR);
+  tmp_path_ = path + ".tmp" + std::to_string(getpid());
+  Impl& s = *impl_;
+
+  // container: MP4 whatever the temporary file's name
+  int rc = avformat_alloc_output_context2(&s.format, nullptr, "mp4", tmp_path_.c_str());
+  if (rc < 0 || !s.format) {
+    throw std::runtime_error("video '" + path + "': cannot set up the MP4 muxer: " + AvError(rc));
+  }
+  s.stream = avformat_new_stream(s.format, nullptr);
+  s.codec = avcodec_alloc_context3(encoder);
+  s.frame = av_frame_alloc();
+  s.packet = av_packet_alloc();
+  if (!s.stream || !s.codec || !s.frame || !s.packet) {
+    throw std::runtime_error("video '" + path + "': out of memory");
+  }
+
+  // encoder: yuv420p, BT.709 limited range, a key frame every 2 s
+  AVCodecContext* c = s.codec;
+  c->width = opt.width;
+  c->height = opt.height;
+  c->time_base = AVRational{1, opt.fps};
+  c->framerate = AVRational{opt.fps, 1};
+  c->pix_fmt = AV_PIX_FMT_YUV420P;
+  c->gop_size = 2 * opt.fps;
+  c->color_range = AVCOL_RANGE_MPEG;
+  c->color_primaries = AVCOL_PRI_BT709;
+  c->color_trc = AVCOL_TRC_BT709;
+  c->colorspace = AVCOL_SPC_BT709;
+  if (codec_name_ == "libx264") {
+    av_opt_set(c->priv_data, "preset", opt.preset.c_str(), 0);
+    av_opt_set_int(c->priv_data, "crf", opt.crf, 0);
+  } else {
+    // no constant-quality mode assumed: about 0.2 bit per pixel
+    c->bit_rate = static_cast<int64_t>(0.2 * opt.width * opt.height * opt.fps);
+  }
+  if (s.format->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  rc = avcodec_open2(c, encoder, nullptr);
+  if (rc < 0) {
+    throw std::runtime_error("video '" + path + "': cannot open encoder " + codec_name_ + ": " +
+                             AvError(rc));
+  }
+  rc = avcodec_parameters_from_context(s.stream->codecpar, c);
+  if (rc < 0) throw std::runtime_error("video '" + path + "': " + AvError(rc));
+  s.stream->time_base = c->time_base;
+  s.stream->avg_frame_rate = c->framerate;
+
+  rc = avio_open(&s.format->pb, tmp_path_.c_str(), AVIO_FLAG_WRITE);
+  if (rc < 0) {
+    throw std::runtime_error("cannot open video file '" + path + "' for writing: " + AvError(rc));
+  }
+  rc = avformat_write_header(s.format, nullptr);
+  if (rc < 0) {
+    avio_closep(&s.format->pb);
+    std::remove(tmp_path_.c_str());
+    throw std::runtime_error("video '" + path + "': cannot write the MP4 header: " + AvError(rc));
+  }
+
+  s.frame->format = c->pix_fmt;
+  s.frame->width = c->width;
+  s.frame->height = c->height;
+  rc = av_frame_get_buffer(s.frame, 0);
+  if (rc < 0) {
+    avio_closep(&s.format->pb);
+    std::remove(tmp_path_.c_str());
+    throw std::runtime_error("video '" + path + "': " + AvError(rc));
+  }
+  s.sws = sws_getContext(opt.width, opt.height, AV_PIX_FMT_RGB24, opt.width, opt.height,
+                         AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr, nullptr, nullptr);
+  if (!s.sws) {
+    avio_closep(&s.format->pb);
+    std::remove(tmp_path_.c_str());
+    throw std::runtime_error("video '" + path + "': cannot set up RGB to YUV conversion");
+  }
+  // full-range RGB in, BT.709 limited-range YUV out
+  const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
+  sws_setColorspaceDetails(s.sws, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
+}
+
+VideoWriter::~VideoWriter() {
+  if (closed_) return;
+  // abandoned: discard the partial file
+  if (impl_->format && impl_->format->pb) avio_closep(&impl_->format->pb);
+  std::remove(tmp_path_.c_str());
+}
+
+void VideoWriter::Encode(bool flush) {
+  Impl& s = *impl_;
+  int rc = avcodec_send_frame(s.codec, flush ? nullptr : s.frame);
+  if (rc < 0) throw std::runtime_error("video '" + path_ + "': encoding failed: " + AvError(rc));
+  for (;;) {
+    rc = avcodec_receive_packet(s.codec, s.packet);
+    if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF) return;
+    if (rc < 0) throw std::runtime_error("video '" + path_ + "': encoding failed: " + AvError(rc));
+    av_packet_rescale_ts(s.packet, s.codec->time_base, s.stream->time_base);
+    s.packet->stream_index = s.stream->index;
+    rc = av_interleaved_write_frame(s.format, s.packet);
+    if (rc < 0) {
+      throw std::runtime_error("video '" + path_ + "': cannot write: " + AvError(rc));
+    }
+  }
+}
+
+void VideoWriter::AddFrame(std::span<const unsigned char> rgb) {
+  if (closed_) throw std::runtime_error("video '" + path_ + "': AddFrame after Close");
+  const size_t expected = static_cast<size_t>(opt_.width) * opt_.height * 3;
+  if (rgb.size() != expected) {
+    throw std::invalid_argument("video '" + path_ + "': expected a frame of " +
+                                std::to_string(expected) + " bytes (" + std::to_string(opt_.width) +
+                                "x" + std::to_string(opt_.height) + " RGB), got " +
+                                std::to_string(rgb.size()));
+  }
+  Impl& s = *impl_;
+  int rc = av_frame_make_writable(s.frame);
+  if (rc < 0) throw std::runtime_error("video '" + path_ + "': " + AvError(rc));
+  const uint8_t* src[1] = {rgb.data()};
+  const int src_stride[1] = {opt_.width * 3};
+  sws_scale(s.sws, src, src_stride, 0, opt_.height, s.frame->data, s.frame->linesize);
+  s.frame->pts = frames_;
+  Encode(false);
+  ++frames_;
+}
+
+void VideoWriter::Close() {
+  if (closed_) return;
+  Impl& s = *impl_;
+  Encode(true);
+  int rc = av_write_trailer(s.format);
+  if (rc < 0) {
+    throw std::runtime_error("video '" + path_ + "': cannot finish the file: " + AvError(rc));
+  }
+  rc = avio_closep(&s.format->pb);
+  if (rc < 0) throw std::runtime_error("video '" + path_ + "': cannot close: " + AvError(rc));
+  if (std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
+    throw std::runtime_error("video '" + path_ + "': cannot rename the finished file into place");
+  }
+  closed_ = true;
+}
+
+VideoInfo ProbeVideo(const std::string& path) {
+  const auto fail = [&path](const std::string& what, int rc) {
+    return std::runtime_error("cannot read video '" + path + "': " + what +
+                              (rc < 0 ? ": " + AvError(rc) : std::string()));
+  };
+  AVFormatContext* format = nullptr;
+  int rc = avformat_open_input(&format, path.c_str(), nullptr, nullptr);
+  if (rc < 0) throw fail("cannot open", rc);
+  struct Cleanup {
+    AVFormatContext** format;
+    AVCodecContext* codec = nullptr;
+    AVPacket* packet = nullptr;
+    AVFrame* frame = nullptr;
+    ~Cleanup() {
+      av_frame_free(&frame);
+      av_packet_free(&packet);
+      avcodec_free_context(&codec);
+      avformat_close_input(format);
+    }
+  } cleanup{&format};
+
+  rc = avformat_find_stream_info(format, nullptr);
+  if (rc < 0) throw fail("no stream information", rc);
+  const AVCodec* decoder = nullptr;
+  const int index = av_find_best_stream(format, AVMEDIA_TYPE_VIDEO, -1, -1, &decoder, 0);
+  if (index < 0 || !decoder) throw fail("no decodable video stream", index);
+  const AVStream* stream = format->streams[index];
+  cleanup.codec = avcodec_alloc_context3(decoder);
+  cleanup.packet = av_packet_alloc();
+  cleanup.frame = av_frame_alloc();
+  if (!cleanup.codec || !cleanup.packet || !cleanup.frame) throw fail("out of memory", 0);
+  rc = avcodec_parameters_to_context(cleanup.codec, stream->codecpar);
+  if (rc < 0) throw fail("bad codec parameters", rc);
+  rc = avcodec_open2(cleanup.codec, decoder, nullptr);
+  if (rc < 0) throw fail("cannot open decoder", rc);
+
+  VideoInfo info;
+  info.codec = decoder->name;
+  info.fps = av_q2d(stream->avg_frame_rate);
+  if (format->duration != AV_NOPTS_VALUE) {
+    info.duration_s = static_cast<double>(format->duration) / AV_TIME_BASE;
+  }
+  const auto drain = [&]() {
+    for (;;) {
+      const int r = avcodec_receive_frame(cleanup.codec, cleanup.frame);
+      if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
+      if (r < 0) throw fail("decoding failed", r);
+      info.width = cleanup.frame->width;
+      info.height = cleanup.frame->height;
+      const char* name = av_get_pix_fmt_name(static_cast<AVPixelFormat>(cleanup.frame->format));
+      info.pixel_format = name ? name : "";
+      ++info.frames;
+      av_frame_unref(cleanup.frame);
+    }
+  };
+  while ((rc = av_read_frame(format, cleanup.packet)) >= 0) {
+    if (cleanup.packet->stream_index == index) {
+      const int r = avcodec_send_packet(cleanup.codec, cleanup.packet);
+      av_packet_unref(cleanup.packet);
+      if (r < 0) throw fail("decoding failed", r);
+      drain();
+    } else {
+      av_packet_unref(cleanup.packet);
+    }
+  }
+  if (rc != AVERROR_EOF) throw fail("read error", rc);
+  avcodec_send_packet(cleanup.codec, nullptr);
+  drain();
+  return info;
+}
+
+}  // namespace pathwarp

@@ -1,0 +1,128 @@
+#include "pathwarp/sim/video_writer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pathwarp {
+namespace {
+
+namespace fs = std::filesystem;
+
+class VideoWriterTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("pathwarp_video_test_" +
+            std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // files in the test folder (to check that nothing is left behind)
+  size_t FileCount() const {
+    return static_cast<size_t>(
+        std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
+  }
+
+  fs::path dir_;
+};
+
+// a moving gradient, so that the encoder has something to encode
+std::vector<unsigned char> Frame(int width, int height, int k) {
+  std::vector<unsigned char> rgb(static_cast<size_t>(width) * height * 3);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      unsigned char* p = rgb.data() + 3 * (static_cast<size_t>(y) * width + x);
+      p[0] = static_cast<unsigned char>((x + 4 * k) % 256);
+      p[1] = static_cast<unsigned char>((y + 2 * k) % 256);
+      p[2] = static_cast<unsigned char>(128);
+    }
+  }
+  return rgb;
+}
+
+TEST_F(VideoWriterTest, Mp4DecodesToTheFramesWritten) {
+  const std::string path = (dir_ / "clip.mp4").string();
+  VideoOptions opt;
+  opt.width = 320;
+  opt.height = 240;
+  opt.fps = 25;
+  VideoWriter video(path, opt);
+  EXPECT_EQ(video.codec_name(), "libx264");  // Debian's libavcodec has x264 built in
+  for (int k = 0; k < 40; ++k) video.AddFrame(Frame(opt.width, opt.height, k));
+  EXPECT_FALSE(fs::exists(path)) << "visible before Close";
+  video.Close();
+  ASSERT_TRUE(fs::exists(path));
+  EXPECT_EQ(FileCount(), 1u);  // the temporary file is gone
+
+  const VideoInfo info = ProbeVideo(path);
+  EXPECT_EQ(info.frames, 40);
+  EXPECT_EQ(info.width, 320);
+  EXPECT_EQ(info.height, 240);
+  EXPECT_EQ(info.codec, "h264");
+  EXPECT_EQ(info.pixel_format, "yuv420p");
+  EXPECT_NEAR(info.fps, 25, 1e-6);
+  EXPECT_NEAR(info.duration_s, 40.0 / 25, 0.05);
+}
+
+TEST_F(VideoWriterTest, AbandonedWriterLeavesNoFile) {
+  const std::string path = (dir_ / "abandoned.mp4").string();
+  {
+    VideoWriter video(path, {});
+    video.AddFrame(Frame(640, 480, 0));
+  }
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_EQ(FileCount(), 0u);
+}
+
+TEST_F(VideoWriterTest, UnwritablePathNamesTheFile) {
+  const std::string path = (dir_ / "no_such_folder" / "clip.mp4").string();
+  try {
+    VideoWriter video(path, {});
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(FileCount(), 0u);
+}
+
+TEST_F(VideoWriterTest, BadSizesAndFramesAreClearErrors) {
+  const std::string path = (dir_ / "bad.mp4").string();
+  for (const auto& [w, h] : {std::pair{641, 480}, {640, 0}, {8192, 480}}) {
+    VideoOptions opt;
+    opt.width = w;
+    opt.height = h;
+    try {
+      VideoWriter video(path, opt);
+      FAIL() << "no exception for " << w << "x" << h;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("even number of pixels in 16..4096"), std::string::npos)
+          << e.what();
+    }
+  }
+  VideoOptions opt;
+  opt.fps = 0;
+  EXPECT_THROW(VideoWriter(path, opt), std::invalid_argument);
+  VideoWriter video(path, {});
+  EXPECT_THROW(video.AddFrame(Frame(320, 240, 0)), std::invalid_argument);
+  EXPECT_EQ(video.frames_written(), 0);
+}
+
+TEST_F(VideoWriterTest, ProbeNamesAMissingFile) {
+  const std::string path = (dir_ / "missing.mp4").string();
+  try {
+    ProbeVideo(path);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pathwarp

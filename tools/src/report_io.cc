@@ -1,0 +1,153 @@
+#include "pathwarp/tools/report_io.h"
+
+#ifdef PATHWARP_HAVE_SIM
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pathwarp/tools/atomic_file.h"
+
+namespace pathwarp {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json Number(const std::optional<double>& v) { return v ? Number(*v) : Json(nullptr); }
+
+Json Numbers(const std::vector<double>& values) {
+  Json a = Json::array();
+  for (double v : values) a.push_back(Number(v));
+  return a;
+}
+
+Json Tracking(const TrackingFigures& t) {
+  Json j;
+  j["max_position_error_m"] = Number(t.max_position_error_m);
+  j["rms_position_error_m"] = Number(t.rms_position_error_m);
+  j["max_heading_error_deg"] = Number(t.max_heading_error_deg);
+  j["max_hitch_error_deg"] = Number(t.max_hitch_error_deg);
+  j["max_trailer_heading_error_deg"] = Number(t.max_trailer_heading_error_deg);
+  j["final_position_error_m"] = Number(t.final_position_error_m);
+  j["final_heading_error_deg"] = Number(t.final_heading_error_deg);
+  j["max_axle_position_error_m"] = Numbers(t.max_axle_position_error_m);
+  j["final_axle_position_error_m"] = Numbers(t.final_axle_position_error_m);
+  j["final_body_heading_error_deg"] = Numbers(t.final_body_heading_error_deg);
+  j["goal_position_error_m"] = Number(t.goal_position_error_m);
+  j["goal_heading_error_deg"] = Number(t.goal_heading_error_deg);
+  return j;
+}
+
+Json Slip(const SlipFigures& s) {
+  Json j;
+  j["max_lateral_mps"] = Number(s.max_lateral_mps);
+  j["max_longitudinal_mps"] = Number(s.max_longitudinal_mps);
+  j["worst_wheel"] = s.worst_wheel;
+  j["max_cross_check_difference_mps"] = Number(s.max_cross_check_difference_mps);
+  Json wheels = Json::array();
+  for (size_t i = 0; i < s.wheels.size(); ++i) {
+    Json w;
+    w["name"] = s.wheels[i];
+    w["max_slip_mps"] = Number(i < s.max_slip_mps.size() ? s.max_slip_mps[i] : NAN);
+    w["off_ground_s"] = Number(i < s.off_ground_s.size() ? s.off_ground_s[i] : NAN);
+    wheels.push_back(w);
+  }
+  j["wheels"] = wheels;
+  return j;
+}
+
+}  // namespace
+
+std::string ReportToJson(const ReplayReport& r, const std::string& plan_path,
+                         const std::string& scenario_file) {
+  Json j;
+  j["format"] = kReportFormat;
+  j["plan"] = plan_path;
+  j["scenario_file"] = scenario_file;
+  j["controller"] = r.controller;
+  j["duration_s"] = Number(r.duration_s);
+  j["plan_duration_s"] = Number(r.plan_duration_s);
+  j["timestep_s"] = Number(r.timestep_s);
+  j["control_period_s"] = Number(r.control_period_s);
+  j["realtime_factor"] = Number(r.realtime_factor);
+  j["wall_time_s"] = Number(r.wall_time_s);
+  j["model_build_s"] = Number(r.model_build_s);
+  j["completed"] = r.completed;
+  j["feasible"] = r.feasible;
+  j["verdict"] = r.Verdict();
+  j["tracking"] = Tracking(r.tracking);
+  j["slip"] = Slip(r.slip);
+
+  const CollisionFigures& c = r.collisions;
+  Json collisions;
+  collisions["count"] = c.count;
+  collisions["first_time_s"] = Number(c.first_time_s);
+  collisions["max_penetration_m"] = Number(c.max_penetration_m);
+  collisions["steps_in_contact"] = c.steps_in_contact;
+  Json pairs = Json::array();
+  for (const CollisionPair& p : c.pairs) {
+    Json pair;
+    pair["vehicle_geom"] = p.vehicle_geom;
+    pair["obstacle_geom"] = p.obstacle_geom;
+    pair["first_time_s"] = Number(p.first_time_s);
+    pair["max_penetration_m"] = Number(p.max_penetration_m);
+    pairs.push_back(pair);
+  }
+  collisions["pairs"] = pairs;
+  collisions["ground_contact_steps"] = c.ground_contact_steps;
+  collisions["ground_contact_geoms"] = c.ground_contact_geoms;
+  j["collisions"] = collisions;
+
+  const LimitFigures& l = r.limits;
+  Json limits;
+  limits["max_steering_deg"] = Number(l.max_steering_deg);
+  limits["max_jackknife_deg"] = Number(l.max_jackknife_deg);
+  limits["max_wheel_steer_deg"] = Number(l.max_wheel_steer_deg);
+  limits["max_commanded_wheel_steer_deg"] = Number(l.max_commanded_wheel_steer_deg);
+  limits["steer_range_deg"] = Number(l.steer_range_deg);
+  limits["hitch_range_deg"] = Number(l.hitch_range_deg);
+  limits["steer_limit_active_s"] = Number(l.steer_limit_active_s);
+  limits["hitch_limit_active_s"] = Number(l.hitch_limit_active_s);
+  j["limits"] = limits;
+
+  Json checks = Json::array();
+  for (const ReplayCheck& check : r.checks) {
+    Json cj;
+    cj["name"] = check.name;
+    cj["passed"] = check.passed;
+    cj["value"] = Number(check.value);
+    cj["threshold"] = Number(check.threshold);
+    if (!check.message.empty()) cj["message"] = check.message;
+    checks.push_back(cj);
+  }
+  j["checks"] = checks;
+  j["warnings"] = r.warnings;
+
+  if (r.open_loop) {
+    const OpenLoopFigures& o = *r.open_loop;
+    Json open;
+    open["feasible"] = o.feasible;
+    open["max_position_error_m"] = Number(o.tracking.max_position_error_m);
+    open["rms_position_error_m"] = Number(o.tracking.rms_position_error_m);
+    open["max_heading_error_deg"] = Number(o.tracking.max_heading_error_deg);
+    open["final_position_error_m"] = Number(o.tracking.final_position_error_m);
+    open["final_heading_error_deg"] = Number(o.tracking.final_heading_error_deg);
+    open["max_slip_mps"] = Number(std::max(o.slip.max_lateral_mps, o.slip.max_longitudinal_mps));
+    j["open_loop"] = open;
+  }
+  return j.dump(2) + "\n";
+}
+
+void WriteReportJson(const ReplayReport& report, const std::string& plan_path,
+                     const std::string& path, const std::string& scenario_file) {
+  WriteFileAtomically(path, ReportToJson(report, plan_path, scenario_file));
+}
+
+}  // namespace pathwarp
+
+#endif  // PATHWARP_HAVE_SIM
