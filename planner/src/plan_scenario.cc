@@ -240,6 +240,13 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
   options.max_iterations = s.planner.max_iterations;
   options.violation_tolerance = kPathPointViolationShare * s.planner.tolerance;
   options.penalty_newton_factor = TUNE("PF", 1.0);
+  options.max_step = TUNE("MS", 0);
+  {
+    options.merit_weights.setOnes(problem.num_residuals());
+    const double wl = TUNE("WL", 1.0);  // x, y rows: per wheelbase^wl
+    options.merit_weights.head(2).setConstant(std::pow(s.vehicle.tractor.wheelbase, -wl));
+    options.merit_weights.segment(n, problem.num_penalty_rows()).setConstant(TUNE("WP", 1.0));
+  }
   if (const char* v = std::getenv("NUS")) { options.damping_factors.clear(); std::string t(v); size_t p0 = 0; while (p0 < t.size()) { size_t q = t.find(',', p0); if (q == std::string::npos) q = t.size(); options.damping_factors.push_back(std::atof(t.substr(p0, q - p0).c_str())); p0 = q + 1; } }
   const NewtonSolver solver(problem, options);
   Plan plan;

@@ -63,6 +63,11 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
                                 " entries, expected " + std::to_string(P));
   }
   Eigen::VectorXd& lambda = *lambda_io;
+  if (options_.merit_weights.size() != 0 && options_.merit_weights.size() != R) {
+    throw std::invalid_argument("NewtonSolver: merit_weights has " +
+                                std::to_string(options_.merit_weights.size()) + " entries, expected " +
+                                std::to_string(R));
+  }
 
   // project onto E lambda = 0 (minimum change in scaled coordinates)
   if (problem.num_linear_rows() > 0) {
@@ -83,6 +88,11 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
   summary.history.reserve(options_.max_iterations + 1);
 
   PathMetrics metrics = problem.ResidualAndJacobian(lambda, &ws, r, G);
+  // the line search's merit |W r|
+  const bool weighted = options_.merit_weights.size() > 0;
+  auto merit = [&](const Eigen::VectorXd& v) {
+    return weighted ? v.cwiseProduct(options_.merit_weights).norm() : v.norm();
+  };
   const Eigen::VectorXd& scale = scale_;
   auto record = [&](int iteration, double alpha, bool damped) {
     IterationRecord rec;
@@ -168,23 +178,31 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
     double best_norm = std::numeric_limits<double>::infinity();
     double best_alpha = 0;
     bool damped = false;
-    const double wanted = metrics.residual_norm * (1 - options_.min_relative_decrease);
+    const double wanted = merit(r) * (1 - options_.min_relative_decrease);
     auto search = [&](const Eigen::VectorXd& dir, bool dir_damped,
                       const std::vector<double>& lengths) {
       double dir_best = std::numeric_limits<double>::infinity();
-      for (double alpha : lengths) {
+      const double dnorm = dir.cwiseQuotient(scale).norm();
+      const double alpha_max =
+          options_.max_step > 0 && dnorm > 0 ? options_.max_step / dnorm : HUGE_VAL;
+      double last = -1;
+      for (double alpha0 : lengths) {
+        const double alpha = std::min(alpha0, alpha_max);
+        if (alpha == last) continue;
+        last = alpha;
         trial = lambda - alpha * dir;
         const PathMetrics mt = problem.Residual(trial, &ws, r_trial);
-        if (!std::isfinite(mt.residual_norm)) continue;
-        if (mt.residual_norm < dir_best) {
-          dir_best = mt.residual_norm;
-          if (mt.residual_norm < best_norm) {
-            best_norm = mt.residual_norm;
+        const double norm = merit(r_trial);
+        if (!std::isfinite(mt.residual_norm) || !std::isfinite(norm)) continue;
+        if (norm < dir_best) {
+          dir_best = norm;
+          if (norm < best_norm) {
+            best_norm = norm;
             best_alpha = alpha;
             damped = dir_damped;
             best = trial;
           }
-        } else if (dir_best < metrics.residual_norm) {
+        } else if (dir_best < wanted) {
           break;
         }
       }

@@ -103,6 +103,13 @@ struct SimulationSettings {
   double max_final_position_error = 0.05;  // m
 };
 
+// Static surroundings from a mesh file (environment: {mesh, scale, up}).
+struct EnvironmentSettings {
+  std::string mesh;   // resolved path; empty: none
+  double scale = 1;   // mesh units -> scenario units
+  std::string up = "z";  // the mesh's up axis: x, y or z (+ or - prefix allowed)
+};
+
 struct Scenario {
   std::string name;
   std::string source_path;  // file it was read from (for messages); may be empty
@@ -114,6 +121,7 @@ struct Scenario {
   Eigen::VectorXd goal;
   Limits limits;
   std::vector<Polygon> obstacles;
+  EnvironmentSettings environment;
   int collision_points = 28;
   PlannerSettings planner;
   SimulationSettings simulation;

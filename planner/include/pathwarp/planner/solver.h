@@ -66,6 +66,12 @@ struct SolverOptions {
   // Gs Gs^T); 0 is the minimum-norm Newton step. The line search goes over
   // every direction and every step length.
   std::vector<double> damping_factors = {0.0, 1e-6};
+  // row weights W of the line search's merit |W r| (empty: unit weights);
+  // they leave the minimum-norm step unchanged while G has full row rank
+  Eigen::VectorXd merit_weights;
+  // trust region: when positive, the step lengths are capped so that the
+  // step in the scaled coefficients is at most this long
+  double max_step = 0;
   // the penalty rows' right-hand side is multiplied by this
   double penalty_newton_factor = 2.0;
   // iterations without relative residual decrease above this are "stalled"
