@@ -16,10 +16,8 @@
 #include "pathwarp/planner/solver.h"
 #include "pathwarp/planner/vehicle_model.h"
 
-#include <cstdlib>
 namespace pathwarp {
 namespace {
-double TUNE(const char* n, double d) { const char* v = std::getenv(n); return v ? std::atof(v) : d; }
 
 std::string Num(double v) {
   std::ostringstream s;
@@ -37,12 +35,23 @@ std::string CheckPositive(const std::string& key, double v) {
 // on the docking plan, 25 times below the default tolerance).
 constexpr int kSubsteps = 2;
 
-// penalty weights gamma and back-offs (docs/method.md)
+// penalty weights gamma and back-offs (docs/method.md). The limits act from
+// kLimitMargin inside the limit, so that the flat bottom of g (g'(0) = 0)
+// lies inside the feasible set and points just short of a limit already
+// pull the path back; feasibility is judged on the limit itself, so the
+// iteration ends long before the penalty of the back-off reaches zero.
 constexpr double kLimitWeight = 1.0;
-constexpr double kLimitMargin = 0.0;  // rad
-constexpr double kCollisionWeight = 1.0;
-// collision depths enter the penalty in units of half the tractor width
-constexpr double kCollisionScalePerWidth = 0.5;
+constexpr double kLimitMargin = 0.05;  // rad
+// collision rows weigh less than the end-point rows in the line search (the
+// min-norm step does not depend on row weights while G has full row rank)
+constexpr double kCollisionWeight = 0.3;
+// collision depths enter the penalty in units of the tractor width: deep
+// penetrations (a trailer half through a wall) stay out of the flat,
+// saturated part of g, where its slope vanishes
+constexpr double kCollisionScalePerWidth = 1.0;
+// trust region of the Newton step in the scaled coefficients (speed per
+// wheelbase, angle rates in rad): SolverOptions::max_step
+constexpr double kMaxStep = 5.0;
 // the path points must be within this share of the tolerance, leaving the
 // rest for excursions between them (checked densely afterwards)
 constexpr double kPathPointViolationShare = 0.5;
@@ -167,7 +176,7 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
   std::unique_ptr<StateBoundConstraint> limits;
   std::vector<const PathConstraint*> constraints;
   if (!rows.empty()) {
-    limits = std::make_unique<StateBoundConstraint>(std::move(rows), TUNE("LW", kLimitWeight), TUNE("LM", kLimitMargin));
+    limits = std::make_unique<StateBoundConstraint>(std::move(rows), kLimitWeight, kLimitMargin);
     constraints.push_back(limits.get());
   }
 
@@ -194,7 +203,7 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
     const std::vector<BodyRectangle> rects = BodyRectangles(s.vehicle);
     collision = std::make_unique<CollisionConstraint>(
         model, map, OutlinePoints(rects, s.collision_points), rects, std::move(vertices),
-        TUNE("CW", kCollisionWeight), mo.margin, TUNE("CS", kCollisionScalePerWidth) * s.vehicle.tractor.width);
+        kCollisionWeight, mo.margin, kCollisionScalePerWidth * s.vehicle.tractor.width);
     constraints.push_back(collision.get());
   }
 
@@ -239,15 +248,7 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
   options.tolerance = s.planner.tolerance;
   options.max_iterations = s.planner.max_iterations;
   options.violation_tolerance = kPathPointViolationShare * s.planner.tolerance;
-  options.penalty_newton_factor = TUNE("PF", 1.0);
-  options.max_step = TUNE("MS", 0);
-  {
-    options.merit_weights.setOnes(problem.num_residuals());
-    const double wl = TUNE("WL", 1.0);  // x, y rows: per wheelbase^wl
-    options.merit_weights.head(2).setConstant(std::pow(s.vehicle.tractor.wheelbase, -wl));
-    options.merit_weights.segment(n, problem.num_penalty_rows()).setConstant(TUNE("WP", 1.0));
-  }
-  if (const char* v = std::getenv("NUS")) { options.damping_factors.clear(); std::string t(v); size_t p0 = 0; while (p0 < t.size()) { size_t q = t.find(',', p0); if (q == std::string::npos) q = t.size(); options.damping_factors.push_back(std::atof(t.substr(p0, q - p0).c_str())); p0 = q + 1; } }
+  options.max_step = kMaxStep;
   const NewtonSolver solver(problem, options);
   Plan plan;
   plan.summary = solver.Solve(&lambda);

@@ -33,10 +33,7 @@ std::string SolverOptions::Validate() const {
   if (!(singular_threshold > 0 && singular_threshold < 1))
     return "singular_threshold must be in (0, 1)";
   if (!(damping > 0)) return "damping must be positive";
-  if (damping_factors.empty()) return "damping_factors must not be empty";
-  for (double nu : damping_factors) {
-    if (!(nu >= 0) || !std::isfinite(nu)) return "damping_factors must be >= 0 and finite";
-  }
+  if (!(max_step >= 0)) return "max_step must be >= 0";
   if (!(min_relative_decrease >= 0 && min_relative_decrease < 1)) {
     return "min_relative_decrease must be in [0, 1)";
   }
@@ -63,11 +60,6 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
                                 " entries, expected " + std::to_string(P));
   }
   Eigen::VectorXd& lambda = *lambda_io;
-  if (options_.merit_weights.size() != 0 && options_.merit_weights.size() != R) {
-    throw std::invalid_argument("NewtonSolver: merit_weights has " +
-                                std::to_string(options_.merit_weights.size()) + " entries, expected " +
-                                std::to_string(R));
-  }
 
   // project onto E lambda = 0 (minimum change in scaled coordinates)
   if (problem.num_linear_rows() > 0) {
@@ -79,8 +71,7 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
 
   // every buffer of the loop
   PathWorkspace ws = problem.CreateWorkspace();
-  Eigen::VectorXd r(R), r_trial(R), y(R), f(R), tmp(R), rhs(R), w(R);
-  const int pen0 = problem.num_end_rows(), pen_rows = problem.num_penalty_rows();
+  Eigen::VectorXd r(R), r_trial(R), y(R), f(R), tmp(R), w(R);
   Eigen::MatrixXd G(R, P), Gs(R, P), GGt(R, R);
   Eigen::VectorXd step(P), trial(P), best(P);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(R);
@@ -88,11 +79,6 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
   summary.history.reserve(options_.max_iterations + 1);
 
   PathMetrics metrics = problem.ResidualAndJacobian(lambda, &ws, r, G);
-  // the line search's merit |W r|
-  const bool weighted = options_.merit_weights.size() > 0;
-  auto merit = [&](const Eigen::VectorXd& v) {
-    return weighted ? v.cwiseProduct(options_.merit_weights).norm() : v.norm();
-  };
   const Eigen::VectorXd& scale = scale_;
   auto record = [&](int iteration, double alpha, bool damped) {
     IterationRecord rec;
@@ -146,18 +132,15 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
     for (int i = 0; i < R; ++i) rank += e[i] > options_.singular_threshold * emax ? 1 : 0;
     bool rank_deficient = rank < nonzero_rows || !(emax > 0);
 
-    // directions d(nu) = D Gs^T (Gs Gs^T + nu emax I)^+ rhs: nu = 0 is the
-    // minimum-norm Newton step (pseudo-inverse; the damped form with
-    // `damping` when G lost rank), nu > 0 the Levenberg-Marquardt steps
-    // between it and the gradient direction
-    rhs = r;
-    rhs.segment(pen0, pen_rows) *= options_.penalty_newton_factor;
-    w.noalias() = eig.eigenvectors().transpose() * rhs;
-    auto direction = [&](double nu, Eigen::VectorXd& dir) {
-      double mu = nu * std::max(emax, 1e-300);
-      if (nu == 0 && rank_deficient) mu = options_.damping * std::max(emax, 1e-300);
+    // directions: the minimum-norm step (pseudo-inverse) and the damped step
+    // D Gs^T (Gs Gs^T + mu I)^-1 r, mu = damping * emax (the latter alone
+    // when G lost rank)
+    w.noalias() = eig.eigenvectors().transpose() * r;
+    auto direction = [&](bool damped_step, Eigen::VectorXd& dir) {
+      const bool use_mu = damped_step || rank_deficient;
+      const double mu = options_.damping * std::max(emax, 1e-300);
       for (int i = 0; i < R; ++i) {
-        if (mu > 0) {
+        if (use_mu) {
           f[i] = 1.0 / (std::max(e[i], 0.0) + mu);
         } else {
           f[i] = e[i] > options_.singular_threshold * emax ? 1.0 / e[i] : 0.0;
@@ -167,55 +150,48 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
       y.noalias() = eig.eigenvectors() * tmp;
       dir.noalias() = Gs.transpose() * y;
       dir.array() *= scale.array();
-      return mu > 0;
+      return use_mu;
     };
 
-    // line search that maximizes the decrease of |r| over the directions and
-    // the step lengths; along each direction the lengths go from long to short
-    // and stop once |r| grows again after a decrease (|r| along a direction is
-    // taken as unimodal). When nothing decreases |r| enough, the Newton and
-    // the damped step are tried over the short fallback lengths.
+    // line search, in stages until one decreases |r| enough: the step, then
+    // the damped step, over the usual step lengths; then both over the short
+    // fallback lengths. Within a stage the length with the largest decrease
+    // wins; lengths go from long to short and the stage stops once |r| grows
+    // again after a decrease (|r| along a direction is taken as unimodal).
+    // With a trust region (max_step > 0) the lengths are capped so that the
+    // step in the scaled coefficients is at most max_step long.
     double best_norm = std::numeric_limits<double>::infinity();
     double best_alpha = 0;
     bool damped = false;
-    const double wanted = merit(r) * (1 - options_.min_relative_decrease);
-    auto search = [&](const Eigen::VectorXd& dir, bool dir_damped,
-                      const std::vector<double>& lengths) {
-      double dir_best = std::numeric_limits<double>::infinity();
-      const double dnorm = dir.cwiseQuotient(scale).norm();
-      const double alpha_max =
-          options_.max_step > 0 && dnorm > 0 ? options_.max_step / dnorm : HUGE_VAL;
-      double last = -1;
-      for (double alpha0 : lengths) {
-        const double alpha = std::min(alpha0, alpha_max);
-        if (alpha == last) continue;
-        last = alpha;
-        trial = lambda - alpha * dir;
+    const double wanted = metrics.residual_norm * (1 - options_.min_relative_decrease);
+    for (int stage = 0; stage < 4 && !(best_norm < wanted); ++stage) {
+      const bool use_damped = direction(stage % 2 == 1, step);
+      const std::vector<double>& lengths =
+          stage < 2 ? options_.step_lengths : options_.fallback_step_lengths;
+      const double step_norm = step.cwiseQuotient(scale).norm();
+      const double alpha_max = options_.max_step > 0 && step_norm > 0
+                                   ? options_.max_step / step_norm
+                                   : std::numeric_limits<double>::infinity();
+      double stage_best = std::numeric_limits<double>::infinity();
+      double previous = -1;
+      for (double length : lengths) {
+        const double alpha = std::min(length, alpha_max);
+        if (alpha == previous) continue;  // capped lengths coincide
+        previous = alpha;
+        trial = lambda - alpha * step;
         const PathMetrics mt = problem.Residual(trial, &ws, r_trial);
-        const double norm = merit(r_trial);
-        if (!std::isfinite(mt.residual_norm) || !std::isfinite(norm)) continue;
-        if (norm < dir_best) {
-          dir_best = norm;
-          if (norm < best_norm) {
-            best_norm = norm;
+        if (!std::isfinite(mt.residual_norm)) continue;
+        if (mt.residual_norm < stage_best) {
+          stage_best = mt.residual_norm;
+          if (mt.residual_norm < best_norm) {
+            best_norm = mt.residual_norm;
             best_alpha = alpha;
-            damped = dir_damped;
+            damped = use_damped;
             best = trial;
           }
-        } else if (dir_best < wanted) {
+        } else if (stage_best < metrics.residual_norm) {
           break;
         }
-      }
-    };
-    for (double nu : options_.damping_factors) {
-      if (best_norm < wanted) break;
-      const bool d = direction(nu, step);
-      search(step, d, options_.step_lengths);
-    }
-    if (!(best_norm < wanted)) {
-      for (double nu : {0.0, options_.damping}) {
-        const bool d = direction(nu, step);
-        search(step, d, options_.fallback_step_lengths);
       }
     }
     if (!(best_norm < wanted)) best_alpha = 0;

@@ -287,12 +287,13 @@ class ReplayPainter {
     }
   }
 
-  // everything the top camera must show: obstacles, the vehicle in every
-  // recorded frame, the planned traces and the goal
+  // everything the top camera must show: the vehicle in every recorded
+  // frame, the planned traces and the goal; and the obstacles, clipped to
+  // that region grown by half its size so that a long dock does not shrink
+  // the vehicle to a few pixels (as the plan figures do)
   Eigen::AlignedBox3d SweptBox() {
-    Eigen::AlignedBox3d box;
     // boxes exactly (their corners), other geoms by their bounding spheres
-    const auto extend_geom = [&](int g) {
+    const auto extend_geom = [&](int g, Eigen::AlignedBox3d* box) {
       const Eigen::Vector3d c(data_->geom_xpos[3 * g], data_->geom_xpos[3 * g + 1],
                               data_->geom_xpos[3 * g + 2]);
       if (m_->geom_type[g] == mjGEOM_BOX) {
@@ -302,23 +303,19 @@ class ReplayPainter {
         for (int i = 0; i < 8; ++i) {
           const Eigen::Vector3d corner((i & 1 ? 1 : -1) * half.x(), (i & 2 ? 1 : -1) * half.y(),
                                        (i & 4 ? 1 : -1) * half.z());
-          box.extend(c + R * corner);
+          box->extend(c + R * corner);
         }
         return;
       }
-      box.extend(c - Eigen::Vector3d::Constant(m_->geom_rbound[g]));
-      box.extend(c + Eigen::Vector3d::Constant(m_->geom_rbound[g]));
+      box->extend(c - Eigen::Vector3d::Constant(m_->geom_rbound[g]));
+      box->extend(c + Eigen::Vector3d::Constant(m_->geom_rbound[g]));
     };
-    SetPose(0);
-    mj_kinematics(m_, data_.get());
-    for (int g = 0; g < m_->ngeom; ++g) {
-      if (m_->geom_bodyid[g] == 0 && m_->geom_type[g] != mjGEOM_PLANE) extend_geom(g);
-    }
+    Eigen::AlignedBox3d box;
     for (size_t i = 0; i < rec_.frames.size(); ++i) {
       SetPose(i);
       mj_kinematics(m_, data_.get());
       for (int g = 0; g < m_->ngeom; ++g) {
-        if (m_->geom_bodyid[g] != 0) extend_geom(g);
+        if (m_->geom_bodyid[g] != 0) extend_geom(g, &box);
       }
     }
     for (const auto& trace : planned_) {
@@ -328,6 +325,19 @@ class ReplayPainter {
       const double r = b.half_size.head<2>().norm();
       box.extend(b.p_WC + Eigen::Vector3d(r, r, b.half_size.z()));
       box.extend(b.p_WC - Eigen::Vector3d(r, r, b.half_size.z()));
+    }
+    SetPose(0);
+    mj_kinematics(m_, data_.get());
+    Eigen::AlignedBox3d region = box;
+    if (!box.isEmpty()) {
+      const Eigen::Vector3d grow(0.5 * box.sizes().x(), 0.5 * box.sizes().y(), 1e9);
+      region = Eigen::AlignedBox3d(box.min() - grow, box.max() + grow);
+    }
+    for (int g = 0; g < m_->ngeom; ++g) {
+      if (m_->geom_bodyid[g] != 0 || m_->geom_type[g] == mjGEOM_PLANE) continue;
+      Eigen::AlignedBox3d obstacle;
+      extend_geom(g, &obstacle);
+      box.extend(box.isEmpty() ? obstacle : obstacle.intersection(region));
     }
     box.min().z() = std::max(0.0, box.min().z());
     return box;

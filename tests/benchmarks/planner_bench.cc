@@ -43,29 +43,38 @@ BENCHMARK(BM_PlanJacobianEvaluation)->Unit(benchmark::kMicrosecond);
 
 // a whole solve from the scenario's initial guess (chained scenarios plan
 // their source first, outside the timing)
-void BM_PlanSolve(benchmark::State& state, const std::string& name) {
+void BM_PlanSolve(benchmark::State& state, const std::string& name, bool rest_to_rest) {
   Scenario s = LoadScenario(ScenarioPath(name));
+  s.planner.rest_to_rest = rest_to_rest;
   Eigen::MatrixXd initial;
   const bool chained = !s.planner.initial_guess.from_scenario.empty();
   if (chained)
     initial = PlanScenarioFile(ScenarioPath(s.planner.initial_guess.from_scenario)).coefficients;
   int iterations = 0;
+  bool converged = false;
   for (auto _ : state) {
     const Plan p = PlanScenario(s, chained ? &initial : nullptr);
     iterations = p.summary.iterations;
+    converged = p.summary.status == SolverStatus::kConverged;
     benchmark::DoNotOptimize(p.coefficients.data());
   }
   state.counters["iterations"] = iterations;
+  state.counters["converged"] = converged;
 }
-BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_free, std::string("tt-dock-free"))
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_free, std::string("tt-dock-free"), true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_limits, std::string("tt-dock-limits"), true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_collision, std::string("tt-dock-collision"), true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_limits, std::string("stt-dock-limits"), true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_collision, std::string("stt-dock-collision"), true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_free_not_rest_to_rest, std::string("tt-dock-free"), false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_limits, std::string("tt-dock-limits"))
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_limits_not_rest_to_rest, std::string("tt-dock-limits"), false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_collision, std::string("tt-dock-collision"))
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_collision_not_rest_to_rest, std::string("tt-dock-collision"), false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_limits, std::string("stt-dock-limits"))
+BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_limits_not_rest_to_rest, std::string("stt-dock-limits"), false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_collision, std::string("stt-dock-collision"))
+BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_collision_not_rest_to_rest, std::string("stt-dock-collision"), false)
     ->Unit(benchmark::kMillisecond);
 
 // the dock's contour map at the planner's resolution (1 in) and margin

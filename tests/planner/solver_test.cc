@@ -14,6 +14,8 @@
 #include "planner/test_scenarios.h"
 
 // counting global allocator: the iteration loop must not allocate
+// (GCC cannot see that delete below pairs with the malloc in new)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 static std::atomic<long> g_allocations{0};
 void* operator new(std::size_t n) {
   ++g_allocations;

@@ -3,7 +3,7 @@
 //   lambda <- lambda - alpha * pinv(G) * r,
 // where r stacks the end-point residual and the constraint penalties and
 // G = dr/dlambda; alpha maximizes the decrease of |r| over a fixed set of
-// candidate step lengths.
+// candidate step lengths (optionally capped by a trust region).
 #ifndef PATHWARP_PLANNER_SOLVER_H_
 #define PATHWARP_PLANNER_SOLVER_H_
 
@@ -61,19 +61,14 @@ struct SolverOptions {
   // damping times the largest eigenvalue.
   double singular_threshold = 1e-12;
   double damping = 1e-6;
-  // relative Levenberg-Marquardt damping nu of the search directions
-  // D Gs^T (Gs Gs^T + nu emax I)^+ r (emax: the largest eigenvalue of
-  // Gs Gs^T); 0 is the minimum-norm Newton step. The line search goes over
-  // every direction and every step length.
-  std::vector<double> damping_factors = {0.0, 1e-6};
-  // row weights W of the line search's merit |W r| (empty: unit weights);
-  // they leave the minimum-norm step unchanged while G has full row rank
-  Eigen::VectorXd merit_weights;
-  // trust region: when positive, the step lengths are capped so that the
-  // step in the scaled coefficients is at most this long
+  // trust region on the step: when positive, the step lengths are capped so
+  // that the step in the scaled coefficients lambda_i / s_i (see
+  // NewtonSolver) is at most this long. Far from a solution the min-norm
+  // step of a poor linearization can be huge (small singular values of G);
+  // capping its length keeps the iterates near the Newton flow, where the
+  // penalties of newly violated constraints can act before the path has
+  // moved far into the infeasible region. 0: no cap.
   double max_step = 0;
-  // the penalty rows' right-hand side is multiplied by this
-  double penalty_newton_factor = 2.0;
   // iterations without relative residual decrease above this are "stalled"
   double min_relative_decrease = 1e-6;
   // called after every iteration (never allocates on our side)
