@@ -307,6 +307,17 @@ class ReplayPainter {
         }
         return;
       }
+      if (m_->geom_type[g] == mjGEOM_MESH && m_->geom_dataid[g] >= 0) {
+        // meshes (the convex parts of obstacles) by their vertices
+        const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(data_->geom_xmat +
+                                                                               9 * g);
+        const int mesh = m_->geom_dataid[g];
+        for (int v = 0; v < m_->mesh_vertnum[mesh]; ++v) {
+          const float* p = m_->mesh_vert + 3 * (m_->mesh_vertadr[mesh] + v);
+          box->extend(c + R * Eigen::Vector3d(p[0], p[1], p[2]));
+        }
+        return;
+      }
       box->extend(c - Eigen::Vector3d::Constant(m_->geom_rbound[g]));
       box->extend(c + Eigen::Vector3d::Constant(m_->geom_rbound[g]));
     };

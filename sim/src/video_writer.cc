@@ -11,6 +11,7 @@ extern "C" {
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -83,6 +84,12 @@ VideoWriter::VideoWriter(const std::string& path, const VideoOptions& opt)
   codec_name_ = encoder->name;
   av_log_set_level(AV_LOG_ERROR);
   tmp_path_ = path + ".tmp" + std::to_string(getpid());
+  // like every other output, the folder is created on demand
+  if (const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+      !parent.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+  }
   Impl& s = *impl_;
 
   // container: MP4 whatever the temporary file's name

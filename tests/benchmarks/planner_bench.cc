@@ -41,8 +41,9 @@ void BM_PlanJacobianEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanJacobianEvaluation)->Unit(benchmark::kMicrosecond);
 
-// a whole solve from the scenario's initial guess (chained scenarios plan
-// their source first, outside the timing)
+// a whole solve from the scenario's initial guess: set-up (model, basis,
+// contour map), Newton iterations, dense check, sampling (chained scenarios
+// plan their source first, outside the timing)
 void BM_PlanSolve(benchmark::State& state, const std::string& name, bool rest_to_rest) {
   Scenario s = LoadScenario(ScenarioPath(name));
   s.planner.rest_to_rest = rest_to_rest;
@@ -52,29 +53,42 @@ void BM_PlanSolve(benchmark::State& state, const std::string& name, bool rest_to
     initial = PlanScenarioFile(ScenarioPath(s.planner.initial_guess.from_scenario)).coefficients;
   int iterations = 0;
   bool converged = false;
+  double solver_ms = 0;
   for (auto _ : state) {
     const Plan p = PlanScenario(s, chained ? &initial : nullptr);
     iterations = p.summary.iterations;
     converged = p.summary.status == SolverStatus::kConverged;
+    solver_ms = p.summary.solve_time_ms;
     benchmark::DoNotOptimize(p.coefficients.data());
   }
   state.counters["iterations"] = iterations;
   state.counters["converged"] = converged;
+  // the Newton iterations alone (no set-up, no dense check), last run
+  state.counters["newton_ms"] = solver_ms;
 }
-BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_free, std::string("tt-dock-free"), true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_limits, std::string("tt-dock-limits"), true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_collision, std::string("tt-dock-collision"), true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_limits, std::string("stt-dock-limits"), true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_collision, std::string("stt-dock-collision"), true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_free, std::string("tt-dock-free"), true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_limits, std::string("tt-dock-limits"), true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_collision, std::string("tt-dock-collision"), true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_limits, std::string("stt-dock-limits"), true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_collision, std::string("stt-dock-collision"), true)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_free_not_rest_to_rest, std::string("tt-dock-free"), false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_limits_not_rest_to_rest, std::string("tt-dock-limits"), false)
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_limits_not_rest_to_rest, std::string("tt-dock-limits"),
+                  false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_collision_not_rest_to_rest, std::string("tt-dock-collision"), false)
+BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_collision_not_rest_to_rest,
+                  std::string("tt-dock-collision"), false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_limits_not_rest_to_rest, std::string("stt-dock-limits"), false)
+BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_limits_not_rest_to_rest, std::string("stt-dock-limits"),
+                  false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_collision_not_rest_to_rest, std::string("stt-dock-collision"), false)
+BENCHMARK_CAPTURE(BM_PlanSolve, stt_dock_collision_not_rest_to_rest,
+                  std::string("stt-dock-collision"), false)
     ->Unit(benchmark::kMillisecond);
 
 // the dock's contour map at the planner's resolution (1 in) and margin
