@@ -5,6 +5,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
 find_package(PNG REQUIRED)
+# mesh files (environment and visual bodies)
+find_package(assimp REQUIRED)
 
 file(GLOB PATHWARP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 if(PATHWARP_SIM_SOURCES)
@@ -19,6 +21,6 @@ if(PATHWARP_SIM_SOURCES)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(pathwarp_sim PUBLIC pathwarp::planner mujoco::mujoco
-    PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG)
+    PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG assimp::assimp)
   pathwarp_warnings(pathwarp_sim)
 endif()

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -13,6 +14,8 @@
 #include <vector>
 
 #include "pathwarp/planner/polygon.h"
+#include "pathwarp/sim/mesh_footprint.h"
+#include "pathwarp/sim/mesh_import.h"
 
 namespace pathwarp {
 namespace {
@@ -63,21 +66,77 @@ struct TrailerSi {
   bool steerable;
 };
 
-// the convex parts of every obstacle (file units)
-std::vector<std::vector<Polygon>> DecomposeObstacles(const Scenario& s) {
-  std::vector<std::vector<Polygon>> parts;
-  for (size_t i = 0; i < s.obstacles.size(); ++i) {
+// the obstacles of the generated model: the scenario's, then the
+// environment mesh's footprint unless it already ends s.obstacles (as
+// LoadScenario appends it); `environment_from` is the index of the first
+// obstacle from the environment mesh
+struct World {
+  std::vector<Polygon> obstacles;
+  size_t environment_from = 0;
+  std::vector<std::vector<Polygon>> parts;  // convex parts of each obstacle (file units)
+  TriangleMesh environment;                 // empty without an environment mesh
+};
+
+World MakeWorld(const Scenario& s) {
+  World w;
+  w.obstacles = s.obstacles;
+  w.environment_from = s.obstacles.size();
+  if (!s.environment.mesh.empty()) {
+    std::vector<Polygon> footprint;
     try {
-      parts.push_back(ConvexDecomposition(s.obstacles[i]));
+      w.environment = ImportMesh(s.environment.mesh, EnvironmentImportOptions(s));
+      footprint = MeshFootprint(w.environment, EnvironmentFootprintOptions(s));
+    } catch (const MeshError& e) {
+      throw std::invalid_argument(std::string("environment.mesh: ") + e.what());
+    }
+    const size_t n = footprint.size();
+    const bool appended =
+        n <= s.obstacles.size() &&
+        std::equal(footprint.begin(), footprint.end(), s.obstacles.end() - static_cast<long>(n));
+    if (appended) {
+      w.environment_from = s.obstacles.size() - n;
+    } else {
+      w.obstacles.insert(w.obstacles.end(), footprint.begin(), footprint.end());
+    }
+  }
+  for (size_t i = 0; i < w.obstacles.size(); ++i) {
+    try {
+      w.parts.push_back(ConvexDecomposition(w.obstacles[i]));
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument("obstacles[" + std::to_string(i) + "]: " + e.what());
     }
   }
-  return parts;
+  return w;
 }
 
-VehicleLayout BuildLayout(const Scenario& s, const MjcfOptions& opt,
-                          const std::vector<std::vector<Polygon>>& parts) {
+// a visual-only mesh asset: vertices (m) and faces inline
+void WriteMeshAsset(std::ostringstream& assets, const std::string& name,
+                    const std::vector<Eigen::Vector3d>& vertices,
+                    const std::vector<std::array<int, 3>>& faces) {
+  assets << "    <mesh name=\"" << name << "\" vertex=\"";
+  for (size_t v = 0; v < vertices.size(); ++v) {
+    assets << (v == 0 ? "" : "  ") << F3(vertices[v].x(), vertices[v].y(), vertices[v].z());
+  }
+  assets << "\" face=\"";
+  for (size_t f = 0; f < faces.size(); ++f) {
+    assets << (f == 0 ? "" : "  ") << faces[f][0] << " " << faces[f][1] << " " << faces[f][2];
+  }
+  assets << "\"/>\n";
+}
+
+// all parts of a mesh as one vertex and face list, vertices mapped by `map`
+template <typename Map>
+void Merge(const TriangleMesh& mesh, Map map, std::vector<Eigen::Vector3d>* vertices,
+           std::vector<std::array<int, 3>>* faces) {
+  for (const TriangleMesh::Part& part : mesh.parts) {
+    const int base = static_cast<int>(vertices->size());
+    for (const Eigen::Vector3d& v : part.vertices) vertices->push_back(map(v));
+    for (const auto& t : part.triangles) faces->push_back({base + t[0], base + t[1], base + t[2]});
+  }
+}
+
+VehicleLayout BuildLayout(const Scenario& s, const MjcfOptions& opt, const World& world) {
+  const std::vector<std::vector<Polygon>>& parts = world.parts;
   std::string error;
   if (!opt.IsValid(&error)) throw std::invalid_argument("MjcfOptions: " + error);
   const TractorGeometry& tg = s.vehicle.tractor;
@@ -242,7 +301,11 @@ class VehicleWriter {
     const double length = tg.length * mpu;
     const double rear = tg.rear_overhang * mpu;
     WriteChassis(xml, "      ", t.chassis_geom, "tractor", -rear + 0.5 * length, length,
-                 tg.width * mpu, r, opt_.tractor_density);
+                 tg.width * mpu, r, opt_.tractor_density, !tg.mesh.empty());
+    if (!tg.mesh.empty()) {
+      WriteVisual(xml, "      ", "tractor_visual", "tractor", tg.mesh, "vehicle.tractor.mesh",
+                  -rear, length - rear, tg.width * mpu, r);
+    }
     xml << "      <site name=\"" << t.axle_site << "\" size=\"" << F(0.15 * r)
         << "\" rgba=\"1 1 0 1\"/>\n";
     // chase camera: behind and above, looking forward and down by 20 deg
@@ -261,6 +324,8 @@ class VehicleWriter {
   }
 
   const std::vector<Actuator>& actuators() const { return actuators_; }
+  // mesh assets of the visual bodies
+  std::string assets() const { return assets_.str(); }
 
  private:
   // overall length of the vehicle, for camera placement (m)
@@ -302,13 +367,50 @@ class VehicleWriter {
   // wheel radius above the ground (the body frame is at axle height r)
   void WriteChassis(std::ostringstream& xml, const std::string& indent, const std::string& name,
                     const std::string& material, double center_x, double length, double width,
-                    double r, double density) const {
+                    double r, double density, bool hidden) const {
     const double height = ChassisHeight(r);
     const double bottom = -r + 0.5 * r;
     xml << indent << "<geom name=\"" << name << "\" class=\"vehicle\" type=\"box\" pos=\""
         << F3(center_x, 0, bottom + 0.5 * height) << "\" size=\""
         << F3(0.5 * length, 0.5 * width, 0.5 * height) << "\" material=\"" << material
-        << "\" density=\"" << F(density) << "\"/>\n";
+        << "\" density=\"" << F(density) << "\"" << (hidden ? " group=\"3\"" : "") << "/>\n";
+  }
+
+  // a visual-only mesh geom `name` (and asset) from `file`, scaled to the
+  // body rectangle x in [x_min, x_max], |y| <= width / 2 (body frame, m),
+  // its height scaled by the mean of the two, standing on the ground
+  void WriteVisual(std::ostringstream& xml, const std::string& indent, const std::string& name,
+                   const std::string& material, const std::string& file, const std::string& key,
+                   double x_min, double x_max, double width, double r) {
+    TriangleMesh mesh;
+    try {
+      mesh = ImportMesh(file);
+    } catch (const MeshError& e) {
+      throw std::invalid_argument(key + ": " + e.what());
+    }
+    const Eigen::AlignedBox3d box = mesh.Bounds();
+    const Eigen::Vector3d size = box.sizes();
+    if (!(size.x() > 0 && size.y() > 0)) {
+      throw std::invalid_argument(key + ": " + file + ": the mesh has no extent in x or y");
+    }
+    const Eigen::Vector3d scale((x_max - x_min) / size.x(), width / size.y(),
+                                0.5 * ((x_max - x_min) / size.x() + width / size.y()));
+    const Eigen::Vector3d offset(x_min, -0.5 * width, -(r - layout_.wheel_sink));
+    std::vector<Eigen::Vector3d> vertices;
+    std::vector<std::array<int, 3>> faces;
+    Merge(
+        mesh,
+        [&](const Eigen::Vector3d& v) -> Eigen::Vector3d {
+          return offset + (v - box.min()).cwiseProduct(scale);
+        },
+        &vertices, &faces);
+    if (vertices.size() < 4) {
+      throw std::invalid_argument(key + ": " + file + ": expected at least 4 vertices");
+    }
+    WriteMeshAsset(assets_, name, vertices, faces);
+    xml << indent << "<geom name=\"" << name << "\" type=\"mesh\" mesh=\"" << name
+        << "\" contype=\"0\" conaffinity=\"0\" mass=\"0\" material=\"" << material
+        << "_visual\"/>\n";
   }
 
   // a wheel body at w.p_BW, steered by `delta` at the start
@@ -384,7 +486,12 @@ class VehicleWriter {
     xml << "/>\n";
     const double body_length = BodyLength(k - 1);
     WriteChassis(xml, in, b.chassis_geom, "trailer", -g.rear_overhang * mpu + 0.5 * body_length,
-                 body_length, g.width * mpu, b.wheel_radius, opt_.trailer_density);
+                 body_length, g.width * mpu, b.wheel_radius, opt_.trailer_density, !g.mesh.empty());
+    if (!g.mesh.empty()) {
+      WriteVisual(xml, in, b.body + "_visual", "trailer", g.mesh,
+                  "vehicle.trailers[" + std::to_string(k - 1) + "].mesh", -g.rear_overhang * mpu,
+                  body_length - g.rear_overhang * mpu, g.width * mpu, b.wheel_radius);
+    }
     xml << in << "<site name=\"" << b.axle_site << "\" size=\"" << F(0.15 * b.wheel_radius)
         << "\" rgba=\"1 1 0 1\"/>\n";
     xml << in << "<site name=\"" << b.hitch_site << "\" pos=\"" << F3(b.wheelbase, 0, 0)
@@ -408,13 +515,18 @@ class VehicleWriter {
   const Eigen::VectorXd& x0_;
   double total_mass_ = 0;
   std::vector<Actuator> actuators_;
+  std::ostringstream assets_;
 };
 
 // one static geom per convex part, extruded from z = 0 to `height`
-void WriteObstacles(const std::vector<std::vector<Polygon>>& parts, const VehicleLayout& layout,
-                    double height, std::ostringstream& assets, std::ostringstream& bodies) {
+// (the environment mesh's footprint: hidden, in geom group 3, the mesh
+// itself shown as a visual-only geom "environment")
+void WriteObstacles(const World& world, const VehicleLayout& layout, double height,
+                    std::ostringstream& assets, std::ostringstream& bodies) {
   const double mpu = layout.meters_per_unit;
+  const std::vector<std::vector<Polygon>>& parts = world.parts;
   for (size_t i = 0; i < parts.size(); ++i) {
+    const std::string group = i >= world.environment_from ? " group=\"3\"" : "";
     for (size_t j = 0; j < parts[i].size(); ++j) {
       const std::string& name = layout.obstacle_geoms[i][j];
       const Polygon& part = parts[i][j];
@@ -422,7 +534,7 @@ void WriteObstacles(const std::vector<std::vector<Polygon>>& parts, const Vehicl
         bodies << "    <geom name=\"" << name << "\" class=\"static\" type=\"box\" pos=\""
                << F3(box->center.x() * mpu, box->center.y() * mpu, 0.5 * height) << "\" quat=\""
                << QuatZ(box->yaw) << "\" size=\""
-               << F3(box->half_x * mpu, box->half_y * mpu, 0.5 * height) << "\"/>\n";
+               << F3(box->half_x * mpu, box->half_y * mpu, 0.5 * height) << "\"" << group << "/>\n";
         continue;
       }
       assets << "    <mesh name=\"" << name << "\" vertex=\"";
@@ -433,9 +545,19 @@ void WriteObstacles(const std::vector<std::vector<Polygon>>& parts, const Vehicl
       }
       assets << "\"/>\n";
       bodies << "    <geom name=\"" << name << "\" class=\"static\" type=\"mesh\" mesh=\"" << name
-             << "\"/>\n";
+             << "\"" << group << "/>\n";
     }
   }
+  if (world.environment.parts.empty()) return;
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> faces;
+  Merge(
+      world.environment, [mpu](const Eigen::Vector3d& v) -> Eigen::Vector3d { return v * mpu; },
+      &vertices, &faces);
+  if (vertices.size() < 4) return;  // a single triangle: nothing to show
+  WriteMeshAsset(assets, "environment", vertices, faces);
+  bodies << "    <geom name=\"environment\" type=\"mesh\" mesh=\"environment\" contype=\"0\""
+            " conaffinity=\"0\" material=\"obstacle\"/>\n";
 }
 
 }  // namespace
@@ -482,7 +604,7 @@ std::pair<double, double> AckermannWheelAngles(double wheelbase, double track, d
 }
 
 VehicleLayout MakeVehicleLayout(const Scenario& s, const MjcfOptions& opt) {
-  return BuildLayout(s, opt, DecomposeObstacles(s));
+  return BuildLayout(s, opt, MakeWorld(s));
 }
 
 std::string BuildMjcf(const Scenario& s, const MjcfOptions& opt) {
@@ -490,8 +612,8 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& opt) {
 }
 
 std::string BuildMjcf(const Scenario& s, const Eigen::VectorXd& x0, const MjcfOptions& opt) {
-  const std::vector<std::vector<Polygon>> parts = DecomposeObstacles(s);
-  const VehicleLayout layout = BuildLayout(s, opt, parts);
+  const World world = MakeWorld(s);
+  const VehicleLayout layout = BuildLayout(s, opt, world);
   const double mpu = layout.meters_per_unit;
   const double time_constant = layout.contact_time_constant;
   const int n = s.vehicle.num_states();
@@ -521,7 +643,7 @@ std::string BuildMjcf(const Scenario& s, const Eigen::VectorXd& x0, const MjcfOp
   Eigen::AlignedBox2d scene;
   scene.extend(Eigen::Vector2d(x0[0], x0[1]) * mpu);
   if (s.goal.size() >= 2) scene.extend(Eigen::Vector2d(s.goal[0], s.goal[1]) * mpu);
-  for (const Polygon& p : s.obstacles) {
+  for (const Polygon& p : world.obstacles) {
     for (const Eigen::Vector2d& v : p) scene.extend(v * mpu);
   }
   double reach = s.vehicle.tractor.length * mpu;
@@ -536,7 +658,8 @@ std::string BuildMjcf(const Scenario& s, const Eigen::VectorXd& x0, const MjcfOp
   vehicle.Write(vehicle_xml);
   std::ostringstream mesh_xml;
   std::ostringstream obstacle_xml;
-  WriteObstacles(parts, layout, opt.obstacle_height, mesh_xml, obstacle_xml);
+  WriteObstacles(world, layout, opt.obstacle_height, mesh_xml, obstacle_xml);
+  mesh_xml << vehicle.assets();
 
   std::ostringstream xml;
   const double mu = s.simulation.friction;
@@ -578,6 +701,10 @@ std::string BuildMjcf(const Scenario& s, const Eigen::VectorXd& x0, const MjcfOp
          "    <material name=\"tractor\" rgba=\"0.85 0.33 0.18 0.5\" specular=\"0.2\""
          " shininess=\"0.3\"/>\n"
          "    <material name=\"trailer\" rgba=\"0.20 0.45 0.80 0.5\" specular=\"0.2\""
+         " shininess=\"0.3\"/>\n"
+         "    <material name=\"tractor_visual\" rgba=\"0.85 0.33 0.18 1\" specular=\"0.2\""
+         " shininess=\"0.3\"/>\n"
+         "    <material name=\"trailer_visual\" rgba=\"0.20 0.45 0.80 1\" specular=\"0.2\""
          " shininess=\"0.3\"/>\n"
          "    <material name=\"wheel\" rgba=\"0.03 0.03 0.03 1\" specular=\"0.1\"/>\n"
          "    <material name=\"obstacle\" rgba=\"0.70 0.62 0.48 1\" specular=\"0.1\"/>\n"

@@ -1,11 +1,14 @@
 #include "pathwarp/sim/replay_video.h"
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -113,8 +116,13 @@ TEST_F(ReplayVideoTest, BadInputsAreClearErrorsAndLeaveNoFile) {
   RenderOptions snapshot = opt_;
   snapshot.snapshot_times_s = {9};
   expect_error(snapshot, mp4, "snapshot time 9 s is outside the recording");
-  const std::string unwritable = (dir_ / "missing" / "replay.mp4").string();
+  // a parent that is a regular file (kept outside dir_, which must stay empty)
+  const std::filesystem::path blocker =
+      std::filesystem::temp_directory_path() / ("pathwarp_blocker_" + std::to_string(::getpid()));
+  std::ofstream(blocker) << "not a folder";
+  const std::string unwritable = (blocker / "replay.mp4").string();
   expect_error(opt_, unwritable, unwritable);
+  std::filesystem::remove(blocker);
 
   ReplayRecording wrong = replay_.recording;
   wrong.frames[3].qpos.pop_back();
@@ -125,6 +133,12 @@ TEST_F(ReplayVideoTest, BadInputsAreClearErrorsAndLeaveNoFile) {
     EXPECT_NE(std::string(e.what()).find("frame 3"), std::string::npos) << e.what();
   }
   EXPECT_EQ(FileCount(), 0u);
+}
+
+TEST_F(ReplayVideoTest, MissingFolderIsCreated) {
+  const std::filesystem::path mp4 = dir_ / "new" / "folder" / "replay.mp4";
+  RenderReplayVideo(replay_.model.get(), replay_.recording, opt_, mp4.string());
+  EXPECT_TRUE(std::filesystem::exists(mp4));
 }
 
 TEST_F(ReplayVideoTest, StillOfOneFrame) {

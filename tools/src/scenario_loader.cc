@@ -13,6 +13,10 @@
 #include <vector>
 
 #include "pathwarp/planner/plan_scenario.h"
+#ifdef PATHWARP_HAVE_SIM
+#include "pathwarp/sim/mesh_footprint.h"
+#include "pathwarp/sim/mesh_import.h"
+#endif
 #include "pathwarp/tools/initial_guess.h"
 #include "pathwarp/tools/input_error.h"
 #include "pathwarp/tools/plan_io.h"
@@ -120,13 +124,17 @@ class Loader {
   void LoadPlanner(const YAML::Node& node, const VehicleGeometry& vehicle, Scenario* scenario);
   void LoadInitialGuess(const YAML::Node& node, const VehicleGeometry& vehicle, Scenario* scenario);
   void LoadSimulation(const YAML::Node& node, SimulationSettings* simulation);
+  void LoadEnvironment(const YAML::Node& node, EnvironmentSettings* environment);
+  // checks the mesh files import; appends the environment's footprint to the obstacles
+  void LoadMeshes(Scenario* scenario);
   void CheckGuessPlan(const Scenario& scenario);
   [[noreturn]] void FailValidation(const std::string& problem) const;
 
   std::string path_;
   fs::path dir_;
-  std::map<std::string, int> lines_;  // key -> line, for ValidateScenario's messages
-  YAML::Node from_plan_node_;         // where initial_guess.from_plan was given
+  std::map<std::string, int> lines_;              // key -> line, for ValidateScenario's messages
+  YAML::Node from_plan_node_;                     // where initial_guess.from_plan was given
+  std::map<std::string, YAML::Node> mesh_nodes_;  // key -> where a mesh file was given
 };
 
 Map Loader::OpenMap(const YAML::Node& node, const std::string& key,
@@ -276,6 +284,7 @@ void Loader::LoadVehicle(const YAML::Node& node, VehicleGeometry* vehicle) {
     t.max_steering = SteeringRange(m.Get("max_steering"), "vehicle.tractor.max_steering");
   if (m.Has("mesh")) {
     t.mesh = ResolvePath(String(m.Get("mesh"), "vehicle.tractor.mesh"));
+    mesh_nodes_["vehicle.tractor.mesh"] = m.Get("mesh");
     if (!fs::is_regular_file(t.mesh)) {
       Fail(m.Get("mesh"), "vehicle.tractor.mesh", "no such file: " + t.mesh);
     }
@@ -307,6 +316,7 @@ void Loader::LoadVehicle(const YAML::Node& node, VehicleGeometry* vehicle) {
       trailer.max_steering = SteeringRange(r.Get("max_steering"), key + ".max_steering");
     if (r.Has("mesh")) {
       trailer.mesh = ResolvePath(String(r.Get("mesh"), key + ".mesh"));
+      mesh_nodes_[key + ".mesh"] = r.Get("mesh");
       if (!fs::is_regular_file(trailer.mesh)) {
         Fail(r.Get("mesh"), key + ".mesh", "no such file: " + trailer.mesh);
       }
@@ -503,6 +513,54 @@ void Loader::LoadSimulation(const YAML::Node& node, SimulationSettings* simulati
   }
 }
 
+void Loader::LoadEnvironment(const YAML::Node& node, EnvironmentSettings* environment) {
+  const Map m = OpenMap(node, "environment", {"mesh", "scale", "up"});
+  const YAML::Node mesh = Required(m, "mesh");
+  const std::string file = String(mesh, "environment.mesh");
+  if (file.empty()) Fail(mesh, "environment.mesh", "expected a file name");
+  environment->mesh = ResolvePath(file);
+  if (!fs::is_regular_file(environment->mesh)) {
+    Fail(mesh, "environment.mesh", "no such file: " + environment->mesh);
+  }
+  mesh_nodes_["environment.mesh"] = mesh;
+  if (m.Has("scale")) environment->scale = Positive(m.Get("scale"), "environment.scale");
+  if (m.Has("up")) {
+    environment->up = String(m.Get("up"), "environment.up");
+    const std::string& up = environment->up;
+    if (up != "x" && up != "y" && up != "z" && up != "-x" && up != "-y" && up != "-z") {
+      Fail(m.Get("up"), "environment.up",
+           "expected x, y, z, -x, -y or -z, got " + Describe(m.Get("up")));
+    }
+  }
+}
+
+void Loader::LoadMeshes(Scenario* s) {
+#ifdef PATHWARP_HAVE_SIM
+  // vehicle meshes: readable and usable (they are only placed in the MuJoCo model)
+  for (const auto& [key, node] : mesh_nodes_) {
+    if (key == "environment.mesh") continue;
+    try {
+      ImportMesh(ResolvePath(node.Scalar()));
+    } catch (const MeshError& e) {
+      Fail(node, key, e.what());
+    }
+  }
+  if (s->environment.mesh.empty()) return;
+  try {
+    const std::vector<Polygon> footprint = EnvironmentObstacles(*s);
+    s->obstacles.insert(s->obstacles.end(), footprint.begin(), footprint.end());
+  } catch (const MeshError& e) {
+    Fail(mesh_nodes_["environment.mesh"], "environment.mesh", e.what());
+  }
+#else
+  if (!mesh_nodes_.empty()) {
+    const auto& [key, node] = *mesh_nodes_.begin();
+    Fail(node, key, "mesh files need the sim library (built with PATHWARP_BUILD_SIM=OFF)");
+  }
+  (void)s;
+#endif
+}
+
 void Loader::CheckGuessPlan(const Scenario& scenario) {
   const std::string key = "planner.initial_guess.from_plan";
   const std::string& file = scenario.planner.initial_guess.from_plan;
@@ -549,7 +607,7 @@ Scenario Loader::Load() {
   }
   const Map top = OpenMap(root, "",
                           {"name", "units", "vehicle", "start", "goal", "limits", "obstacles",
-                           "collision_points", "planner", "simulation"});
+                           "collision_points", "planner", "simulation", "environment"});
 
   Scenario s;
   s.source_path = path_;
@@ -588,6 +646,8 @@ Scenario Loader::Load() {
   }
   if (top.Has("planner")) LoadPlanner(top.Get("planner"), s.vehicle, &s);
   if (top.Has("simulation")) LoadSimulation(top.Get("simulation"), &s.simulation);
+  if (top.Has("environment")) LoadEnvironment(top.Get("environment"), &s.environment);
+  LoadMeshes(&s);
 
   // semantic checks, then the plan named as initial guess
   const std::string problem = ValidateScenario(s);

@@ -1,0 +1,219 @@
+#include "pathwarp/sim/mesh_import.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <utility>
+
+namespace pathwarp {
+namespace {
+
+// the rotation taking the file's up axis to +z
+Eigen::Matrix3d UpRotation(const std::string& up) {
+  Eigen::Matrix3d R;
+  if (up == "z") {
+    R.setIdentity();
+  } else if (up == "-z") {
+    R << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // 180 deg about x
+  } else if (up == "y") {
+    R << 1, 0, 0, 0, 0, -1, 0, 1, 0;  // +90 deg about x: (x, y, z) -> (x, -z, y)
+  } else if (up == "-y") {
+    R << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // -90 deg about x: (x, y, z) -> (x, z, -y)
+  } else if (up == "x") {
+    R << 0, 0, -1, 0, 1, 0, 1, 0, 0;  // -90 deg about y: (x, y, z) -> (-z, y, x)
+  } else {
+    R << 0, 0, 1, 0, 1, 0, -1, 0, 0;  // -x: +90 deg about y: (x, y, z) -> (z, y, -x)
+  }
+  return R;
+}
+
+Eigen::Matrix4d ToEigen(const aiMatrix4x4& m) {
+  Eigen::Matrix4d e;
+  e << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3,
+      m.d4;
+  return e;
+}
+
+// exact position key for welding
+struct PositionLess {
+  bool operator()(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  }
+};
+
+bool IsClosed(const TriangleMesh::Part& part) {
+  std::map<std::pair<int, int>, int> uses;
+  for (const auto& t : part.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  for (const auto& [edge, count] : uses) {
+    if (count != 2) return false;
+  }
+  return !uses.empty();
+}
+
+class Collector {
+ public:
+  Collector(const aiScene* scene, const Eigen::Matrix4d& T_root) : scene_(scene), T_root_(T_root) {}
+
+  void Visit(const aiNode* node, const Eigen::Matrix4d& T_parent) {
+    const Eigen::Matrix4d T = T_parent * ToEigen(node->mTransformation);
+    for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+      AddMesh(scene_->mMeshes[node->mMeshes[i]], T_root_ * T, node->mName.C_Str());
+    }
+    for (unsigned i = 0; i < node->mNumChildren; ++i) Visit(node->mChildren[i], T);
+  }
+
+  TriangleMesh mesh;
+  long raw_triangles = 0;    // triangles in the file (before dropping degenerate ones)
+  double max_abs_coord = 0;  // largest |coordinate| seen (for the degeneracy tolerance)
+
+ private:
+  void AddMesh(const aiMesh* m, const Eigen::Matrix4d& T, const std::string& name) {
+    const Eigen::Matrix3d A = T.topLeftCorner<3, 3>();
+    const Eigen::Vector3d b = T.topRightCorner<3, 1>();
+    const bool mirrored = A.determinant() < 0;  // keep outward windings outward
+    TriangleMesh::Part part;
+    part.name = name;
+    std::map<Eigen::Vector3d, int, PositionLess> index;
+    std::vector<int> welded(m->mNumVertices);
+    for (unsigned v = 0; v < m->mNumVertices; ++v) {
+      const aiVector3D& p = m->mVertices[v];
+      const Eigen::Vector3d x = A * Eigen::Vector3d(p.x, p.y, p.z) + b;
+      const auto [it, inserted] = index.try_emplace(x, static_cast<int>(part.vertices.size()));
+      if (inserted) part.vertices.push_back(x);
+      welded[v] = it->second;
+    }
+    for (const Eigen::Vector3d& x : part.vertices) {
+      max_abs_coord = std::max(max_abs_coord, x.cwiseAbs().maxCoeff());
+    }
+    std::vector<std::array<int, 3>> triangles;
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines
+      ++raw_triangles;
+      std::array<int, 3> t = {welded[face.mIndices[0]], welded[face.mIndices[1]],
+                              welded[face.mIndices[2]]};
+      if (mirrored) std::swap(t[1], t[2]);
+      triangles.push_back(t);
+    }
+    part.triangles = std::move(triangles);
+    parts_raw_.push_back(std::move(part));
+  }
+
+ public:
+  // drops zero-area triangles (relative to the mesh's coordinate scale) and
+  // empty parts
+  void Finish() {
+    const double tol = 1e-12 * std::max(1.0, max_abs_coord * max_abs_coord);
+    for (TriangleMesh::Part& part : parts_raw_) {
+      std::vector<std::array<int, 3>> kept;
+      for (const auto& t : part.triangles) {
+        const Eigen::Vector3d& a = part.vertices[t[0]];
+        const double area2 = (part.vertices[t[1]] - a).cross(part.vertices[t[2]] - a).norm();
+        if (area2 > tol) kept.push_back(t);
+      }
+      if (kept.empty()) continue;
+      part.triangles = std::move(kept);
+      part.closed = IsClosed(part);
+      mesh.parts.push_back(std::move(part));
+    }
+  }
+
+ private:
+  const aiScene* scene_;
+  Eigen::Matrix4d T_root_;
+  std::vector<TriangleMesh::Part> parts_raw_;
+};
+
+}  // namespace
+
+int TriangleMesh::num_triangles() const {
+  int n = 0;
+  for (const Part& p : parts) n += static_cast<int>(p.triangles.size());
+  return n;
+}
+
+Eigen::AlignedBox3d TriangleMesh::Bounds() const {
+  Eigen::AlignedBox3d box;
+  for (const Part& p : parts) {
+    for (const Eigen::Vector3d& v : p.vertices) box.extend(v);
+  }
+  return box;
+}
+
+bool IsMeshUpAxis(const std::string& up) {
+  return up == "x" || up == "y" || up == "z" || up == "-x" || up == "-y" || up == "-z";
+}
+
+TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options) {
+  const auto fail = [&path](const std::string& problem) -> MeshError {
+    return MeshError(path + ": " + problem);
+  };
+  if (!(options.scale > 0) || !std::isfinite(options.scale)) {
+    throw fail("scale: expected a positive number, got " + std::to_string(options.scale));
+  }
+  if (!IsMeshUpAxis(options.up)) {
+    throw fail("up: expected x, y, z, -x, -y or -z, got \"" + options.up + "\"");
+  }
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw fail("no such file");
+  if (!std::ifstream(path, std::ios::binary)) throw fail("cannot open file for reading");
+  if (std::filesystem::file_size(path, ec) == 0) throw fail("empty file");
+
+  Assimp::Importer importer;
+  // the file's coordinates as stored: `up` and `scale` describe them
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+#ifdef AI_CONFIG_IMPORT_COLLADA_IGNORE_UNIT_SIZE
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UNIT_SIZE, true);
+#endif
+  // points and lines are dropped; polygons become triangles
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFile(
+      path, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  if (!scene || !scene->mRootNode) {
+    throw fail(std::string("cannot read mesh: ") + importer.GetErrorString());
+  }
+
+  Eigen::Matrix4d T_root = Eigen::Matrix4d::Identity();
+  T_root.topLeftCorner<3, 3>() = options.scale * UpRotation(options.up);
+  Collector collector(scene, T_root);
+  collector.Visit(scene->mRootNode, Eigen::Matrix4d::Identity());
+  if (collector.raw_triangles == 0) throw fail("no triangles (empty geometry)");
+  if (collector.raw_triangles > options.max_triangles) {
+    throw fail(std::to_string(collector.raw_triangles) + " triangles, more than the limit of " +
+               std::to_string(options.max_triangles));
+  }
+  collector.Finish();
+  TriangleMesh mesh = std::move(collector.mesh);
+  if (mesh.parts.empty()) {
+    throw fail("degenerate geometry: all " + std::to_string(collector.raw_triangles) +
+               " triangles have zero area");
+  }
+  const Eigen::Vector3d size = mesh.Bounds().sizes();
+  if (!size.allFinite()) throw fail("non-finite vertex coordinates");
+  if (size.maxCoeff() > options.max_extent) {
+    char text[160];
+    std::snprintf(text, sizeof(text),
+                  "mesh is %.6g scenario units across, larger than the limit of %.6g (check "
+                  "scale and units)",
+                  size.maxCoeff(), options.max_extent);
+    throw fail(text);
+  }
+  return mesh;
+}
+
+}  // namespace pathwarp

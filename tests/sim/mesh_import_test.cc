@@ -1,0 +1,282 @@
+// Mesh import (mesh_import.h) and footprints (mesh_footprint.h) on small
+// meshes the tests write themselves: the loading dock of tt-dock-collision.
+#include "pathwarp/sim/mesh_import.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "pathwarp/planner/polygon.h"
+#include "pathwarp/sim/mesh_footprint.h"
+#include "sim/mesh_files.h"
+#include "tools/temp_dir.h"
+
+namespace pathwarp {
+namespace {
+
+using testing::DockMesh;
+using testing::DockPolygon;
+using testing::SimpleMesh;
+using testing::TempDir;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// the band and cell of tt-dock-collision's vehicle (wheel radius 4 in, width 22 in)
+FootprintOptions DockBand() {
+  FootprintOptions o;
+  o.z_min = 0.4;
+  o.z_max = 8;
+  o.cell = 0.5;
+  return o;
+}
+
+double TotalArea(const std::vector<Polygon>& polygons) {
+  double a = 0;
+  for (const Polygon& p : polygons) a += std::abs(SignedArea(p));
+  return a;
+}
+
+// every footprint polygon valid and counter-clockwise
+void ExpectValid(const std::vector<Polygon>& polygons) {
+  for (const Polygon& p : polygons) {
+    EXPECT_EQ(ValidatePolygon(p), "");
+    EXPECT_GT(SignedArea(p), 0);
+  }
+}
+
+struct Format {
+  std::string name;
+  std::string file;
+  void (*write)(const SimpleMesh&, const std::string&);
+};
+
+void WriteGltfAt(const SimpleMesh& m, const std::string& path) {
+  testing::WriteGltf(m, path, Eigen::Vector3d::Zero());
+}
+void WriteColladaAt(const SimpleMesh& m, const std::string& path) {
+  testing::WriteCollada(m, path, Eigen::Vector3d::Zero());
+}
+
+class MeshFormatTest : public ::testing::TestWithParam<Format> {};
+
+// every format gives the same closed part and the polygon twin's footprint
+TEST_P(MeshFormatTest, DockFootprintMatchesThePolygon) {
+  TempDir dir;
+  const std::string path = (dir.path() / GetParam().file).string();
+  GetParam().write(DockMesh(12), path);
+  const TriangleMesh mesh = ImportMesh(path);
+  ASSERT_EQ(mesh.parts.size(), 1u);
+  EXPECT_EQ(mesh.parts[0].vertices.size(), 16u);
+  EXPECT_EQ(mesh.num_triangles(), 28);
+  EXPECT_TRUE(mesh.parts[0].closed);
+  const Eigen::AlignedBox3d box = mesh.Bounds();
+  EXPECT_NEAR(box.min().x(), -80, 1e-4);
+  EXPECT_NEAR(box.max().z(), 12, 1e-4);
+
+  const std::vector<Polygon> footprint = MeshFootprint(mesh, DockBand());
+  ExpectValid(footprint);
+  const double twin = std::abs(SignedArea(DockPolygon()));
+  const double area = TotalArea(footprint);
+  std::printf("[%s] footprint: %zu polygons, area %.2f vs %.2f (%.3f %%)\n",
+              GetParam().name.c_str(), footprint.size(), area, twin, 100 * (area - twin) / twin);
+  EXPECT_NEAR(area, twin, 0.01 * twin);
+  // the bay stays open
+  for (const Polygon& p : footprint) {
+    EXPECT_FALSE(PointInPolygon(p, {80, -30}));
+    EXPECT_FALSE(PointInPolygon(p, {80, 20}));
+  }
+  bool covered = false;
+  for (const Polygon& p : footprint) covered = covered || PointInPolygon(p, {50, -30});
+  EXPECT_TRUE(covered);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Formats, MeshFormatTest,
+    ::testing::Values(Format{"obj", "dock.obj", testing::WriteObj},
+                      Format{"binary_stl", "dock.stl", testing::WriteBinaryStl},
+                      Format{"ascii_stl", "dock_ascii.stl", testing::WriteAsciiStl},
+                      Format{"ply", "dock.ply", testing::WritePly},
+                      Format{"gltf", "dock.gltf", WriteGltfAt},
+                      Format{"collada", "dock.dae", WriteColladaAt}),
+    [](const ::testing::TestParamInfo<Format>& info) { return info.param.name; });
+
+// node transforms are applied (glTF translation, COLLADA matrix)
+TEST(MeshImportTest, NodeTransformsAreApplied) {
+  TempDir dir;
+  const Eigen::Vector3d shift(10, -5, 0);
+  const SimpleMesh moved = testing::Transformed(
+      DockMesh(12), [&](const Eigen::Vector3d& v) -> Eigen::Vector3d { return v - shift; });
+  const std::string gltf = (dir.path() / "dock.gltf").string();
+  const std::string dae = (dir.path() / "dock.dae").string();
+  testing::WriteGltf(moved, gltf, shift);
+  testing::WriteCollada(moved, dae, shift);
+  for (const std::string& path : {gltf, dae}) {
+    const Eigen::AlignedBox3d box = ImportMesh(path).Bounds();
+    EXPECT_NEAR(box.min().x(), -80, 1e-4) << path;
+    EXPECT_NEAR(box.min().y(), -60, 1e-4) << path;
+    EXPECT_NEAR(box.max().x(), 220, 1e-4) << path;
+  }
+}
+
+// scale and up axis: a dock stored in metres, y up (as glTF has it), or
+// upside down, comes back as the same dock in inches, z up
+TEST(MeshImportTest, ScaleAndUpAxis) {
+  TempDir dir;
+  const double m_per_inch = 0.0254;
+  struct Case {
+    std::string up;
+    Eigen::Vector3d (*to_file)(const Eigen::Vector3d&);  // z-up inch -> file (before scale)
+  };
+  const Case cases[] = {
+      {"z", [](const Eigen::Vector3d& v) -> Eigen::Vector3d { return v; }},
+      {"y",
+       [](const Eigen::Vector3d& v) -> Eigen::Vector3d {
+         return {v.x(), v.z(), -v.y()};
+       }},
+      {"-y",
+       [](const Eigen::Vector3d& v) -> Eigen::Vector3d {
+         return {v.x(), -v.z(), v.y()};
+       }},
+      {"x",
+       [](const Eigen::Vector3d& v) -> Eigen::Vector3d {
+         return {v.z(), v.y(), -v.x()};
+       }},
+      {"-x",
+       [](const Eigen::Vector3d& v) -> Eigen::Vector3d {
+         return {-v.z(), v.y(), v.x()};
+       }},
+      {"-z",
+       [](const Eigen::Vector3d& v) -> Eigen::Vector3d {
+         return {v.x(), -v.y(), -v.z()};
+       }},
+  };
+  const double twin = std::abs(SignedArea(DockPolygon()));
+  for (const Case& c : cases) {
+    const SimpleMesh file = testing::Transformed(
+        DockMesh(12),
+        [&](const Eigen::Vector3d& v) -> Eigen::Vector3d { return c.to_file(v) * m_per_inch; });
+    const std::string path = (dir.path() / ("dock_" + c.up + ".obj")).string();
+    testing::WriteObj(file, path);
+    MeshImportOptions opt;
+    opt.scale = 1 / m_per_inch;
+    opt.up = c.up;
+    const TriangleMesh mesh = ImportMesh(path, opt);
+    const Eigen::AlignedBox3d box = mesh.Bounds();
+    EXPECT_NEAR(box.min().z(), 0, 1e-4) << c.up;
+    EXPECT_NEAR(box.max().z(), 12, 1e-4) << c.up;
+    EXPECT_NEAR(box.min().x(), -80, 1e-4) << c.up;
+    EXPECT_NEAR(box.max().y(), -14, 1e-4) << c.up;
+    EXPECT_TRUE(mesh.parts[0].closed);
+    const std::vector<Polygon> footprint = MeshFootprint(mesh, DockBand());
+    ExpectValid(footprint);
+    EXPECT_NEAR(TotalArea(footprint), twin, 0.01 * twin) << c.up;
+  }
+}
+
+// a dock rotated off the grid: area within 3 %, outlines simplified
+TEST(MeshFootprintTest, RotatedDockIsCloseToThePolygon) {
+  const double a = 30 * kPi / 180;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const SimpleMesh m = testing::Transformed(
+      DockMesh(12), [&](const Eigen::Vector3d& v) -> Eigen::Vector3d { return R * v; });
+  TempDir dir;
+  const std::string path = (dir.path() / "dock.ply").string();
+  testing::WritePly(m, path);
+  const std::vector<Polygon> footprint = MeshFootprint(ImportMesh(path), DockBand());
+  ExpectValid(footprint);
+  const double twin = std::abs(SignedArea(DockPolygon()));
+  size_t vertices = 0;
+  for (const Polygon& p : footprint) vertices += p.size();
+  std::printf("rotated dock: %zu polygons, %zu vertices, area error %.3f %%\n", footprint.size(),
+              vertices, 100 * (TotalArea(footprint) - twin) / twin);
+  EXPECT_NEAR(TotalArea(footprint), twin, 0.03 * twin);
+  EXPECT_LT(vertices, 60u);
+}
+
+// geometry outside the band is not an obstacle; a tall wall is; a ring
+// (a yard fence) becomes simple polygons with the yard left free
+TEST(MeshFootprintTest, BandAndHoles) {
+  TempDir dir;
+  const FootprintOptions band = DockBand();
+  // a slab below the band and a roof above it
+  SimpleMesh low = DockMesh(0.2);
+  SimpleMesh roof = testing::Transformed(
+      DockMesh(2),
+      [](const Eigen::Vector3d& v) -> Eigen::Vector3d { return v + Eigen::Vector3d(0, 0, 10); });
+  testing::WriteObj(low, (dir.path() / "low.obj").string());
+  testing::WriteObj(roof, (dir.path() / "roof.obj").string());
+  EXPECT_TRUE(MeshFootprint(ImportMesh((dir.path() / "low.obj").string()), band).empty());
+  EXPECT_TRUE(MeshFootprint(ImportMesh((dir.path() / "roof.obj").string()), band).empty());
+  // a wall much taller than the band: its cross-section counts
+  SimpleMesh tall = DockMesh(500);
+  testing::WriteObj(tall, (dir.path() / "tall.obj").string());
+  EXPECT_NEAR(TotalArea(MeshFootprint(ImportMesh((dir.path() / "tall.obj").string()), band)),
+              std::abs(SignedArea(DockPolygon())), 1e-6);
+
+  // a square fence 100 x 100, 4 thick: outer box minus inner box, as two shells
+  SimpleMesh ring;
+  const auto add_box = [&ring](double lo, double hi, bool inward) {
+    const int base = static_cast<int>(ring.vertices.size());
+    for (int k = 0; k < 8; ++k) {
+      ring.vertices.emplace_back((k & 1) ? hi : lo, (k & 2) ? hi : lo, (k & 4) ? 20.0 : 0.0);
+    }
+    const std::array<int, 3> faces[] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6},
+                                        {0, 1, 4}, {1, 5, 4}, {2, 6, 3}, {3, 6, 7},
+                                        {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    for (auto f : faces) {
+      if (inward) std::swap(f[1], f[2]);
+      ring.triangles.push_back({base + f[0], base + f[1], base + f[2]});
+    }
+  };
+  add_box(0, 100, false);
+  add_box(4, 96, true);
+  const std::string path = (dir.path() / "fence.stl").string();
+  testing::WriteBinaryStl(ring, path);
+  const std::vector<Polygon> fence = MeshFootprint(ImportMesh(path), band);
+  ExpectValid(fence);
+  EXPECT_GE(fence.size(), 2u);
+  EXPECT_NEAR(TotalArea(fence), 100 * 100 - 92 * 92, 1e-6);
+  for (const Polygon& p : fence) EXPECT_FALSE(PointInPolygon(p, {50, 50}));
+}
+
+// bad meshes: one clear MeshError naming the file, no crash
+TEST(MeshImportTest, BadMeshesAreClearErrors) {
+  TempDir dir;
+  const auto expect_error = [](const std::string& path, const std::string& text,
+                               const MeshImportOptions& opt = {}) {
+    try {
+      ImportMesh(path, opt);
+      ADD_FAILURE() << "no error for " << path;
+    } catch (const MeshError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(what.find(text), std::string::npos) << what;
+    }
+  };
+  expect_error((dir.path() / "missing.obj").string(), "no such file");
+  expect_error(dir.Write("empty.obj", ""), "empty file");
+  expect_error(dir.Write("garbage.stl", "this is not a mesh"), "cannot read mesh");
+  expect_error(dir.Write("nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "contains no faces");
+  expect_error(dir.Write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n"),
+               "degenerate geometry: all 2 triangles have zero area");
+  const std::string dock = (dir.path() / "dock.obj").string();
+  testing::WriteObj(DockMesh(12), dock);
+  MeshImportOptions small;
+  small.max_triangles = 20;
+  expect_error(dock, "28 triangles, more than the limit of 20", small);
+  MeshImportOptions huge;
+  huge.scale = 1000;
+  huge.max_extent = 39370;  // 1 km in inches
+  expect_error(dock, "larger than the limit", huge);
+  MeshImportOptions bad_up;
+  bad_up.up = "w";
+  expect_error(dock, "up: expected x, y, z, -x, -y or -z", bad_up);
+  MeshImportOptions bad_scale;
+  bad_scale.scale = 0;
+  expect_error(dock, "scale: expected a positive number", bad_scale);
+}
+
+}  // namespace
+}  // namespace pathwarp
