@@ -11,6 +11,7 @@
 #include "pathwarp/tools/plan_chain.h"
 #include "pathwarp/tools/plan_io.h"
 #include "pathwarp/tools/scenario_loader.h"
+#include "planner/paper_model.h"
 
 namespace pathwarp {
 namespace {
@@ -32,19 +33,8 @@ TEST_P(DockingScenario, ConvergesWithinTolerance) {
 
 INSTANTIATE_TEST_SUITE_P(Paper, DockingScenario,
                          ::testing::Values("tt-dock-free", "tt-dock-limits", "tt-dock-collision",
-                                           "stt-dock-limits", "car-parallel-park", "tt2-turn"));
-
-// the steerable-trailer docking with collision does not converge yet (see
-// the note on issue 3); this test shows its current state without failing
-TEST(DockingScenarioKnownFailure, SteerableTrailerCollision) {
-  const Plan plan = PlanScenarioFile(Path("stt-dock-collision"));
-  if (plan.summary.status != SolverStatus::kConverged) {
-    GTEST_SKIP() << "stt-dock-collision: " << SolverStatusName(plan.summary.status) << " after "
-                 << plan.summary.iterations << " iterations, max violation "
-                 << plan.summary.max_violation << " (known, issue 3)";
-  }
-  EXPECT_LE(plan.summary.max_violation, 0.01);
-}
+                                           "stt-dock-limits", "stt-dock-collision",
+                                           "car-parallel-park", "tt2-turn", "tt-dock-mesh"));
 
 // Independent integration of the paper's closed-form one-trailer model
 // (paper-notes section 5) from the coefficients in plan.json.
@@ -52,38 +42,12 @@ TEST(DockingScenario, FreePlanJsonReachesTheGoalUnderAnIndependentIntegration) {
   Scenario s;
   const Plan planned = PlanScenarioFile(Path("tt-dock-free"), &s);
   EXPECT_LE(planned.summary.iterations, 10);
-  const std::string file = ::testing::TempDir() + "/tt-dock-free-plan.json";
+  const std::string file = ::testing::TempDir() + "/tt-dock-free-plan.json";  // round trip
   WritePlanJson(planned, file);
   const Plan plan = ReadPlanJson(file);
-  const double L = s.vehicle.tractor.wheelbase, d = s.vehicle.trailers[0].hitch_offset,
-               l = s.vehicle.trailers[0].length;
-  const int M = static_cast<int>(plan.coefficients.cols());
-  auto u = [&](int i, double t) {
-    double v = plan.coefficients(i, 0);
-    for (int k = 1; 2 * k < M; ++k) {
-      v += plan.coefficients(i, 2 * k - 1) * std::cos(2 * M_PI * k * t) +
-           plan.coefficients(i, 2 * k) * std::sin(2 * M_PI * k * t);
-    }
-    return v;
-  };
-  auto f = [&](double t, const Eigen::VectorXd& x) {
-    const double u1 = u(0, t), u2 = u(1, t);
-    const double c3 = std::cos(x[2]), s3 = std::sin(x[2]), c4 = std::cos(x[3]), s4 = std::sin(x[3]);
-    const double c5 = std::cos(x[4]), s5 = std::sin(x[4]);
-    Eigen::VectorXd dx(5);
-    dx << u1 * c3 * c4, u1 * c3 * s4, u2, u1 * s3 / L,
-        ((c3 * s4 - (d / L) * s3 * c4) * c5 - (c3 * c4 + (d / L) * s3 * s4) * s5) * u1 / l;
-    return dx;
-  };
-  Eigen::VectorXd x = s.start;
-  const int steps = 20000;
-  const double h = 1.0 / steps;
-  for (int i = 0; i < steps; ++i) {
-    const double t = i * h;
-    const Eigen::VectorXd k1 = f(t, x), k2 = f(t + h / 2, x + h / 2 * k1),
-                          k3 = f(t + h / 2, x + h / 2 * k2), k4 = f(t + h, x + h * k3);
-    x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-  }
+  const Eigen::VectorXd x = testing::IntegratePaperModel(
+      plan.coefficients, s.start, s.vehicle.tractor.wheelbase, s.vehicle.trailers[0].hitch_offset,
+      s.vehicle.trailers[0].length, 20000);
   for (int i = 0; i < 5; ++i) {
     double e = x[i] - s.goal[i];
     if (i >= 3) e = std::remainder(e, 2 * M_PI);
