@@ -70,7 +70,8 @@ struct Checker {
 DenseCheckResult DenseCheck(const Scenario& scenario, const TractorTrailerModel& model,
                             const Eigen::VectorXd& lambda, int factor) {
   const int points = factor * (scenario.planner.path_points - 1) + 1;
-  const PathIntegrator integrator(model, scenario.planner.harmonics, points, 2);
+  // one RK4 step between dense points: steps 5 times shorter than the planner's
+  const PathIntegrator integrator(model, scenario.planner.harmonics, points, 1);
   PathData data = integrator.CreateData();
   integrator.Integrate(scenario.start, lambda, &data);
   const Checker checker(scenario, model);
