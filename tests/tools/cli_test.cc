@@ -39,7 +39,8 @@ TEST(Cli, HelpListsTheCommands) {
   std::ifstream in(tmp.path() / "stdout.txt");
   std::stringstream ss;
   ss << in.rdbuf();
-  for (const char* c : {"plan", "model"}) EXPECT_NE(ss.str().find(c), std::string::npos) << c;
+  for (const char* c : {"plan", "model", "replay", "batch"})
+    EXPECT_NE(ss.str().find(c), std::string::npos) << c;
 }
 
 TEST(Cli, PlanWritesTheFilesAndFigures) {
@@ -76,6 +77,27 @@ TEST(Cli, NotConvergedIsExitTwoWithTheStatusInTheFile) {
   std::stringstream ps;
   ps << plan.rdbuf();
   EXPECT_NE(ps.str().find("\"status\": \"max_iterations\""), std::string::npos);
+}
+
+TEST(Cli, ReplayRejectsAnAbsurdVideoSizeBeforeReplaying) {
+  testing::TempDir tmp;
+  const Result plan =
+      RunCli("plan " + kScenarios + "car-parallel-park.yaml -o " + tmp.path().string(), tmp);
+  ASSERT_EQ(plan.code, 0) << plan.err;
+  const Result r = RunCli("replay " + (tmp.path() / "plan.json").string() + " --video " +
+                              (tmp.path() / "v.mp4").string() + " --size 100000x480",
+                          tmp);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("width"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "report.json"));
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "v.mp4"));
+}
+
+TEST(Cli, ReplayOfAMissingPlanIsExitOne) {
+  testing::TempDir tmp;
+  const Result r = RunCli("replay " + (tmp.path() / "none.json").string(), tmp);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("none.json"), std::string::npos) << r.err;
 }
 
 TEST(Cli, UnknownCommandIsExitOne) {

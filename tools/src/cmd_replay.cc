@@ -1,5 +1,6 @@
 // pathwarp replay PLAN.json [-o DIR] [--controller tracking|open-loop] [--timestep S]
 //                 [--scenario FILE] [--video FILE.mp4] [--camera top|chase] [--size WxH] [--fps N]
+//                 [--snapshot S ...]
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -8,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "commands.h"
 #include "pathwarp/planner/plan.h"
@@ -20,11 +22,8 @@
 #include "pathwarp/sim/mujoco_model.h"
 #include "pathwarp/sim/recording.h"
 #include "pathwarp/sim/replay.h"
-#include "pathwarp/tools/report_io.h"
-#if __has_include("pathwarp/sim/replay_video.h")
 #include "pathwarp/sim/replay_video.h"
-#define PATHWARP_HAVE_VIDEO 1
-#endif
+#include "pathwarp/tools/report_io.h"
 #endif
 
 namespace pathwarp::cli {
@@ -41,6 +40,7 @@ struct ReplayCliOptions {
   std::string camera = "top";
   std::string size = "640x480";
   int fps = 30;
+  std::vector<double> snapshots;  // s: PNG stills beside the video
 };
 
 std::string Format(double value, const char* format = "%.3g") {
@@ -98,13 +98,27 @@ int RunReplay(const ReplayCliOptions& options) {
   std::cerr << "pathwarp replay: built without MuJoCo (PATHWARP_BUILD_SIM=OFF)\n";
   return kExitInternal;
 #else
+  // video options are checked before the (long) replay
+  const bool video = !options.video.empty();
+  RenderOptions render;
+  if (video) {
+    render.camera = options.camera;
+    try {
+      std::tie(render.width, render.height) = ParseImageSize(options.size);
+    } catch (const std::exception& e) {
+      throw InputError("--size", "", e.what());
+    }
+    render.fps = options.fps;
+    render.snapshot_times_s = options.snapshots;
+    if (std::string error; !render.IsValid(&error)) throw InputError("--video", "", error);
+  }
+
   ReplayOptions replay;
   replay.controller = options.controller;
   replay.timestep = options.timestep;
   replay.compare_open_loop = options.open_loop_comparison;
   replay.record_fps = options.fps;
   ReplayRecording recording;
-  const bool video = !options.video.empty();
   ReplayReport report;
   try {
     report = Replay(scenario, plan, replay, video ? &recording : nullptr);
@@ -120,20 +134,15 @@ int RunReplay(const ReplayCliOptions& options) {
   PrintSummary(scenario, report, path);
 
   if (video) {
-#ifdef PATHWARP_HAVE_VIDEO
     Scenario model_scenario = scenario;
     if (options.timestep) model_scenario.simulation.timestep = *options.timestep;
     const MjModelPtr model = LoadModelFromString(BuildMjcf(model_scenario), {}, nullptr);
-    RenderOptions render;
-    render.camera = options.camera;
-    std::tie(render.width, render.height) = ParseImageSize(options.size);
-    render.fps = options.fps;
-    RenderReplayVideo(model.get(), recording, render, options.video);
+    try {
+      RenderReplayVideo(model.get(), recording, render, options.video);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(options.video, "", e.what());
+    }
     std::cout << "  wrote " << options.video << "\n";
-#else
-    std::cerr << "video: not available yet\n";
-    return kExitInternal;
-#endif
   }
   return report.feasible ? kExitSuccess : kExitInfeasible;
 #endif
@@ -178,6 +187,9 @@ Command AddReplayCommand(CLI::App& app) {
           "WxH"));
   sub->add_option("--fps", options->fps, "Video frame rate (default: 30)")
       ->check(CLI::Range(1, 240));
+  sub->add_option("--snapshot", options->snapshots,
+                  "PNG still at this replay time in s, beside the video (repeatable); the final "
+                  "frame is always written as <video>_final.png");
   return {sub, [options] { return RunReplay(*options); }};
 }
 
