@@ -23,6 +23,31 @@ if(PATHWARP_BUILD_SIM)
   pathwarp_add_tests(sim pathwarp::tools)
 endif()
 
+# regression: every scenario planned and replayed, compared with the committed
+# baseline (tests/regression/baseline.json; `pathwarp batch scenarios --baseline
+# tests/regression/baseline.json --update-baseline` rewrites it); and the same
+# comparison failing, naming the scenario and metric, when the tracking
+# controller's gains are deliberately weakened
+if(PATHWARP_BUILD_SIM)
+  set(PATHWARP_BASELINE ${PROJECT_SOURCE_DIR}/tests/regression/baseline.json)
+  add_test(NAME regression_scenarios
+    COMMAND pathwarp batch ${PROJECT_SOURCE_DIR}/scenarios --baseline ${PATHWARP_BASELINE}
+            -o ${PROJECT_BINARY_DIR}/regression/scenarios)
+  set_tests_properties(regression_scenarios PROPERTIES LABELS regression TIMEOUT 900)
+  add_test(NAME regression_detects_degraded_gain
+    COMMAND pathwarp batch ${PROJECT_SOURCE_DIR}/scenarios/tt-dock-collision.yaml
+            --baseline ${PATHWARP_BASELINE} --testing-lqr-tolerance-scale 1000
+            -o ${PROJECT_BINARY_DIR}/regression/degraded)
+  set_tests_properties(regression_detects_degraded_gain PROPERTIES LABELS regression TIMEOUT 300
+    PASS_REGULAR_EXPRESSION
+    "regression: tt-dock-collision: tracking_error_m: baseline [0-9.e-]+ m, now [0-9.e-]+ m")
+endif()
+
 if(PATHWARP_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+# find_package(pathwarp) from an installed tree, as a user's project does
+add_test(NAME install_find_package
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_find_package PROPERTIES LABELS install TIMEOUT 300)

@@ -15,6 +15,10 @@ packages=(
   libassimp-dev
 )
 
+# callers may ask for more (tools/bench.sh: the OMPL comparison's packages)
+read -r -a extra <<< "${PATHWARP_EXTRA_PACKAGES:-}"
+packages+=("${extra[@]}")
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

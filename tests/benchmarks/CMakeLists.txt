@@ -1,4 +1,27 @@
 find_package(benchmark REQUIRED)
+
+# the OMPL peer comparison (tools/bench.sh turns it on); Debian's libompl-dev
+# provides omplConfig.cmake with OMPL_INCLUDE_DIRS / OMPL_LIBRARIES
+if(PATHWARP_BUILD_OMPL_COMPARISON)
+  find_package(ompl REQUIRED)
+  # Debian's omplConfig.cmake lists the Boost .so links of the -dev packages,
+  # which libompl-dev does not pull in; libompl.so names its runtime Boost
+  # libraries itself, so links that are absent are left out
+  set(PATHWARP_OMPL_LIBRARIES "")
+  foreach(lib ${OMPL_LIBRARIES})
+    if(IS_ABSOLUTE "${lib}" AND NOT EXISTS "${lib}")
+      continue()
+    endif()
+    list(APPEND PATHWARP_OMPL_LIBRARIES "${lib}")
+  endforeach()
+  add_executable(pathwarp_ompl_comparison ${CMAKE_CURRENT_SOURCE_DIR}/ompl_comparison.cc)
+  target_include_directories(pathwarp_ompl_comparison SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(pathwarp_ompl_comparison PRIVATE pathwarp::tools ${PATHWARP_OMPL_LIBRARIES})
+  target_compile_definitions(pathwarp_ompl_comparison PRIVATE
+    PATHWARP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  pathwarp_warnings(pathwarp_ompl_comparison)
+endif()
+
 file(GLOB PATHWARP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
 if(NOT PATHWARP_BENCH_SOURCES)
   return()

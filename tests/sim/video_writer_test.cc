@@ -1,8 +1,10 @@
 #include "pathwarp/sim/video_writer.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -82,14 +84,29 @@ TEST_F(VideoWriterTest, AbandonedWriterLeavesNoFile) {
 }
 
 TEST_F(VideoWriterTest, UnwritablePathNamesTheFile) {
-  const std::string path = (dir_ / "no_such_folder" / "clip.mp4").string();
+  // a parent that is a regular file cannot be created as a folder (kept
+  // outside dir_, which must stay empty)
+  const std::filesystem::path blocker = std::filesystem::temp_directory_path() /
+                                        ("pathwarp_video_blocker_" + std::to_string(::getpid()));
+  std::ofstream(blocker) << "not a folder";
+  const std::string path = (blocker / "clip.mp4").string();
   try {
     VideoWriter video(path, {});
-    FAIL() << "no exception";
+    ADD_FAILURE() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
+  std::filesystem::remove(blocker);
   EXPECT_EQ(FileCount(), 0u);
+}
+
+TEST_F(VideoWriterTest, MissingFolderIsCreated) {
+  const std::filesystem::path path = dir_ / "new_folder" / "clip.mp4";
+  {
+    VideoWriter video(path.string(), {});
+    video.Close();
+  }
+  EXPECT_TRUE(std::filesystem::exists(path));
 }
 
 TEST_F(VideoWriterTest, BadSizesAndFramesAreClearErrors) {

@@ -6,6 +6,7 @@
 
 #include "pathwarp/planner/solver.h"
 #include "pathwarp/tools/input_error.h"
+#include "tools/car_scenario.h"
 #include "tools/temp_dir.h"
 
 namespace pathwarp {
@@ -13,17 +14,7 @@ namespace {
 
 using ::pathwarp::testing::TempDir;
 
-// a car scenario whose planner.initial_guess is `guess`
-std::string Car(const std::string& guess) {
-  return "units: m\n"
-         "vehicle: {tractor: {wheelbase: 2.5, length: 4, width: 1.8}}\n"
-         "start: {x: 0, y: 0, heading: 0}\n"
-         "goal: {x: 10, y: 2, heading: 0}\n"
-         "planner:\n"
-         "  harmonics: 3\n"
-         "  initial_guess: " +
-         guess + "\n";
-}
+std::string Car(const std::string& guess) { return testing::CarScenarioYaml(guess); }
 
 std::string ChainError(const std::string& path) {
   try {

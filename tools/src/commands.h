@@ -32,6 +32,9 @@ Command AddModelCommand(CLI::App& app);
 // pathwarp replay PLAN.json [-o DIR] [--controller tracking|open-loop] [--timestep S] [--video ...]
 Command AddReplayCommand(CLI::App& app);
 
+// pathwarp batch PATH... [-j N] [-o DIR] [--baseline FILE] [--update-baseline]
+Command AddBatchCommand(CLI::App& app);
+
 }  // namespace pathwarp::cli
 
 #endif  // PATHWARP_TOOLS_SRC_COMMANDS_H_

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
       cli::AddPlanCommand(app),
       cli::AddModelCommand(app),
       cli::AddReplayCommand(app),
+      cli::AddBatchCommand(app),
   };
 
   try {

@@ -1,0 +1,171 @@
+// pathwarp batch PATH... [-j N] [-o DIR] [--baseline FILE] [--update-baseline]
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "pathwarp/tools/atomic_file.h"
+#include "pathwarp/tools/batch.h"
+#include "pathwarp/tools/input_error.h"
+#ifdef PATHWARP_HAVE_SIM
+#include <mujoco/mujoco.h>
+#endif
+
+namespace pathwarp::cli {
+namespace {
+
+struct BatchCliOptions {
+  std::vector<std::string> paths;
+  int jobs = 0;
+  std::string output_dir = "out/batch";
+  std::string baseline;
+  bool update_baseline = false;
+  // testing: multiplies the LQR's allowed state errors (weakens the gains)
+  double lqr_tolerance_scale = 1;
+};
+
+#ifdef PATHWARP_HAVE_SIM
+// MuJoCo's warnings go through one global handler; the default prints to
+// stdout (into the table) and appends to MUJOCO_LOG.TXT. The replay counts
+// warnings per mjData and reports them itself, so here they only go to
+// stderr, one at a time.
+std::mutex warning_mutex;
+void WarningToStderr(const char* message) {
+  std::lock_guard<std::mutex> lock(warning_mutex);
+  std::fprintf(stderr, "MuJoCo warning: %s\n", message);
+}
+#endif
+
+// progress on stderr: a bar redrawn in place on a terminal, else one line per scenario
+class Progress {
+ public:
+  Progress() : terminal_(isatty(fileno(stderr)) != 0) {}
+
+  void Update(const BatchRow& row, int done, int total) {
+    std::string what = row.scenario + ": ";
+    if (!row.error.empty()) {
+      what += "error";
+    } else {
+      what += row.status + (row.replayed ? ", " + row.verdict : "");
+    }
+    char time[32];
+    std::snprintf(time, sizeof(time), " (%.1f s)", row.wall_time_s);
+    if (terminal_) {
+      constexpr int kWidth = 30;
+      const int filled = total > 0 ? kWidth * done / total : kWidth;
+      std::string bar = "[" + std::string(filled, '#') + std::string(kWidth - filled, '.') + "]";
+      std::string line =
+          bar + " " + std::to_string(done) + "/" + std::to_string(total) + " " + row.scenario;
+      if (line.size() > 78) line.resize(78);
+      std::cerr << "\r\033[K" << line << (done == total ? "\n" : "") << std::flush;
+    } else {
+      std::cerr << "[" << done << "/" << total << "] " << what << time << "\n" << std::flush;
+    }
+  }
+
+ private:
+  bool terminal_;
+};
+
+int RunBatchCommand(const BatchCliOptions& options) {
+  if (options.update_baseline && options.baseline.empty()) {
+    std::cerr << "pathwarp batch: --update-baseline needs --baseline FILE\n";
+    return kExitBadInput;
+  }
+  const std::vector<std::string> files = CollectScenarioFiles(options.paths);
+  // read the baseline before the long run, so a bad file fails at once
+  Baseline baseline;
+  bool have_baseline = false;
+  if (!options.baseline.empty()) {
+    std::error_code ec;
+    if (options.update_baseline && !std::filesystem::exists(options.baseline, ec)) {
+      // a new baseline with the default tolerances
+    } else {
+      baseline = ReadBaseline(options.baseline);
+      have_baseline = true;
+    }
+  }
+
+  BatchOptions batch;
+  batch.jobs = options.jobs;
+#ifdef PATHWARP_HAVE_SIM
+  mju_user_warning = WarningToStderr;
+  batch.replay.weights.position *= options.lqr_tolerance_scale;
+  batch.replay.weights.steering *= options.lqr_tolerance_scale;
+  batch.replay.weights.heading *= options.lqr_tolerance_scale;
+#endif
+  Progress progress;
+  batch.on_done = [&progress](const BatchRow& row, int done, int total) {
+    progress.Update(row, done, total);
+  };
+  const std::vector<BatchRow> rows = RunBatch(files, batch);
+
+  // summary table and files
+  std::cout << BatchSummaryTable(rows);
+  for (const BatchRow& row : rows) {
+    if (!row.error.empty()) std::cout << "error: " << row.scenario << ": " << row.error << "\n";
+  }
+  const std::filesystem::path dir(options.output_dir);
+  WriteFileAtomically((dir / "summary.json").string(), BatchSummaryJson(rows));
+  WriteFileAtomically((dir / "summary.csv").string(), BatchSummaryCsv(rows));
+  std::cout << "wrote " << (dir / "summary.json").string() << " and "
+            << (dir / "summary.csv").string() << "\n";
+
+  bool all_passed = true;
+  for (const BatchRow& row : rows) all_passed = all_passed && row.Passed();
+  if (options.update_baseline) {
+    const Baseline updated =
+        MakeBaseline(rows, have_baseline ? baseline.tolerances : BaselineTolerances{});
+    WriteFileAtomically(options.baseline, BaselineToJson(updated));
+    std::cout << "wrote baseline " << options.baseline << " (" << rows.size()
+              << " scenarios); review its diff\n";
+    return kExitSuccess;
+  }
+  if (!have_baseline) return all_passed ? kExitSuccess : kExitInfeasible;
+
+  // with a baseline, the comparison decides: known failures are recorded in
+  // it (status, verdict), and anything worse than it regresses
+  const BaselineComparison comparison = CompareWithBaseline(baseline, rows);
+  for (const std::string& note : comparison.notes) std::cout << note << "\n";
+  for (const Regression& r : comparison.regressions) std::cout << r.ToString() << "\n";
+  if (comparison.Passed()) {
+    std::cout << "baseline " << options.baseline << ": no regressions"
+              << (all_passed ? "" : " (the failures above are recorded in the baseline)") << "\n";
+    return kExitSuccess;
+  }
+  std::cout << "baseline " << options.baseline << ": " << comparison.regressions.size()
+            << (comparison.regressions.size() == 1 ? " regression" : " regressions") << "\n";
+  return kExitInfeasible;
+}
+
+}  // namespace
+
+Command AddBatchCommand(CLI::App& app) {
+  auto options = std::make_shared<BatchCliOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "batch",
+      "Plan and replay many scenarios; print a summary, write DIR/summary.json and "
+      "DIR/summary.csv; compare with a baseline (exit 2 on a failure or regression)");
+  sub->add_option("paths", options->paths, "Scenario files or folders of *.yaml")->required();
+  sub->add_option("-j,--jobs", options->jobs, "Worker threads (default: the hardware concurrency)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("-o,--output", options->output_dir, "Output folder (default: out/batch/)");
+  sub->add_option("--baseline", options->baseline,
+                  "Compare the metrics with this baseline file; with a baseline the exit code "
+                  "is 2 only for regressions against it");
+  sub->add_flag("--update-baseline", options->update_baseline,
+                "Rewrite the --baseline file with this run's metrics (keeps its tolerances)");
+  sub->add_option("--testing-lqr-tolerance-scale", options->lqr_tolerance_scale,
+                  "For tests: multiply the LQR's allowed state errors, weakening its gains")
+      ->check(CLI::PositiveNumber)
+      ->group("");
+  return {sub, [options] { return RunBatchCommand(*options); }};
+}
+
+}  // namespace pathwarp::cli
