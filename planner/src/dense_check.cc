@@ -72,7 +72,7 @@ DenseCheckResult DenseCheck(const Scenario& scenario, const TractorTrailerModel&
   const int points = factor * (scenario.planner.path_points - 1) + 1;
   // one RK4 step between dense points: steps 5 times shorter than the planner's
   const PathIntegrator integrator(model, scenario.planner.harmonics, points, 1);
-  PathData data = integrator.CreateData();
+  PathData data = integrator.CreateData(/*sensitivity=*/false);
   integrator.Integrate(scenario.start, lambda, &data);
   const Checker checker(scenario, model);
   DenseCheckResult r;

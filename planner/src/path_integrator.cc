@@ -16,12 +16,12 @@ PathIntegrator::PathIntegrator(const KinematicModel& model, int harmonics, int p
     basis_.Evaluate(static_cast<double>(i) / (nodes - 1), phi_nodes_.col(i));
 }
 
-PathData PathIntegrator::CreateData() const {
+PathData PathIntegrator::CreateData(bool sensitivity) const {
   const int n = num_states(), m = num_inputs(), P = num_parameters();
   PathData d;
   d.states.setZero(n, path_points_);
   d.inputs.setZero(m, path_points_);
-  d.sensitivity.assign(path_points_, Eigen::MatrixXd::Zero(n, P));
+  if (sensitivity) d.sensitivity.assign(path_points_, Eigen::MatrixXd::Zero(n, P));
   d.u.setZero(m);
   for (Eigen::VectorXd* v : {&d.x, &d.xs, &d.k1, &d.k2, &d.k3, &d.k4}) v->setZero(n);
   d.S.setZero(n, P);
@@ -64,6 +64,9 @@ void PathIntegrator::Run(const Eigen::Ref<const Eigen::VectorXd>& x0, const Eige
                          PathData* d) const {
   if (x0.size() != num_states() || lambda.size() != num_parameters()) {
     throw std::invalid_argument("PathIntegrator: wrong x0 or lambda size");
+  }
+  if (kSensitivity && static_cast<int>(d->sensitivity.size()) != path_points_) {
+    throw std::invalid_argument("PathIntegrator: the workspace has no sensitivity buffers");
   }
   const int n = num_states(), m = num_inputs(), M = basis_.size();
   const double h = 1.0 / ((path_points_ - 1) * substeps_);

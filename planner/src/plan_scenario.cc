@@ -266,7 +266,7 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
   }
 
   // sample the result at the path points
-  PathData data = integrator.CreateData();
+  PathData data = integrator.CreateData(/*sensitivity=*/false);
   integrator.Integrate(s.start, lambda, &data);
   plan.scenario = s.name;
   plan.units = s.units;

@@ -51,7 +51,9 @@ class PathIntegrator {
   int substeps() const { return substeps_; }
   double path_time(int j) const { return static_cast<double>(j) / (path_points_ - 1); }
 
-  PathData CreateData() const;
+  // A workspace; without `sensitivity` it holds no dx/dlambda matrices and
+  // serves Integrate() only (the dense check integrates 1001 points).
+  PathData CreateData(bool sensitivity = true) const;
 
   // Fills data->states and data->inputs. Allocates nothing.
   void Integrate(const Eigen::Ref<const Eigen::VectorXd>& x0, const Eigen::VectorXd& lambda,

@@ -105,8 +105,8 @@ struct SimulationSettings {
 
 // Static surroundings from a mesh file (environment: {mesh, scale, up}).
 struct EnvironmentSettings {
-  std::string mesh;   // resolved path; empty: none
-  double scale = 1;   // mesh units -> scenario units
+  std::string mesh;      // resolved path; empty: none
+  double scale = 1;      // mesh units -> scenario units
   std::string up = "z";  // the mesh's up axis: x, y or z (+ or - prefix allowed)
 };
 
