@@ -372,13 +372,7 @@ bool RenderOptions::IsValid(std::string* error) const {
     if (error) *error = what;
     return false;
   };
-  for (const auto& [name, value] :
-       {std::pair<const char*, int>{"width", width}, {"height", height}}) {
-    if (value < 16 || value > 4096 || value % 2 != 0) {
-      return fail(std::string(name) + ": expected an even number of pixels in 16..4096, got " +
-                  std::to_string(value));
-    }
-  }
+  if (std::string e = ValidateVideoSize(width, height); !e.empty()) return fail(e);
   if (fps < 0 || fps > 240) return fail("fps: expected 1..240 (or 0), got " + std::to_string(fps));
   if (multisamples != 0 && multisamples != 2 && multisamples != 4 && multisamples != 8) {
     return fail("multisamples: expected 0, 2, 4 or 8, got " + std::to_string(multisamples));

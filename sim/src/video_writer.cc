@@ -34,18 +34,23 @@ const AVCodec* FindEncoder(const std::string& name) {
 
 }  // namespace
 
+std::string ValidateVideoSize(int width, int height) {
+  for (const auto& [name, value] :
+       {std::pair<const char*, int>{"width", width}, {"height", height}}) {
+    if (value < 16 || value > 4096 || value % 2 != 0) {
+      return std::string(name) + ": expected an even number of pixels in 16..4096, got " +
+             std::to_string(value);
+    }
+  }
+  return "";
+}
+
 bool VideoOptions::IsValid(std::string* error) const {
   const auto fail = [error](const std::string& what) {
     if (error) *error = what;
     return false;
   };
-  for (const auto& [name, value] :
-       {std::pair<const char*, int>{"width", width}, {"height", height}}) {
-    if (value < 16 || value > 4096 || value % 2 != 0) {
-      return fail(std::string(name) + ": expected an even number of pixels in 16..4096, got " +
-                  std::to_string(value));
-    }
-  }
+  if (std::string e = ValidateVideoSize(width, height); !e.empty()) return fail(e);
   if (fps < 1 || fps > 240) return fail("fps: expected 1..240, got " + std::to_string(fps));
   if (crf < 0 || crf > 51) return fail("crf: expected 0..51, got " + std::to_string(crf));
   if (error) error->clear();

@@ -16,24 +16,7 @@
 #include <vector>
 
 #include "pathwarp/planner/polygon.h"
-
-// counting global allocation functions, to show that Cost() allocates nothing
-namespace {
-std::atomic<long> g_allocations{0};
-// out of line, so that GCC does not pair an inlined operator new with free
-[[gnu::noinline]] void Release(void* p) noexcept { std::free(p); }
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { Release(p); }
-void operator delete[](void* p) noexcept { Release(p); }
-void operator delete(void* p, std::size_t) noexcept { Release(p); }
-void operator delete[](void* p, std::size_t) noexcept { Release(p); }
+#include "planner/allocation_counter.h"  // counts allocations in this program
 
 namespace pathwarp {
 namespace {
@@ -331,18 +314,18 @@ TEST(ContourMapTest, CostDoesNotAllocate) {
   for (Vector2d& p : points) p = {ux(rng), uy(rng)};
   double sink = 0;
   Vector2d g;
-  const long before = g_allocations.load();
+  const long before = testing::AllocationCount();
   for (const Vector2d& p : points) {
     sink += map.Cost(p);
     sink += map.Cost(p, &g) + g.sum();
     sink += map.InterpolatedGradient(p).sum();
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(testing::AllocationCount() - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
   // the counter itself works
-  const long counted = g_allocations.load();
+  const long counted = testing::AllocationCount();
   const std::vector<Vector2d> copy = points;
-  EXPECT_EQ(g_allocations.load() - counted, 1);
+  EXPECT_EQ(testing::AllocationCount() - counted, 1);
 }
 
 // A yard of about 300 x 200 units: a U-shaped dock against the back wall and

@@ -13,23 +13,7 @@
 #include <string>
 #include <vector>
 
-// counting global allocation functions, to show that queries allocate nothing
-namespace {
-std::atomic<long> g_allocations{0};
-// out of line, so that GCC does not pair an inlined operator new with free
-[[gnu::noinline]] void Release(void* p) noexcept { std::free(p); }
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { Release(p); }
-void operator delete[](void* p) noexcept { Release(p); }
-void operator delete(void* p, std::size_t) noexcept { Release(p); }
-void operator delete[](void* p, std::size_t) noexcept { Release(p); }
+#include "planner/allocation_counter.h"  // counts allocations in this program
 
 namespace pathwarp {
 namespace {
@@ -380,7 +364,7 @@ TEST(PolygonQueriesTest, DoNotAllocate) {
   const Polygon square = Rectangle(0, 0, 10, 10);
   Vector2d c, g;
   double sink = 0;
-  const long before = g_allocations.load();
+  const long before = testing::AllocationCount();
   for (int k = 0; k < 100; ++k) {
     const Vector2d q(0.37 * k - 3, 0.21 * k - 2);
     sink += SignedDistance(dock, q, &c);
@@ -390,12 +374,12 @@ TEST(PolygonQueriesTest, DoNotAllocate) {
     sink += PenetrationDepth(box, square);
     sink += SignedArea(dock) + IsConvex(dock);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(testing::AllocationCount() - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
   // the counter itself works
-  const long counted = g_allocations.load();
+  const long counted = testing::AllocationCount();
   const Polygon copy = dock;
-  EXPECT_EQ(g_allocations.load() - counted, 1);
+  EXPECT_EQ(testing::AllocationCount() - counted, 1);
 }
 
 }  // namespace

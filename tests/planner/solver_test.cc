@@ -13,17 +13,8 @@
 #include "pathwarp/planner/vehicle_model.h"
 #include "planner/test_scenarios.h"
 
-// counting global allocator: the iteration loop must not allocate
-// (GCC cannot see that delete below pairs with the malloc in new)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// the iteration loop must not allocate
+#include "planner/allocation_counter.h"
 
 namespace pathwarp {
 namespace {
@@ -129,8 +120,8 @@ TEST(NewtonSolver, IterationLoopDoesNotAllocate) {
   SolverOptions o;
   o.max_iterations = 5;
   o.callback = [&](const IterationRecord&) {
-    if (calls++ == 0) at_first = g_allocations.load();
-    at_last = g_allocations.load();
+    if (calls++ == 0) at_first = testing::AllocationCount();
+    at_last = testing::AllocationCount();
   };
   const NewtonSolver solver(problem, o);
   const SolverSummary s = solver.Solve(&lambda);
@@ -139,10 +130,10 @@ TEST(NewtonSolver, IterationLoopDoesNotAllocate) {
 }
 
 TEST(AllocationCounter, CountsAllocations) {
-  const long before = g_allocations.load();
+  const long before = testing::AllocationCount();
   void* p = ::operator new(64);
   ::operator delete(p);
-  EXPECT_EQ(g_allocations.load() - before, 1);
+  EXPECT_EQ(testing::AllocationCount() - before, 1);
 }
 
 }  // namespace

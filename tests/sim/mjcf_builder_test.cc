@@ -15,6 +15,7 @@
 
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/sim/mujoco_model.h"
+#include "sim/mujoco_fixture.h"
 
 namespace pathwarp {
 namespace {
@@ -24,25 +25,7 @@ constexpr double kDeg = kPi / 180;
 
 // ---------------------------------------------------------------- fixtures
 
-// MuJoCo warnings raised through mju_user_warning fail the test that raised them
-std::vector<std::string>* g_warnings = nullptr;
-void RecordWarning(const char* msg) {
-  if (g_warnings) g_warnings->push_back(msg);
-}
-
-class MuJoCoTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    g_warnings = &warnings_;
-    mju_user_warning = RecordWarning;
-  }
-  void TearDown() override {
-    for (const std::string& w : warnings_) ADD_FAILURE() << "MuJoCo warning: " << w;
-    mju_user_warning = nullptr;
-    g_warnings = nullptr;
-  }
-  std::vector<std::string> warnings_;
-};
+using MuJoCoTest = ::pathwarp::testing::MuJoCoTest;
 
 // the paper's docking vehicle (inches): 48 x 22 car, wheelbase 26.5
 TractorGeometry PaperTractor() {

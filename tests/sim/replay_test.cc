@@ -17,31 +17,14 @@
 #include "pathwarp/sim/wheel_commands.h"
 #include "pathwarp/tools/plan_chain.h"
 #include "pathwarp/tools/scenario_loader.h"
+#include "sim/mujoco_fixture.h"
 
 namespace pathwarp {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// MuJoCo warnings raised through mju_user_warning fail the test that raised them
-std::vector<std::string>* g_warnings = nullptr;
-void RecordWarning(const char* msg) {
-  if (g_warnings) g_warnings->push_back(msg);
-}
-
-class ReplayTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    g_warnings = &warnings_;
-    mju_user_warning = RecordWarning;
-  }
-  void TearDown() override {
-    for (const std::string& w : warnings_) ADD_FAILURE() << "MuJoCo warning: " << w;
-    mju_user_warning = nullptr;
-    g_warnings = nullptr;
-  }
-  std::vector<std::string> warnings_;
-};
+using ReplayTest = ::pathwarp::testing::MuJoCoTest;
 
 std::string ScenarioPath(const std::string& name) {
   return std::string(PATHWARP_SOURCE_DIR) + "/scenarios/" + name + ".yaml";

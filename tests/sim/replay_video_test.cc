@@ -1,14 +1,13 @@
 #include "pathwarp/sim/replay_video.h"
 
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
-#include <stdexcept>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 

@@ -367,7 +367,8 @@ Plan ReadPlanJson(const std::string& path) {
 
   Plan plan;
   plan.scenario = r.String(r.Field(j, "scenario"), "scenario");
-  if (j.contains("scenario_file")) plan.scenario_file = r.String(j["scenario_file"], "scenario_file");
+  if (j.contains("scenario_file"))
+    plan.scenario_file = r.String(j["scenario_file"], "scenario_file");
   const std::string units = r.String(r.Field(j, "units"), "units");
   if (units == "inch") {
     plan.units = LengthUnit::kInch;

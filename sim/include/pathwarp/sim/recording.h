@@ -4,10 +4,9 @@
 #ifndef PATHWARP_SIM_RECORDING_H_
 #define PATHWARP_SIM_RECORDING_H_
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace pathwarp {
 

@@ -9,6 +9,10 @@
 
 namespace pathwarp {
 
+// "" when width x height is a valid H.264 frame size (even, 16..4096 pixels
+// each), otherwise "width: expected ..." or "height: expected ...".
+std::string ValidateVideoSize(int width, int height);
+
 struct VideoOptions {
   int width = 640;  // pixels, even (4:2:0 chroma), 16..4096
   int height = 480;
