@@ -149,7 +149,7 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
   if (std::string e = ValidateScenario(s); !e.empty()) throw std::invalid_argument(e);
 
   const TractorTrailerModel model(s.vehicle);
-  const int n = model.num_states(), m = model.num_inputs();
+  const int m = model.num_inputs();
   const PathIntegrator integrator(model, s.planner.harmonics, s.planner.path_points, kSubsteps);
   const FourierBasis& basis = integrator.basis();
   const int M = basis.size();
@@ -279,7 +279,6 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
   for (int j = 0; j < integrator.path_points(); ++j) plan.t[j] = integrator.path_time(j);
   plan.states = data.states.transpose();
   plan.inputs = data.inputs.transpose();
-  (void)n;
   return plan;
 }
 
