@@ -10,7 +10,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcairo2-dev
-  libmujoco-dev libqhull-dev libosmesa6-dev
+  libmujoco-dev libmujoco-samples libqhull-dev libosmesa6-dev
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev libpng-dev
   libassimp-dev
 )

@@ -587,12 +587,12 @@ TEST_F(ObstacleTest, WrittenFileLoadsInMuJoCosOwnTools) {
   MjModelPtr m = LoadModelFromFile(file.string(), &warning);
   EXPECT_EQ(warning, "");
   EXPECT_EQ(m->ngeom, LoadModelFromString(xml)->ngeom);
-  if (std::filesystem::exists("/usr/bin/mujoco-compile")) {
-    const std::string cmd = "/usr/bin/mujoco-compile '" + file.string() + "' '" +
-                            (dir / "model.mjb").string() + "' > /dev/null 2>&1";
-    EXPECT_EQ(std::system(cmd.c_str()), 0);
-    EXPECT_TRUE(std::filesystem::exists(dir / "model.mjb"));
-  }
+  // MuJoCo's own compiler (Debian's libmujoco-samples, installed by tools/setup.sh)
+  ASSERT_TRUE(std::filesystem::exists("/usr/bin/mujoco-compile"));
+  const std::string cmd = "/usr/bin/mujoco-compile '" + file.string() + "' '" +
+                          (dir / "model.mjb").string() + "' > /dev/null 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "model.mjb"));
   std::filesystem::remove_all(dir);
 }
 

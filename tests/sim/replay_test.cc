@@ -95,16 +95,6 @@ Scenario SteerableTrailerVehicle() {
   return s;
 }
 
-// the world the three docking plans are replayed in: the dock and the
-// vehicle's steering joints for the 30 deg limit (tt-dock-collision.yaml, or
-// tt-dock-limits.yaml, which has the same dock and limits)
-std::string DockWorld() {
-  for (const char* name : {"tt-dock-collision", "tt-dock-limits"}) {
-    if (std::filesystem::exists(ScenarioPath(name))) return ScenarioPath(name);
-  }
-  return "";
-}
-
 // ---------------------------------------------------------------- commands
 
 TEST(WheelCommands, InnerAndOuterWheelsOfAKnownTurn) {
@@ -298,14 +288,12 @@ TEST_F(ReplayTest, PlanMustFitTheScenario) {
 
 // ---------------------------------------------------------------- the paper's three cases
 
-// the unconstrained plan, replayed in the dock world, asks the steering
-// joints for more than their range
+// the unconstrained plan asks the steering joints (a 30 deg linkage,
+// vehicle.tractor.max_steering) for more than their range
 TEST_F(ReplayTest, DockFreeIsInfeasibleOnSteering) {
-  const std::string world = DockWorld();
-  if (world.empty())
-    GTEST_SKIP() << "scenarios/tt-dock-collision.yaml / tt-dock-limits.yaml missing";
-  const Plan plan = PlanScenarioFile(ScenarioPath("tt-dock-free"));
-  const Scenario s = LoadScenario(world);
+  Scenario s;
+  const Plan plan = PlanScenarioFile(ScenarioPath("tt-dock-free"), &s);
+  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
   warnings_.clear();
   const ReplayReport r = Replay(s, plan);
   warnings_.clear();  // a diverging replay may raise MuJoCo warnings: reported, not a test failure
@@ -318,12 +306,13 @@ TEST_F(ReplayTest, DockFreeIsInfeasibleOnSteering) {
   EXPECT_NE(r.Verdict().find("steering_range"), std::string::npos);
 }
 
+// the limits-only plan ignores the dock (collision_points: 0), which stays in
+// the MuJoCo world
 TEST_F(ReplayTest, DockLimitsCollidesWithTheDock) {
-  if (!std::filesystem::exists(ScenarioPath("tt-dock-collision"))) {
-    GTEST_SKIP() << "scenarios/tt-dock-collision.yaml (the dock) is not there yet";
-  }
-  const Plan plan = PlanScenarioFile(ScenarioPath("tt-dock-limits"));
-  const Scenario s = LoadScenario(ScenarioPath("tt-dock-collision"));
+  Scenario s;
+  const Plan plan = PlanScenarioFile(ScenarioPath("tt-dock-limits"), &s);
+  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
+  ASSERT_FALSE(s.obstacles.empty());
   const ReplayReport r = Replay(s, plan);
   warnings_.clear();
   Print("dock-limits in the dock world", r);
@@ -338,17 +327,9 @@ TEST_F(ReplayTest, DockLimitsCollidesWithTheDock) {
 }
 
 TEST_F(ReplayTest, DockCollisionIsFeasibleAndTracksClosely) {
-  if (!std::filesystem::exists(ScenarioPath("tt-dock-collision"))) {
-    GTEST_SKIP() << "scenarios/tt-dock-collision.yaml is not there yet";
-  }
   Scenario s;
   const Plan plan = PlanScenarioFile(ScenarioPath("tt-dock-collision"), &s);
-  if (plan.summary.status != SolverStatus::kConverged &&
-      plan.summary.max_violation > 10 * s.planner.tolerance) {
-    GTEST_SKIP() << "the planner's tt-dock-collision plan is not usable yet (status "
-                 << SolverStatusName(plan.summary.status) << ", max violation "
-                 << plan.summary.max_violation << ")";
-  }
+  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
   const ReplayReport r = Replay(s, plan);
   Print("dock-collision", r);
   EXPECT_TRUE(r.feasible) << r.Verdict();
