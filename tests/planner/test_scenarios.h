@@ -12,22 +12,39 @@ namespace pathwarp::testing {
 
 inline double Deg(double d) { return d * std::numbers::pi / 180.0; }
 
-// The paper's tractor-trailer (inches) backing into a loading bay:
+// The paper's docking vehicle (inches): a 48 x 22 car, wheelbase 26.5 ...
+inline TractorGeometry PaperTractor() {
+  TractorGeometry t;
+  t.wheelbase = 26.5;
+  t.length = 48;
+  t.width = 22;
+  t.rear_overhang = 11;
+  t.wheel_radius = 4;
+  t.track = 18;
+  return t;
+}
+
+// ... and its trailer, hitched 12.25 behind the rear axle, 39 to its axle.
+inline TrailerGeometry PaperTrailer() {
+  TrailerGeometry g;
+  g.hitch_offset = 12.25;
+  g.length = 39;
+  g.width = 22;
+  g.rear_overhang = 8;
+  g.body_length = 47;
+  g.wheel_radius = 4;
+  g.track = 18;
+  return g;
+}
+
+// The paper's tractor-trailer backing into a loading bay:
 // start facing +x, goal facing +y with the trailer in the bay.
 inline Scenario PaperDockFree() {
   Scenario s;
   s.name = "tt-dock-free";
   s.units = LengthUnit::kInch;
-  s.vehicle.tractor = {26.5, 48, 22, 11, 4, 18, 0, ""};
-  TrailerGeometry tr;
-  tr.hitch_offset = 12.25;
-  tr.length = 39;
-  tr.width = 22;
-  tr.rear_overhang = 8;
-  tr.body_length = 47;
-  tr.wheel_radius = 4;
-  tr.track = 18;
-  s.vehicle.trailers = {tr};
+  s.vehicle.tractor = PaperTractor();
+  s.vehicle.trailers = {PaperTrailer()};
   s.start = Eigen::VectorXd::Zero(5);
   s.goal.resize(5);
   s.goal << 80, 20, 0, Deg(90), Deg(90);

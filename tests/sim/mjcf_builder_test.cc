@@ -15,6 +15,7 @@
 
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/sim/mujoco_model.h"
+#include "planner/test_scenarios.h"
 #include "sim/mujoco_fixture.h"
 
 namespace pathwarp {
@@ -27,29 +28,8 @@ constexpr double kDeg = kPi / 180;
 
 using MuJoCoTest = ::pathwarp::testing::MuJoCoTest;
 
-// the paper's docking vehicle (inches): 48 x 22 car, wheelbase 26.5
-TractorGeometry PaperTractor() {
-  TractorGeometry t;
-  t.wheelbase = 26.5;
-  t.length = 48;
-  t.width = 22;
-  t.rear_overhang = 11;
-  t.wheel_radius = 4;
-  t.track = 18;
-  return t;
-}
-
-TrailerGeometry PaperTrailer() {
-  TrailerGeometry g;
-  g.hitch_offset = 12.25;
-  g.length = 39;
-  g.width = 22;
-  g.rear_overhang = 8;
-  g.body_length = 47;
-  g.wheel_radius = 4;
-  g.track = 18;
-  return g;
-}
+using ::pathwarp::testing::PaperTractor;
+using ::pathwarp::testing::PaperTrailer;
 
 struct Variant {
   std::string name;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "pathwarp/planner/plan_scenario.h"
+#include "planner/test_scenarios.h"
 #include "tools/temp_dir.h"
 
 namespace pathwarp {
@@ -29,43 +30,16 @@ using ::pathwarp::testing::TempDir;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// the paper's tractor-trailer backing into a U-shaped dock
+// the paper's docking (same vehicle, start, goal and guess as tt-dock-free)
+// with steering and jackknife limits and a thin U-shaped dock as scenery
 Scenario DockScenario() {
-  Scenario s;
+  Scenario s = ::pathwarp::testing::PaperDockFree();
   s.name = "figures-dock";
-  s.units = LengthUnit::kInch;
-  TractorGeometry& tractor = s.vehicle.tractor;
-  tractor.wheelbase = 26.5;
-  tractor.length = 48;
-  tractor.width = 22;
-  tractor.rear_overhang = 11;
-  tractor.wheel_radius = 4;
-  tractor.track = 18;
-  TrailerGeometry trailer;
-  trailer.hitch_offset = 12.25;
-  trailer.length = 39;
-  trailer.width = 22;
-  trailer.rear_overhang = 8;
-  trailer.body_length = 47;
-  trailer.wheel_radius = 4;
-  trailer.track = 18;
-  s.vehicle.trailers = {trailer};
-  s.start = Eigen::VectorXd::Zero(5);
-  s.goal = Eigen::VectorXd::Zero(5);
-  s.goal << 80, 20, 0, 90 * kDeg, 90 * kDeg;
   s.limits.steering = 30 * kDeg;
   s.limits.jackknife = 60 * kDeg;
   s.obstacles = {
       {{63, -42}, {97, -42}, {97, -14}, {92, -14}, {92, -37}, {68, -37}, {68, -14}, {63, -14}}};
   s.collision_points = 0;  // the dock is scenery: the planner ignores it
-  s.planner.harmonics = 20;
-  s.planner.path_points = 101;
-  for (const auto& [until, speed] : {std::pair{0.333, 150.0}, {0.667, -150.0}, {1.0, 150.0}}) {
-    GuessSegment segment;
-    segment.until = until;
-    segment.speed = speed;
-    s.planner.initial_guess.segments.push_back(segment);
-  }
   return s;
 }
 
