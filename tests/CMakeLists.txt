@@ -23,6 +23,27 @@ if(PATHWARP_BUILD_SIM)
   pathwarp_add_tests(sim pathwarp::tools)
 endif()
 
+# Reeds-Shepp distances against OMPL's (Debian's libompl-dev, installed by
+# tools/setup.sh): a program of its own, so that the planner stays OMPL-free.
+# Debian's omplConfig.cmake lists Boost .so links of -dev packages that
+# libompl-dev does not pull in; libompl.so names its runtime Boost libraries
+# itself, so links that are absent are left out (as in benchmarks/)
+find_package(ompl REQUIRED)
+set(PATHWARP_TEST_OMPL_LIBRARIES "")
+foreach(lib ${OMPL_LIBRARIES})
+  if(IS_ABSOLUTE "${lib}" AND NOT EXISTS "${lib}")
+    continue()
+  endif()
+  list(APPEND PATHWARP_TEST_OMPL_LIBRARIES "${lib}")
+endforeach()
+add_executable(reeds_shepp_ompl_test ${CMAKE_CURRENT_SOURCE_DIR}/ompl/reeds_shepp_ompl_test.cc)
+target_include_directories(reeds_shepp_ompl_test SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(reeds_shepp_ompl_test PRIVATE
+  pathwarp::planner ${PATHWARP_TEST_OMPL_LIBRARIES} GTest::gtest GTest::gtest_main)
+pathwarp_warnings(reeds_shepp_ompl_test)
+gtest_discover_tests(reeds_shepp_ompl_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  PROPERTIES LABELS planner DISCOVERY_TIMEOUT 60)
+
 # regression: every scenario planned and replayed, compared with the committed
 # baseline (tests/regression/baseline.json; `pathwarp batch scenarios --baseline
 # tests/regression/baseline.json --update-baseline` rewrites it); and the same

@@ -53,12 +53,13 @@ double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 // the word's sign pattern (Reeds & Shepp's sufficient family: the first arc
 // forward, the others as in the word's name; every other sign pattern is
 // an image under the symmetries or not shortest).
-using WordSolver = bool (*)(double x, double y, double phi, double* l);
+// sphi, cphi: sin and cos of phi.
+using WordSolver = bool (*)(double x, double y, double phi, double sphi, double cphi, double* l);
 
 // CSC, same turning: L S L. The straight joins the two left circles:
 // c = c_goal - c1 = u (cos t, sin t).
-bool SolveLSL(double x, double y, double phi, double* l) {
-  const double cx = x - std::sin(phi), cy = y - 1.0 + std::cos(phi);
+bool SolveLSL(double x, double y, double phi, double sphi, double cphi, double* l) {
+  const double cx = x - sphi, cy = y - 1.0 + cphi;
   const double t = std::atan2(cy, cx);
   l[0] = t;
   l[1] = std::hypot(cx, cy);
@@ -68,8 +69,8 @@ bool SolveLSL(double x, double y, double phi, double* l) {
 
 // CSC, opposite turning: L S R (inner tangent of the start's left and the
 // goal's right circle): c = R(t) (u, -2), so |c| >= 2.
-bool SolveLSR(double x, double y, double phi, double* l) {
-  const double cx = x + std::sin(phi), cy = y - 1.0 - std::cos(phi);
+bool SolveLSR(double x, double y, double phi, double sphi, double cphi, double* l) {
+  const double cx = x + sphi, cy = y - 1.0 - cphi;
   const double d2 = cx * cx + cy * cy;
   if (d2 < 4.0) return false;
   const double u = std::sqrt(d2 - 4.0);
@@ -82,8 +83,8 @@ bool SolveLSR(double x, double y, double phi, double* l) {
 
 // CCC: L+ R- L (a backward middle arc u <= 0 on a right circle touching
 // both left circles): c = 4 sin(u/2) (cos(t - u/2), sin(t - u/2)), |c| <= 4.
-bool SolveLRL(double x, double y, double phi, double* l) {
-  const double cx = x - std::sin(phi), cy = y - 1.0 + std::cos(phi);
+bool SolveLRL(double x, double y, double phi, double sphi, double cphi, double* l) {
+  const double cx = x - sphi, cy = y - 1.0 + cphi;
   const double d = std::hypot(cx, cy);
   if (d > 4.0) return false;
   const double u = -2.0 * std::asin(0.25 * d);
@@ -96,8 +97,8 @@ bool SolveLRL(double x, double y, double phi, double* l) {
 
 // CCCC with C Cu | Cu C: L t, R u, L -u, R v with 0 <= u <= pi/3. In complex
 // form c/2 = -i e^{i(t-u)} (2 cos u - 1), so |c| = 4 cos u - 2.
-bool SolveLRLRa(double x, double y, double phi, double* l) {
-  const double cx = x + std::sin(phi), cy = y - 1.0 - std::cos(phi);
+bool SolveLRLRa(double x, double y, double phi, double sphi, double cphi, double* l) {
+  const double cx = x + sphi, cy = y - 1.0 - cphi;
   const double cos_u = 0.25 * (std::hypot(cx, cy) + 2.0);
   if (cos_u > 1.0) return false;
   const double u = std::acos(cos_u);
@@ -111,12 +112,13 @@ bool SolveLRLRa(double x, double y, double phi, double* l) {
 
 // CCCC with C | Cu Cu | C: L t, R u, L u, R v with u <= 0. In complex form
 // c/2 = -i e^{it} (2 - e^{-iu}), so |c|^2 = 4 (5 - 4 cos u).
-bool SolveLRLRb(double x, double y, double phi, double* l) {
-  const double cx = x + std::sin(phi), cy = y - 1.0 - std::cos(phi);
+bool SolveLRLRb(double x, double y, double phi, double sphi, double cphi, double* l) {
+  const double cx = x + sphi, cy = y - 1.0 - cphi;
   const double cos_u = (20.0 - cx * cx - cy * cy) / 16.0;
   if (cos_u > 1.0 || cos_u < -1.0) return false;
   const double u = -std::acos(cos_u);
-  const double t = Wrap(std::atan2(cy, cx) + kHalfPi - std::atan2(std::sin(u), 2.0 - std::cos(u)));
+  const double sin_u = -std::sqrt(std::max(0.0, 1.0 - cos_u * cos_u));  // u in [-pi, 0]
+  const double t = Wrap(std::atan2(cy, cx) + kHalfPi - std::atan2(sin_u, 2.0 - cos_u));
   l[0] = t;
   l[1] = u;
   l[2] = u;
@@ -126,8 +128,8 @@ bool SolveLRLRb(double x, double y, double phi, double* l) {
 
 // CCSC: L t, R -pi/2, S u, L v. c = R(t) (-2, -(2 - u)), so 2 - u =
 // sqrt(|c|^2 - 4).
-bool SolveLRSL(double x, double y, double phi, double* l) {
-  const double cx = x - std::sin(phi), cy = y - 1.0 + std::cos(phi);
+bool SolveLRSL(double x, double y, double phi, double sphi, double cphi, double* l) {
+  const double cx = x - sphi, cy = y - 1.0 + cphi;
   const double d2 = cx * cx + cy * cy;
   if (d2 < 4.0) return false;
   const double r = std::sqrt(d2 - 4.0);
@@ -140,8 +142,8 @@ bool SolveLRSL(double x, double y, double phi, double* l) {
 }
 
 // CCSC: L t, R -pi/2, S u, R v. c = (2 - u) (sin t, -cos t).
-bool SolveLRSR(double x, double y, double phi, double* l) {
-  const double cx = x + std::sin(phi), cy = y - 1.0 - std::cos(phi);
+bool SolveLRSR(double x, double y, double phi, double sphi, double cphi, double* l) {
+  const double cx = x + sphi, cy = y - 1.0 - cphi;
   const double t = Wrap(std::atan2(cy, cx) + kHalfPi);
   l[0] = t;
   l[1] = -kHalfPi;
@@ -151,8 +153,8 @@ bool SolveLRSR(double x, double y, double phi, double* l) {
 }
 
 // CCSCC: L t, R -pi/2, S u, L -pi/2, R v. c = R(t) (-2, -(4 - u)).
-bool SolveLRSLR(double x, double y, double phi, double* l) {
-  const double cx = x + std::sin(phi), cy = y - 1.0 - std::cos(phi);
+bool SolveLRSLR(double x, double y, double phi, double sphi, double cphi, double* l) {
+  const double cx = x + sphi, cy = y - 1.0 - cphi;
   const double d2 = cx * cx + cy * cy;
   if (d2 < 4.0) return false;
   const double r = std::sqrt(d2 - 4.0);
@@ -180,6 +182,13 @@ constexpr BaseWord kBaseWords[] = {
     {SolveLRSR, 4, {kL, kR, kS, kR}, true},   {SolveLRSLR, 5, {kL, kR, kS, kL, kR}, false},
 };
 
+constexpr int CountWords() {
+  int n = 0;
+  for (const BaseWord& base : kBaseWords) n += base.backwards ? 8 : 4;
+  return n;
+}
+static_assert(CountWords() == kMaxReedsSheppCandidates, "one candidate per word and symmetry");
+
 // A candidate word in unit-radius lengths, driving order.
 struct Word {
   Type types[5];
@@ -205,9 +214,9 @@ void ForEachWord(double x, double y, double phi, F&& f) {
         for (int reflect = 0; reflect < 2; ++reflect) {
           const double qx = flip ? -bx : bx;
           const double qy = reflect ? -by : by;
-          const double qphi = (flip != reflect) ? -phi : phi;
+          const bool negate = flip != reflect;
           double l[5];
-          if (!base.solve(qx, qy, qphi, l)) continue;
+          if (!base.solve(qx, qy, negate ? -phi : phi, negate ? -s : s, c, l)) continue;
           Word w;
           w.n = base.n;
           for (int i = 0; i < base.n; ++i) {

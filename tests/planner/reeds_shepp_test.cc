@@ -150,10 +150,9 @@ TEST(ReedsShepp, DistanceHasTheBoundsOfAMetric) {
     const double tol = 1e-9 * Scale(c);
     EXPECT_GE(d + tol, std::hypot(c.to.x - c.from.x, c.to.y - c.from.y));
     EXPECT_GE(d + tol, c.radius * std::abs(WrapAngle(c.to.heading - c.from.heading)));
-    // the longest shortest path between poses within a disc: at most the
-    // straight line plus turning on the spot twice (each <= (pi + 4) radii,
-    // a loose bound)
-    EXPECT_LE(d, std::hypot(c.to.x - c.from.x, c.to.y - c.from.y) + 2 * (kPi + 4) * c.radius);
+    // turning on the spot costs at most pi radii (a C|C|C word), so turning to
+    // face the goal, driving straight and turning again is an upper bound
+    EXPECT_LE(d, std::hypot(c.to.x - c.from.x, c.to.y - c.from.y) + 2 * kPi * c.radius + tol);
     // the triangle inequality through a random third pose
     const Pose2 via{c.from.x + 3 * c.radius * unit(rng), c.from.y + 3 * c.radius * unit(rng),
                     kPi * unit(rng)};

@@ -44,8 +44,9 @@ struct ReedsSheppPath {
   double length() const;
 };
 
-// The most candidate words ReedsSheppCandidates() writes.
-inline constexpr int kMaxReedsSheppCandidates = 48;
+// The number of words ReedsSheppCandidates() tries (CSC 8, CCC 8, CCCC 8,
+// CCSC 16, CCSCC 4), so the most it can write.
+inline constexpr int kMaxReedsSheppCandidates = 44;
 
 // Shortest Reeds-Shepp path from `from` to `to` for a vehicle of minimum
 // turning radius `radius` (world units, positive and finite). Zero-length
