@@ -22,7 +22,22 @@ if(PATHWARP_BUILD_OMPL_COMPARISON)
   pathwarp_warnings(pathwarp_ompl_comparison)
 endif()
 
+# the randomized benchmark (issue 10): the problem generator and one solve as
+# the benchmark counts it, shared by the runner, the OMPL side and the
+# benchmark-sample test
+add_library(pathwarp_problem_generator STATIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/problem_generator.cc ${CMAKE_CURRENT_SOURCE_DIR}/problem_solve.cc)
+target_include_directories(pathwarp_problem_generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pathwarp_problem_generator PUBLIC pathwarp::planner)
+pathwarp_warnings(pathwarp_problem_generator)
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(pathwarp_random_bench ${CMAKE_CURRENT_SOURCE_DIR}/random_bench.cc)
+target_link_libraries(pathwarp_random_bench PRIVATE pathwarp_problem_generator pathwarp::tools
+  nlohmann_json::nlohmann_json)
+pathwarp_warnings(pathwarp_random_bench)
+
 file(GLOB PATHWARP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+list(FILTER PATHWARP_BENCH_SOURCES EXCLUDE REGEX ".*/random_bench\\.cc$")  # its own main
 if(NOT PATHWARP_BENCH_SOURCES)
   return()
 endif()
