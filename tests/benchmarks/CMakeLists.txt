@@ -35,6 +35,13 @@ add_executable(pathwarp_random_bench ${CMAKE_CURRENT_SOURCE_DIR}/random_bench.cc
 target_link_libraries(pathwarp_random_bench PRIVATE pathwarp_problem_generator pathwarp::tools
   nlohmann_json::nlohmann_json)
 pathwarp_warnings(pathwarp_random_bench)
+# a fixed sample of it through plan and replay (no timing; ctest -L benchmark-sample)
+add_executable(benchmark_sample_test ${CMAKE_CURRENT_SOURCE_DIR}/benchmark_sample_test.cc)
+target_link_libraries(benchmark_sample_test PRIVATE pathwarp_problem_generator pathwarp::tools
+  GTest::gtest GTest::gtest_main)
+pathwarp_warnings(benchmark_sample_test)
+gtest_discover_tests(benchmark_sample_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  PROPERTIES LABELS benchmark-sample DISCOVERY_TIMEOUT 60)
 
 file(GLOB PATHWARP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
 list(FILTER PATHWARP_BENCH_SOURCES EXCLUDE REGEX ".*/random_bench\\.cc$")  # its own main

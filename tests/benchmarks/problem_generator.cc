@@ -190,12 +190,15 @@ bool Clear(const Scenario& s, const Eigen::VectorXd& q) {
   return CheckState(grown, TractorTrailerModel(grown.vehicle), q).max_violation <= 0;
 }
 
-// Draws start states from `draw` until one is clear.
+// Draws start states from `draw` until one is clear and its rear axle at
+// least a tractor length from the goal's (s.goal set).
 template <typename Draw>
 Eigen::VectorXd ClearStart(const Scenario& s, Draw draw, const std::string& what) {
   for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
     Eigen::VectorXd q = draw();
-    if (Clear(s, q)) return q;
+    if ((q.head<2>() - s.goal.head<2>()).norm() >= s.vehicle.tractor.length && Clear(s, q)) {
+      return q;
+    }
   }
   throw std::runtime_error("problem generator: no clear start for " + what);
 }
@@ -218,10 +221,10 @@ void Dock(Random& rng, Scenario* s) {
                    {-bay / 2, back},
                    {-bay / 2, front},
                    {left, front}}};
-  // goal: trailer axle on the bay's centre line, its rear edge 0.5..4 in
+  // goal: trailer axle on the bay's centre line, its rear edge 1.5..4 in
   // short of the back wall (the tractor straight ahead of it)
   const TrailerGeometry& tr = s->vehicle.trailers[0];
-  const double axle_y = back + tr.rear_overhang + rng.Uniform(0.5, 4);
+  const double axle_y = back + tr.rear_overhang + rng.Uniform(1.5, 4);
   const double x = rng.Uniform(-0.15, 0.15) * (bay - tr.width);
   s->goal = Straight(*s, x, axle_y + tr.length + tr.hitch_offset, Deg(90));
   // start: anywhere in the yard in front of the dock, any heading, hitch

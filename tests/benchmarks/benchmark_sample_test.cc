@@ -1,0 +1,152 @@
+// A fixed sample of the randomized benchmark (problem_generator.h) through
+// plan and replay (CTest label benchmark-sample; no timing). Asserted today:
+//   - the generator is deterministic and every problem of the full benchmark
+//     set (seed 1, 34 per family) is valid: start and goal feasible, the
+//     scenario accepted by the planner;
+//   - every plan of the sample (the first 3 problems per family) that the benchmark counts as
+//   solved (converged,
+//     dense check within tolerance, zero penetration) replays in MuJoCo with
+//     the tracking controller with zero collisions.
+// kRequireSolved (below) also requires every sample problem to be solved:
+// off until the global search of issue 10 lands (with today's zero default
+// guess about one problem in three converges).
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "pathwarp/planner/dense_check.h"
+#include "pathwarp/planner/plan_scenario.h"
+#include "pathwarp/planner/vehicle_model.h"
+#include "problem_generator.h"
+#include "problem_solve.h"
+#ifdef PATHWARP_HAVE_SIM
+#include <mujoco/mujoco.h>
+
+#include "pathwarp/sim/replay.h"
+#endif
+
+namespace pathwarp::bench {
+namespace {
+
+// issue 10: switch to true when `initial_guess: auto` is the default
+constexpr bool kRequireSolved = false;
+
+constexpr uint64_t kSeed = 1;
+constexpr int kBenchmarkPerFamily = 34;  // as tools/bench.sh runs it
+constexpr int kSamplePerFamily = 3;
+
+bool SameScenario(const Scenario& a, const Scenario& b) {
+  if (a.name != b.name || a.start != b.start || a.goal != b.goal ||
+      a.obstacles.size() != b.obstacles.size()) {
+    return false;
+  }
+  for (size_t i = 0; i < a.obstacles.size(); ++i) {
+    if (a.obstacles[i] != b.obstacles[i]) return false;
+  }
+  return true;
+}
+
+TEST(ProblemGenerator, IsDeterministicAndDependsOnTheSeed) {
+  const std::vector<GeneratedProblem> a = GenerateProblems(kSeed, 2);
+  const std::vector<GeneratedProblem> b = GenerateProblems(kSeed, 2);
+  const std::vector<GeneratedProblem> c = GenerateProblems(kSeed + 1, 2);
+  ASSERT_EQ(a.size(), 2 * ProblemFamilies().size());
+  ASSERT_EQ(b.size(), a.size());
+  ASSERT_EQ(c.size(), a.size());
+  int differ = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_TRUE(SameScenario(a[i].scenario, b[i].scenario)) << a[i].scenario.name;
+    if (!SameScenario(a[i].scenario, c[i].scenario)) ++differ;
+    // a problem depends on (seed, family, index) alone
+    EXPECT_TRUE(
+        SameScenario(a[i].scenario, GenerateProblem(kSeed, a[i].family, a[i].index).scenario));
+  }
+  EXPECT_EQ(differ, static_cast<int>(a.size()));
+}
+
+TEST(ProblemGenerator, UnknownFamilyThrows) {
+  EXPECT_THROW(GenerateProblem(kSeed, "boat", 0), std::invalid_argument);
+}
+
+// the whole benchmark set: valid scenarios, start and goal feasible, the
+// goal different from the start, the documented settings
+TEST(ProblemGenerator, EveryBenchmarkProblemIsValid) {
+  const std::vector<GeneratedProblem> problems = GenerateProblems(kSeed, kBenchmarkPerFamily);
+  EXPECT_EQ(problems.size(), kBenchmarkPerFamily * ProblemFamilies().size());
+  std::set<std::string> names;
+  for (const GeneratedProblem& p : problems) {
+    const Scenario& s = p.scenario;
+    SCOPED_TRACE(s.name);
+    EXPECT_TRUE(names.insert(s.name).second);
+    EXPECT_EQ(ValidateScenario(s), "");
+    const TractorTrailerModel model(s.vehicle);
+    EXPECT_EQ(CheckState(s, model, s.start).max_violation, 0);
+    EXPECT_EQ(CheckState(s, model, s.goal).max_violation, 0);
+    EXPECT_GE((s.start.head<2>() - s.goal.head<2>()).norm(), s.vehicle.tractor.length);
+    EXPECT_TRUE(s.planner.initial_guess.segments.empty());
+    EXPECT_TRUE(s.planner.initial_guess.from_scenario.empty());
+    EXPECT_EQ(s.planner.max_iterations, 100);
+    if (p.family != "tt2-open") {
+      EXPECT_FALSE(s.obstacles.empty());
+      EXPECT_GT(s.collision_points, 0);
+    }
+  }
+}
+
+class BenchmarkSample : public ::testing::TestWithParam<std::string> {};
+
+// the first kSamplePerFamily problems of the family
+TEST_P(BenchmarkSample, PlansAndSolvedPlansReplayWithoutCollision) {
+  int solved = 0;
+  for (int index = 0; index < kSamplePerFamily; ++index) {
+    const GeneratedProblem p = GenerateProblem(kSeed, GetParam(), index);
+    const Scenario& s = p.scenario;
+    SCOPED_TRACE(s.name);
+    const SolveOutcome o = SolveProblem(s);
+    ASSERT_EQ(o.invalid, "") << "the planner rejected a generated scenario";
+    if (kRequireSolved) {
+      EXPECT_TRUE(o.solved) << o.verdict << ": " << o.plan.summary.message;
+    }
+    // the benchmark's verdict agrees with the planner's own summary
+    if (o.plan.summary.status == SolverStatus::kConverged) {
+      EXPECT_LE(o.plan.summary.end_point_error, s.planner.tolerance);
+      EXPECT_LE(o.plan.summary.max_violation, s.planner.tolerance);
+      EXPECT_LE(o.dense.max_violation, s.planner.tolerance);
+    } else {
+      EXPECT_FALSE(o.solved);
+    }
+    std::cout << s.name << ": " << o.verdict << ", " << o.plan.summary.iterations
+              << " iterations\n";
+    if (!o.solved) continue;
+    ++solved;
+#ifdef PATHWARP_HAVE_SIM
+    std::vector<std::string> warnings;
+    static std::vector<std::string>* sink = nullptr;
+    sink = &warnings;
+    mju_user_warning = [](const char* msg) { sink->push_back(msg); };
+    const ReplayReport r = Replay(s, o.plan);
+    mju_user_warning = nullptr;
+    EXPECT_TRUE(warnings.empty()) << "MuJoCo warning: " << warnings.front();
+    EXPECT_TRUE(r.completed) << r.warnings;
+    EXPECT_EQ(r.collisions.count, 0) << r.Verdict();
+    std::cout << s.name << ": replay " << r.Verdict() << ", " << r.collisions.count
+              << " collisions\n";
+#endif
+  }
+  RecordProperty("solved", solved);
+}
+
+INSTANTIATE_TEST_SUITE_P(Families, BenchmarkSample, ::testing::ValuesIn(ProblemFamilies()),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n) {
+                             if (c == '-') c = '_';
+                           }
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace pathwarp::bench
