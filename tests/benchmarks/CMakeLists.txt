@@ -42,6 +42,14 @@ target_link_libraries(benchmark_sample_test PRIVATE pathwarp_problem_generator p
 pathwarp_warnings(benchmark_sample_test)
 gtest_discover_tests(benchmark_sample_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   PROPERTIES LABELS benchmark-sample DISCOVERY_TIMEOUT 60)
+# OMPL on the same generated problems (tools/bench.sh turns it on)
+if(PATHWARP_BUILD_OMPL_COMPARISON)
+  add_executable(pathwarp_random_ompl ${CMAKE_CURRENT_SOURCE_DIR}/random_ompl.cc)
+  target_include_directories(pathwarp_random_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(pathwarp_random_ompl PRIVATE pathwarp_problem_generator pathwarp::tools
+    nlohmann_json::nlohmann_json ${PATHWARP_OMPL_LIBRARIES})
+  pathwarp_warnings(pathwarp_random_ompl)
+endif()
 
 file(GLOB PATHWARP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
 list(FILTER PATHWARP_BENCH_SOURCES EXCLUDE REGEX ".*/random_bench\\.cc$")  # its own main
