@@ -1,15 +1,16 @@
 // A fixed sample of the randomized benchmark (problem_generator.h) through
 // plan and replay (CTest label benchmark-sample; no timing). Asserted today:
-//   - the generator is deterministic and every problem of the full benchmark
-//     set (seed 1, 34 per family) is valid: start and goal feasible, the
-//     scenario accepted by the planner;
-//   - every plan of the sample (the first 3 problems per family) that the benchmark counts as
-//   solved (converged,
-//     dense check within tolerance, zero penetration) replays in MuJoCo with
-//     the tracking controller with zero collisions.
-// kRequireSolved (below) also requires every sample problem to be solved:
-// off until the global search of issue 10 lands (with today's zero default
-// guess about one problem in three converges).
+//   - the generator is deterministic, and every problem of the full
+//     benchmark set (seed 1, 34 per family) is valid: ValidateScenario
+//     accepts it, start and goal pass CheckState;
+//   - on the sample (the first 3 problems of each family) the planner accepts
+//     every scenario, a converged plan is within tolerance in the dense check,
+//     and every converged plan replays in MuJoCo with the tracking controller
+//     with zero collisions.
+// kRequireSolved (below) also requires every sample problem to be solved
+// (converged, dense check within tolerance, zero penetration): off until the
+// global search of issue 10 lands (with today's zero default guess about one
+// problem in three is solved).
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -99,7 +100,7 @@ TEST(ProblemGenerator, EveryBenchmarkProblemIsValid) {
 class BenchmarkSample : public ::testing::TestWithParam<std::string> {};
 
 // the first kSamplePerFamily problems of the family
-TEST_P(BenchmarkSample, PlansAndSolvedPlansReplayWithoutCollision) {
+TEST_P(BenchmarkSample, PlansAndConvergedPlansReplayWithoutCollision) {
   int solved = 0;
   for (int index = 0; index < kSamplePerFamily; ++index) {
     const GeneratedProblem p = GenerateProblem(kSeed, GetParam(), index);
@@ -120,8 +121,8 @@ TEST_P(BenchmarkSample, PlansAndSolvedPlansReplayWithoutCollision) {
     }
     std::cout << s.name << ": " << o.verdict << ", " << o.plan.summary.iterations
               << " iterations\n";
-    if (!o.solved) continue;
-    ++solved;
+    if (o.solved) ++solved;
+    if (o.plan.summary.status != SolverStatus::kConverged) continue;
 #ifdef PATHWARP_HAVE_SIM
     std::vector<std::string> warnings;
     static std::vector<std::string>* sink = nullptr;
