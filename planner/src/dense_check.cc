@@ -1,5 +1,6 @@
 #include "pathwarp/planner/dense_check.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "pathwarp/planner/body_geometry.h"
@@ -68,7 +69,8 @@ struct Checker {
 }  // namespace
 
 DenseCheckResult DenseCheck(const Scenario& scenario, const TractorTrailerModel& model,
-                            const Eigen::VectorXd& lambda, int factor) {
+                            const Eigen::VectorXd& lambda, int factor, std::vector<int>* violating,
+                            double limit_threshold) {
   const int points = factor * (scenario.planner.path_points - 1) + 1;
   // one RK4 step between dense points: steps 5 times shorter than the planner's
   const PathIntegrator integrator(model, scenario.planner.harmonics, points, 1);
@@ -76,7 +78,24 @@ DenseCheckResult DenseCheck(const Scenario& scenario, const TractorTrailerModel&
   integrator.Integrate(scenario.start, lambda, &data);
   const Checker checker(scenario, model);
   DenseCheckResult r;
-  for (int j = 0; j < points; ++j) checker.Check(data.states.col(j), integrator.path_time(j), &r);
+  if (violating) violating->clear();
+  for (int j = 0; j < points; ++j) {
+    if (!violating) {
+      checker.Check(data.states.col(j), integrator.path_time(j), &r);
+      continue;
+    }
+    DenseCheckResult one;
+    checker.Check(data.states.col(j), integrator.path_time(j), &one);
+    if (one.max_penetration > 0 || one.max_limit_excursion > limit_threshold) violating->push_back(j);
+    r.samples += one.samples;
+    r.max_limit_excursion = std::max(r.max_limit_excursion, one.max_limit_excursion);
+    r.max_penetration = std::max(r.max_penetration, one.max_penetration);
+    if (one.max_violation > r.max_violation) {
+      r.max_violation = one.max_violation;
+      r.worst_time = one.worst_time;
+      r.worst = one.worst;
+    }
+  }
   return r;
 }
 

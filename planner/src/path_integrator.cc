@@ -1,6 +1,8 @@
 #include "pathwarp/planner/path_integrator.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace pathwarp {
 
@@ -33,6 +35,26 @@ PathData PathIntegrator::CreateData(bool sensitivity) const {
   }
   for (Eigen::MatrixXd* B : {&d.B1, &d.B2, &d.B3, &d.B4, &d.WB1, &d.WB2, &d.WB4}) B->setZero(n, m);
   return d;
+}
+
+void PathIntegrator::SetExtraSamples(std::vector<int> steps, PathData* d) const {
+  const int last = (path_points_ - 1) * substeps_;
+  for (int k : steps) {
+    if (k < 1 || k > last) {
+      throw std::invalid_argument("PathIntegrator: extra sample step " + std::to_string(k) +
+                                  " outside [1, " + std::to_string(last) + "]");
+    }
+  }
+  std::sort(steps.begin(), steps.end());
+  steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+  const int E = static_cast<int>(steps.size());
+  d->extra_steps = std::move(steps);
+  d->extra_states.setZero(num_states(), E);
+  if (!d->sensitivity.empty()) {
+    d->extra_sensitivity.assign(E, Eigen::MatrixXd::Zero(num_states(), num_parameters()));
+  } else {
+    d->extra_sensitivity.clear();
+  }
 }
 
 void PathIntegrator::Inputs(const Eigen::VectorXd& lambda, double t,
@@ -87,6 +109,11 @@ void PathIntegrator::Run(const Eigen::Ref<const Eigen::VectorXd>& x0, const Eige
   Eigen::MatrixXd* B2 = kSensitivity ? &d->B2 : nullptr;
   Eigen::MatrixXd* B3 = kSensitivity ? &d->B3 : nullptr;
   Eigen::MatrixXd* B4 = kSensitivity ? &d->B4 : nullptr;
+  const int extras = static_cast<int>(d->extra_steps.size());
+  if (kSensitivity && static_cast<int>(d->extra_sensitivity.size()) != extras) {
+    throw std::invalid_argument("PathIntegrator: extra samples set without sensitivity buffers");
+  }
+  int e = 0;  // next extra sample
   for (int j = 0; j + 1 < path_points_; ++j) {
     for (int s = 0; s < substeps_; ++s) {
       const int node = 2 * (j * substeps_ + s);  // nodes: t, t + h/2, t + h
@@ -140,6 +167,12 @@ void PathIntegrator::Run(const Eigen::Ref<const Eigen::VectorXd>& x0, const Eige
           d->C.col(2) = d->WB4.col(i);
           d->S.middleCols(i * M, M).noalias() += d->C.lazyProduct(phi3);
         }
+      }
+      // extra samples after this step
+      const int k = j * substeps_ + s + 1;
+      for (; e < extras && d->extra_steps[e] == k; ++e) {
+        d->extra_states.col(e) = d->x;
+        if constexpr (kSensitivity) d->extra_sensitivity[e] = d->S;
       }
     }
     d->states.col(j + 1) = d->x;

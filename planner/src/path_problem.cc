@@ -35,9 +35,16 @@ void PathProblem::SetLinearEqualities(Eigen::MatrixXd E) {
   E_ = std::move(E);
 }
 
+void PathProblem::SetExtraSamples(std::vector<int> steps) {
+  PathData probe;
+  integrator_->SetExtraSamples(steps, &probe);  // validates, sorts, dedupes
+  extra_steps_ = std::move(probe.extra_steps);
+}
+
 PathWorkspace PathProblem::CreateWorkspace() const {
   PathWorkspace ws;
   ws.path = integrator_->CreateData();
+  if (!extra_steps_.empty()) integrator_->SetExtraSamples(extra_steps_, &ws.path);
   const int n = integrator_->num_states();
   ws.c.setZero(num_penalty_rows_);
   ws.dc.setZero(num_penalty_rows_, n);
@@ -66,34 +73,20 @@ PathMetrics PathProblem::Evaluate(const Eigen::VectorXd& lambda, PathWorkspace* 
   }
   if (jac) G_or_null->topRows(n) = ws->path.sensitivity[N - 1];
 
-  // penalty rows: z = gamma sum_j g(c(x_j)), dz = gamma sum_j g'(c) dc/dx S_j
+  // penalty rows: z = gamma sum_j g(c(x_j)), dz = gamma sum_j g'(c) dc/dx S_j,
+  // over the path points and the extra samples
   auto z = r.segment(n, p);
   z.setZero();
   if (jac) G_or_null->middleRows(n, p).setZero();
-  for (int j = 0; j < N && p > 0; ++j) {
-    int row = 0;
-    for (const PathConstraint* con : constraints_) {
-      const int k = con->num_rows();
-      con->Evaluate(ws->path.states.col(j), ws->c.segment(row, k), ws->dc.middleRows(row, k), jac);
-      row += k;
+  if (p > 0) {
+    for (int j = 0; j < N; ++j) {
+      AddSample(ws->path.states.col(j), jac ? &ws->path.sensitivity[j] : nullptr, ws, z,
+                G_or_null, &m);
     }
-    bool active = false;
-    row = 0;
-    for (const PathConstraint* con : constraints_) {
-      for (int k = 0; k < con->num_rows(); ++k, ++row) {
-        const double c = ws->c[row];
-        m.max_violation = std::max(m.max_violation, c);
-        double dg = 0;
-        const double inv_scale = 1.0 / con->penalty_scale();
-        z[row] +=
-            con->weight() * ExteriorPenalty((c + con->margin()) * inv_scale, jac ? &dg : nullptr);
-        if (jac) {
-          ws->D.row(row) = (con->weight() * dg * inv_scale) * ws->dc.row(row);
-          active = active || dg != 0;
-        }
-      }
+    for (int e = 0; e < static_cast<int>(ws->path.extra_steps.size()); ++e) {
+      AddSample(ws->path.extra_states.col(e), jac ? &ws->path.extra_sensitivity[e] : nullptr, ws,
+                z, G_or_null, &m);
     }
-    if (jac && active) G_or_null->middleRows(n, p).noalias() += ws->D * ws->path.sensitivity[j];
   }
 
   // linear equality rows
@@ -103,6 +96,37 @@ PathMetrics PathProblem::Evaluate(const Eigen::VectorXd& lambda, PathWorkspace* 
   }
   m.residual_norm = r.norm();
   return m;
+}
+
+void PathProblem::AddSample(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::MatrixXd* S,
+                            PathWorkspace* ws, Eigen::Ref<Eigen::VectorXd> z,
+                            Eigen::Ref<Eigen::MatrixXd>* G, PathMetrics* m) const {
+  const bool jac = G != nullptr;
+  const int n = integrator_->num_states(), p = num_penalty_rows_;
+  int row = 0;
+  for (const PathConstraint* con : constraints_) {
+    const int k = con->num_rows();
+    con->Evaluate(x, ws->c.segment(row, k), ws->dc.middleRows(row, k), jac);
+    row += k;
+  }
+  bool active = false;
+  row = 0;
+  for (const PathConstraint* con : constraints_) {
+    const double inv_scale = 1.0 / con->penalty_scale();
+    for (int k = 0; k < con->num_rows(); ++k, ++row) {
+      const double c = ws->c[row];
+      m->max_violation = std::max(m->max_violation, c);
+      if (con->hard()) m->max_hard_violation = std::max(m->max_hard_violation, c);
+      double dg = 0;
+      z[row] +=
+          con->weight() * ExteriorPenalty((c + con->margin()) * inv_scale, jac ? &dg : nullptr);
+      if (jac) {
+        ws->D.row(row) = (con->weight() * dg * inv_scale) * ws->dc.row(row);
+        active = active || dg != 0;
+      }
+    }
+  }
+  if (jac && active) G->middleRows(n, p).noalias() += ws->D * (*S);
 }
 
 PathMetrics PathProblem::Residual(const Eigen::VectorXd& lambda, PathWorkspace* ws,

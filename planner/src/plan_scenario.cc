@@ -1,18 +1,18 @@
 #include "pathwarp/planner/plan_scenario.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
 
-#include "pathwarp/planner/body_geometry.h"
-#include "pathwarp/planner/collision_constraint.h"
-#include "pathwarp/planner/contour_map.h"
 #include "pathwarp/planner/dense_check.h"
-#include "pathwarp/planner/path_constraint.h"
 #include "pathwarp/planner/path_integrator.h"
 #include "pathwarp/planner/path_problem.h"
+#include "pathwarp/planner/path_refiner.h"
 #include "pathwarp/planner/polygon.h"
+#include "pathwarp/planner/seed_portfolio.h"
 #include "pathwarp/planner/solver.h"
 #include "pathwarp/planner/vehicle_model.h"
 
@@ -30,35 +30,18 @@ std::string CheckPositive(const std::string& key, double v) {
   return "";
 }
 
-// RK4 steps between consecutive path points (accuracy: tests/planner/
-// path_integrator_test.cc compares against 256 substeps: 4e-4 at 2 substeps
-// on the docking plan, 25 times below the default tolerance).
-constexpr int kSubsteps = 2;
-
-// penalty weights gamma and back-offs (docs/method.md). The limits act from
-// kLimitMargin inside the limit, so that the flat bottom of g (g'(0) = 0)
-// lies inside the feasible set and points just short of a limit already
-// pull the path back; feasibility is judged on the limit itself, so the
-// iteration ends long before the penalty of the back-off reaches zero.
-constexpr double kLimitWeight = 1.0;
-constexpr double kLimitMargin = 0.05;  // rad
-// collision rows weigh less than the end-point rows in the line search (the
-// min-norm step does not depend on row weights while G has full row rank)
-constexpr double kCollisionWeight = 0.3;
-// collision depths enter the penalty in units of the tractor width: deep
-// penetrations (a trailer half through a wall) stay out of the flat,
-// saturated part of g, where its slope vanishes
-constexpr double kCollisionScalePerWidth = 1.0;
-// trust region of the Newton step in the scaled coefficients (speed per
-// wheelbase, angle rates in rad): SolverOptions::max_step
-constexpr double kMaxStep = 5.0;
-// the path points must be within this share of the tolerance, leaving the
-// rest for excursions between them (checked densely afterwards)
-constexpr double kPathPointViolationShare = 0.5;
-// contour map grid spacing and clearance margin, per tractor width (1 in and
-// 0.5 in for the paper's 22 in wide vehicle)
-constexpr double kMapResolutionPerWidth = 1.0 / 22.0;
-constexpr double kClearancePerWidth = 0.5 / 22.0;
+// "" when the start and the goal are feasible; else why no path can exist
+std::string StartGoalProblem(const Scenario& s, const TractorTrailerModel& model) {
+  for (const auto& [key, x] : {std::pair{"start", &s.start}, std::pair{"goal", &s.goal}}) {
+    const DenseCheckResult r = CheckState(s, model, *x);
+    if (r.max_violation > 0) {
+      return std::string(key) + ": infeasible: " + r.worst + " by " + Num(r.max_violation) +
+             (r.max_penetration > 0 ? " (overlap)" : " rad") + "; no path can " +
+             (std::string(key) == "start" ? "leave it" : "end there") + ", nothing was searched";
+    }
+  }
+  return "";
+}
 
 }  // namespace
 
@@ -124,6 +107,7 @@ std::string ValidateScenario(const Scenario& s) {
   if (p.path_points < 2) return "planner.path_points: expected at least 2";
   if (!(e = CheckPositive("planner.tolerance", p.tolerance)).empty()) return e;
   if (p.max_iterations < 0) return "planner.max_iterations: expected a non-negative integer";
+  if (!(e = CheckPositive("planner.time_limit", p.time_limit)).empty()) return e;
   const auto& segs = p.initial_guess.segments;
   double prev = 0;
   for (size_t i = 0; i < segs.size(); ++i) {
@@ -147,75 +131,22 @@ std::string ValidateScenario(const Scenario& s) {
 
 Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients) {
   if (std::string e = ValidateScenario(s); !e.empty()) throw std::invalid_argument(e);
-
-  const TractorTrailerModel model(s.vehicle);
+  const auto t0 = std::chrono::steady_clock::now();
+  const PathRefiner refiner(s);
+  const TractorTrailerModel& model = refiner.model();
+  const PathIntegrator& integrator = refiner.integrator();
   const int m = model.num_inputs();
-  const PathIntegrator integrator(model, s.planner.harmonics, s.planner.path_points, kSubsteps);
-  const FourierBasis& basis = integrator.basis();
-  const int M = basis.size();
+  const int M = integrator.basis().size();
 
-  // limits as state bounds, one penalty row per constraint
-  std::vector<StateBoundConstraint::Row> rows;
-  if (s.limits.steering)
-    rows.push_back({"steering", {{TractorTrailerModel::kSteering, 1.0}}, *s.limits.steering});
-  if (s.limits.jackknife) {
-    for (int k = 1; k <= model.num_trailers(); ++k) {
-      rows.push_back({"jackknife" + std::to_string(k),
-                      {{model.heading_index(k - 1), 1.0}, {model.heading_index(k), -1.0}},
-                      *s.limits.jackknife});
-    }
-  }
-  if (s.limits.trailer_steering) {
-    for (int k = 1; k <= model.num_trailers(); ++k) {
-      if (model.trailer_steering_index(k) < 0) continue;
-      rows.push_back({"trailer" + std::to_string(k) + "_steering",
-                      {{model.trailer_steering_index(k), 1.0}},
-                      *s.limits.trailer_steering});
-    }
-  }
-  std::unique_ptr<StateBoundConstraint> limits;
-  std::vector<const PathConstraint*> constraints;
-  if (!rows.empty()) {
-    limits = std::make_unique<StateBoundConstraint>(std::move(rows), kLimitWeight, kLimitMargin);
-    constraints.push_back(limits.get());
-  }
+  Plan plan;
+  plan.scenario = s.name;
+  plan.units = s.units;
+  plan.state_names = model.StateNames();
+  plan.input_names = model.InputNames();
+  plan.harmonics = s.planner.harmonics;
 
-  // start and goal must be feasible themselves
-  for (const auto& [key, x] : {std::pair{"start", &s.start}, std::pair{"goal", &s.goal}}) {
-    const DenseCheckResult r = CheckState(s, model, *x);
-    if (r.max_violation > 0) {
-      throw std::invalid_argument(std::string(key) + ": infeasible: " + r.worst + " by " +
-                                  Num(r.max_violation) +
-                                  (r.max_penetration > 0 ? " (overlap)" : " rad"));
-    }
-  }
-
-  // obstacles: contour map + body points + obstacle corners
-  ContourMap map;
-  std::unique_ptr<CollisionConstraint> collision;
-  if (!s.obstacles.empty() && s.collision_points > 0) {
-    ContourMapOptions mo;
-    mo.resolution = s.vehicle.tractor.width * kMapResolutionPerWidth;
-    mo.margin = s.vehicle.tractor.width * kClearancePerWidth;
-    map = ContourMap(s.obstacles, mo);
-    std::vector<Eigen::Vector2d> vertices;
-    for (const Polygon& p : s.obstacles) vertices.insert(vertices.end(), p.begin(), p.end());
-    const std::vector<BodyRectangle> rects = BodyRectangles(s.vehicle);
-    collision = std::make_unique<CollisionConstraint>(
-        model, map, OutlinePoints(rects, s.collision_points), rects, std::move(vertices),
-        kCollisionWeight, mo.margin, kCollisionScalePerWidth * s.vehicle.tractor.width);
-    constraints.push_back(collision.get());
-  }
-
-  PathProblem problem(integrator, s.start, s.goal, constraints);
-  if (s.planner.rest_to_rest) {
-    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(1, integrator.num_parameters());
-    E.row(0).head(M) = basis.EndValueFunctional();  // u1(0) = u1(1) = 0
-    problem.SetLinearEqualities(E);
-  }
-
-  // initial guess
-  Eigen::VectorXd lambda(integrator.num_parameters());
+  // the given coefficients (chaining from an earlier plan)
+  Eigen::VectorXd given;
   if (initial_coefficients) {
     if (initial_coefficients->rows() != m || initial_coefficients->cols() != M) {
       throw std::invalid_argument("initial coefficients: expected " + std::to_string(m) + " x " +
@@ -223,62 +154,48 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
                                   std::to_string(initial_coefficients->rows()) + " x " +
                                   std::to_string(initial_coefficients->cols()));
     }
-    for (int i = 0; i < m; ++i) lambda.segment(i * M, M) = initial_coefficients->row(i).transpose();
+    given.resize(m * M);
+    for (int i = 0; i < m; ++i) given.segment(i * M, M) = initial_coefficients->row(i).transpose();
+  }
+
+  // seed, refine, verify
+  Eigen::VectorXd lambda;
+  if (std::string why = StartGoalProblem(s, model); !why.empty()) {
+    // nothing can be searched: report it as a planning outcome
+    plan.summary.status = SolverStatus::kInfeasible;
+    plan.summary.message = why;
+    lambda = given.size() ? given : Eigen::VectorXd::Zero(integrator.num_parameters());
   } else {
-    std::vector<double> breaks;
-    std::vector<std::vector<double>> values(m);
-    for (const GuessSegment& g : s.planner.initial_guess.segments) {
-      breaks.push_back(g.until);
-      values[0].push_back(g.speed);
-      values[1].push_back(g.steering_rate);
-      for (int k = 0; k < m - 2; ++k) {
-        values[2 + k].push_back(k < static_cast<int>(g.trailer_steering_rates.size())
-                                    ? g.trailer_steering_rates[k]
-                                    : 0.0);
-      }
-    }
-    lambda.setZero();
-    if (!breaks.empty()) {
-      for (int i = 0; i < m; ++i)
-        lambda.segment(i * M, M) = basis.ProjectPiecewiseConstant(breaks, values[i]);
-    }
+    PortfolioOptions po;
+    po.time_limit_s = s.planner.time_limit;
+    PortfolioResult r = RunPortfolio(refiner, SeedRanks(s, initial_coefficients != nullptr),
+                                     initial_coefficients ? &given : nullptr, po);
+    plan.summary = std::move(r.refine.solver);
+    plan.seed = r.seed;
+    plan.search = std::move(r.search);
+    plan.attempts = std::move(r.attempts);
+    lambda = std::move(r.lambda);
   }
-
-  SolverOptions options;
-  options.tolerance = s.planner.tolerance;
-  options.max_iterations = s.planner.max_iterations;
-  options.violation_tolerance = kPathPointViolationShare * s.planner.tolerance;
-  options.max_step = kMaxStep;
-  const NewtonSolver solver(problem, options);
-  Plan plan;
-  plan.summary = solver.Solve(&lambda);
-
-  // verify between the path points: max_violation is the dense figure, and
-  // a plan is converged only when that is within tolerance too
-  const DenseCheckResult dense = DenseCheck(s, model, lambda);
-  plan.summary.max_violation = dense.max_violation;
-  if (plan.summary.status == SolverStatus::kConverged &&
-      dense.max_violation > s.planner.tolerance) {
-    plan.summary.status = SolverStatus::kStalled;
-    plan.summary.message = "converged at the path points, but the dense check found " +
-                           dense.worst + " violated by " + Num(dense.max_violation) +
-                           " at t = " + Num(dense.worst_time);
-  }
+  plan.summary.solve_time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
   // sample the result at the path points
   PathData data = integrator.CreateData(/*sensitivity=*/false);
   integrator.Integrate(s.start, lambda, &data);
-  plan.scenario = s.name;
-  plan.units = s.units;
-  plan.state_names = model.StateNames();
-  plan.input_names = model.InputNames();
-  plan.harmonics = s.planner.harmonics;
   plan.coefficients.resize(m, M);
   for (int i = 0; i < m; ++i) plan.coefficients.row(i) = lambda.segment(i * M, M).transpose();
   plan.t.resize(integrator.path_points());
   for (int j = 0; j < integrator.path_points(); ++j) plan.t[j] = integrator.path_time(j);
   plan.states = data.states.transpose();
   plan.inputs = data.inputs.transpose();
+  if (plan.summary.status == SolverStatus::kInfeasible) {
+    plan.summary.end_point_error = 0;
+    for (int i = 0; i < model.num_states(); ++i) {
+      plan.summary.end_point_error =
+          std::max(plan.summary.end_point_error,
+                   std::abs(WrappedDifference(model, i, plan.states(plan.states.rows() - 1, i), s.goal[i])));
+    }
+  }
   return plan;
 }
 

@@ -19,6 +19,8 @@ const char* SolverStatusName(SolverStatus status) {
       return "stalled";
     case SolverStatus::kSingular:
       return "singular";
+    case SolverStatus::kInfeasible:
+      return "infeasible";
   }
   return "unknown";
 }
@@ -34,6 +36,7 @@ std::string SolverOptions::Validate() const {
     return "singular_threshold must be in (0, 1)";
   if (!(damping > 0)) return "damping must be positive";
   if (!(max_step >= 0)) return "max_step must be >= 0";
+  if (!(time_limit_s >= 0) || !std::isfinite(time_limit_s)) return "time_limit_s must be >= 0";
   if (!(min_relative_decrease >= 0 && min_relative_decrease < 1)) {
     return "min_relative_decrease must be in [0, 1)";
   }
@@ -85,6 +88,7 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
     rec.iteration = iteration;
     rec.end_point_error = metrics.end_point_error;
     rec.max_violation = metrics.max_violation;
+    rec.max_hard_violation = metrics.max_hard_violation;
     rec.residual_norm = metrics.residual_norm;
     rec.step = alpha;
     rec.damped = damped;
@@ -94,7 +98,8 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
   auto converged = [&]() {
     const double vt =
         options_.violation_tolerance > 0 ? options_.violation_tolerance : options_.tolerance;
-    return metrics.end_point_error <= options_.tolerance && metrics.max_violation <= vt;
+    return metrics.end_point_error <= options_.tolerance && metrics.max_violation <= vt &&
+           metrics.max_hard_violation <= 0;
   };
   record(0, 0.0, false);
 
@@ -108,11 +113,17 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
     }
     if (converged()) {
       summary.status = SolverStatus::kConverged;
-      summary.message = "end-point error and violation within tolerance";
+      summary.message = "end-point error and violation within tolerance, no overlap";
       break;
     }
     if (iteration >= options_.max_iterations) {
       summary.message = "iteration limit reached";
+      break;
+    }
+    if (options_.time_limit_s > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() >
+            options_.time_limit_s) {
+      summary.message = "time limit reached";
       break;
     }
     ++iteration;

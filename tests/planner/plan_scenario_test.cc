@@ -36,28 +36,28 @@ TEST(PlanScenario, PaperDockingUnconstrainedConverges) {
 namespace pathwarp {
 namespace {
 
-TEST(PlanScenario, StartInsideAnObstacleIsAClearError) {
+// An impossible problem is a planning outcome (status infeasible, exit 2 in
+// the CLI), not an input error: one line saying what is wrong, nothing searched.
+TEST(PlanScenario, StartInsideAnObstacleIsInfeasible) {
   Scenario s = testing::PaperDockFree();
   s.obstacles = {{{-5, -5}, {5, -5}, {5, 5}, {-5, 5}}};
-  try {
-    PlanScenario(s);
-    FAIL() << "expected an error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("start: infeasible"), std::string::npos) << e.what();
-  }
+  const Plan plan = PlanScenario(s);
+  EXPECT_EQ(plan.summary.status, SolverStatus::kInfeasible);
+  EXPECT_NE(plan.summary.message.find("start: infeasible"), std::string::npos)
+      << plan.summary.message;
+  EXPECT_EQ(plan.summary.message.find('\n'), std::string::npos);
+  EXPECT_TRUE(plan.attempts.empty());
 }
 
-TEST(PlanScenario, GoalBeyondTheSteeringLimitIsAClearError) {
+TEST(PlanScenario, GoalBeyondTheSteeringLimitIsInfeasible) {
   Scenario s = testing::PaperDockFree();
   s.limits.steering = testing::Deg(30);
   s.goal[2] = testing::Deg(40);
-  try {
-    PlanScenario(s);
-    FAIL() << "expected an error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("goal: infeasible: steering"), std::string::npos)
-        << e.what();
-  }
+  const Plan plan = PlanScenario(s);
+  EXPECT_EQ(plan.summary.status, SolverStatus::kInfeasible);
+  EXPECT_NE(plan.summary.message.find("goal: infeasible: steering"), std::string::npos)
+      << plan.summary.message;
+  EXPECT_TRUE(plan.attempts.empty());
 }
 
 TEST(PlanScenario, SelfIntersectingObstacleIsAClearError) {

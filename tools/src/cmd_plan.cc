@@ -50,6 +50,15 @@ int RunPlan(const PlanOptions& options) {
             << ", max violation " << Format(s.max_violation) << " (tolerance "
             << Format(scenario.planner.tolerance) << ", " << LengthUnitName(scenario.units)
             << " and rad)\n";
+  if (!plan.seed.empty()) {
+    std::cout << "  seed " << plan.seed;
+    if (plan.search.ran) {
+      std::cout << "; search " << (plan.search.found ? "found a path" : "found nothing") << " ("
+                << plan.search.expansions << " nodes expanded, " << Format(plan.search.time_ms)
+                << " ms)";
+    }
+    std::cout << "\n";
+  }
   std::cout << "  wrote " << json_path << " and " << csv_path << "\n";
 
   if (options.figures) {

@@ -70,6 +70,13 @@ Plan PlanChain(const std::string& path, std::vector<std::string>* chain,
   } catch (const std::invalid_argument& e) {
     throw InputError(path, "", e.what());
   }
+  // name the given seed after where it came from
+  const std::string given_name = !guess.from_scenario.empty() ? "from:" + guess.from_scenario
+                                 : !guess.from_plan.empty()   ? "from_plan:" + guess.from_plan
+                                                              : "given";
+  if (plan.seed == "given") plan.seed = given_name;
+  for (SeedAttempt& a : plan.attempts)
+    if (a.seed == "given") a.seed = given_name;
   std::error_code ec;
   const std::filesystem::path abs = std::filesystem::absolute(path, ec);
   plan.scenario_file = ec ? path : abs.lexically_normal().string();

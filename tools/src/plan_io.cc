@@ -21,7 +21,8 @@ namespace {
 using nlohmann::json;
 
 constexpr SolverStatus kAllStatuses[] = {SolverStatus::kConverged, SolverStatus::kMaxIterations,
-                                         SolverStatus::kStalled, SolverStatus::kSingular};
+                                         SolverStatus::kStalled, SolverStatus::kSingular,
+                                         SolverStatus::kInfeasible};
 
 // ---------------------------------------------------------------- writing
 
@@ -105,6 +106,26 @@ OrderedJson PlanToJsonValue(const Plan& plan) {
     history.push_back(std::move(h));
   }
   j["history"] = std::move(history);
+  // the seed that won, the search's figures, and every seed tried
+  if (!plan.seed.empty()) j["seed"] = plan.seed;
+  if (plan.search.ran) {
+    const SearchReport& r = plan.search;
+    j["search"] = {{"found", r.found},       {"nodes", r.expansions},
+                   {"generated", r.generated}, {"time_ms", Number(r.time_ms)},
+                   {"length", Number(r.length)}, {"cusps", r.cusps},
+                   {"message", r.message}};
+  }
+  if (!plan.attempts.empty()) {
+    OrderedJson seeds = OrderedJson::array();
+    for (const SeedAttempt& a : plan.attempts) {
+      seeds.push_back({{"seed", a.seed},
+                       {"status", SolverStatusName(a.status)},
+                       {"iterations", a.iterations},
+                       {"time_ms", Number(a.time_ms)},
+                       {"message", a.message}});
+    }
+    j["seeds"] = std::move(seeds);
+  }
   return j;
 }
 
@@ -458,6 +479,23 @@ Plan ReadPlanJson(const std::string& path) {
       record.damped = h["damped"].get<bool>();
     }
     s.history.push_back(record);
+  }
+  // the seed and the search (optional; older plans have neither)
+  if (const auto it = j.find("seed"); it != j.end()) plan.seed = r.String(*it, "seed");
+  if (const auto it = j.find("search"); it != j.end()) {
+    if (!it->is_object()) r.Fail("search", "expected an object, got " + PlanReader::Describe(*it));
+    SearchReport& sr = plan.search;
+    sr.ran = true;
+    if (it->contains("found")) {
+      if (!(*it)["found"].is_boolean()) r.Fail("search.found", "expected true or false");
+      sr.found = (*it)["found"].get<bool>();
+    }
+    if (it->contains("nodes")) sr.expansions = r.Int((*it)["nodes"], "search.nodes", 0);
+    if (it->contains("generated")) sr.generated = r.Int((*it)["generated"], "search.generated", 0);
+    if (it->contains("time_ms")) sr.time_ms = r.Double((*it)["time_ms"], "search.time_ms");
+    if (it->contains("length")) sr.length = r.Double((*it)["length"], "search.length");
+    if (it->contains("cusps")) sr.cusps = r.Int((*it)["cusps"], "search.cusps", 0);
+    if (it->contains("message")) sr.message = r.String((*it)["message"], "search.message");
   }
   return plan;
 }

@@ -402,7 +402,8 @@ void Loader::LoadPlanner(const YAML::Node& node, const VehicleGeometry& vehicle,
                          Scenario* scenario) {
   const Map m = OpenMap(
       node, "planner",
-      {"harmonics", "path_points", "tolerance", "max_iterations", "rest_to_rest", "initial_guess"});
+      {"harmonics", "path_points", "tolerance", "max_iterations", "rest_to_rest", "initial_guess",
+       "time_limit"});
   PlannerSettings& p = scenario->planner;
   if (m.Has("harmonics")) p.harmonics = Integer(m.Get("harmonics"), "planner.harmonics", 1);
   if (m.Has("path_points")) {
@@ -413,6 +414,7 @@ void Loader::LoadPlanner(const YAML::Node& node, const VehicleGeometry& vehicle,
     p.max_iterations = Integer(m.Get("max_iterations"), "planner.max_iterations", 0);
   }
   if (m.Has("rest_to_rest")) p.rest_to_rest = Bool(m.Get("rest_to_rest"), "planner.rest_to_rest");
+  if (m.Has("time_limit")) p.time_limit = Positive(m.Get("time_limit"), "planner.time_limit");
   if (m.Has("initial_guess")) LoadInitialGuess(m.Get("initial_guess"), vehicle, scenario);
 }
 
@@ -420,6 +422,9 @@ void Loader::LoadInitialGuess(const YAML::Node& node, const VehicleGeometry& veh
                               Scenario* scenario) {
   const std::string key = "planner.initial_guess";
   InitialGuess& guess = scenario->planner.initial_guess;
+
+  // auto: the seed portfolio (the default when the key is absent)
+  if (node.IsScalar() && node.Scalar() == "auto") return;
 
   // {from: NAME} or {from_plan: FILE}
   if (node.IsMap()) {
@@ -451,7 +456,7 @@ void Loader::LoadInitialGuess(const YAML::Node& node, const VehicleGeometry& veh
   // piecewise-constant inputs
   if (!node.IsSequence()) {
     Fail(node, key,
-         "expected a list of segments {until, speed, steering_rate} or {from: NAME} or "
+         "expected auto, a list of segments {until, speed, steering_rate}, {from: NAME} or "
          "{from_plan: FILE}, got " +
              Describe(node));
   }

@@ -44,6 +44,7 @@ class CollisionConstraint final : public PathConstraint {
   double weight() const override { return weight_; }
   double margin() const override { return margin_; }
   double penalty_scale() const override { return penalty_scale_; }
+  bool hard() const override { return true; }  // no overlap at all
   void Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> c,
                 Eigen::Ref<Eigen::MatrixXd> dc_dx, bool jacobian) const override;
 

@@ -26,8 +26,13 @@ struct DenseCheckResult {
 // through their convex decomposition, and only when the scenario has
 // collision_points > 0 (with 0 the planner ignores them: they are scenery
 // for the replay).
+// When `violating` is not null it receives the indices k of the dense
+// samples (time k / (factor (N - 1))) where a body overlaps an obstacle or a
+// limit is exceeded by more than `limit_threshold` (radians): the times at
+// which the exchange method adds constraint samples.
 DenseCheckResult DenseCheck(const Scenario& scenario, const TractorTrailerModel& model,
-                            const Eigen::VectorXd& lambda, int factor = 10);
+                            const Eigen::VectorXd& lambda, int factor = 10,
+                            std::vector<int>* violating = nullptr, double limit_threshold = 0);
 
 // The same checks at one state (start and goal validation).
 DenseCheckResult CheckState(const Scenario& scenario, const TractorTrailerModel& model,

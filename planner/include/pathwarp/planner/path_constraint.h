@@ -32,6 +32,9 @@ class PathConstraint {
   // excursion means the same for lengths and angles (g saturates beyond
   // about 3, where its slope vanishes).
   virtual double penalty_scale() const { return 1; }
+  // Hard rows admit no excursion at all (collision: c > 0 is overlap with
+  // an obstacle); the solver's tolerance applies to the others only.
+  virtual bool hard() const { return false; }
   // c (num_rows) at state x; when jacobian is true, dc_dx (num_rows x n)
   // too. c > 0 is the excursion into the infeasible region in the
   // constraint's own units (radians, scenario lengths). Allocates nothing.

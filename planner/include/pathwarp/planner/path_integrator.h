@@ -30,6 +30,13 @@ struct PathData {
   Eigen::MatrixXd states;                    // n x N, column j = x(t_j)
   Eigen::MatrixXd inputs;                    // m x N, column j = u(t_j)
   std::vector<Eigen::MatrixXd> sensitivity;  // N matrices n x P: dx(t_j)/dlambda
+  // extra samples between the path points (the exchange method of the
+  // continuous-time constraints, see PathIntegrator::SetExtraSamples): the
+  // RK4 step indices k, increasing, each sample the state after step k, at
+  // time k / ((N - 1) substeps)
+  std::vector<int> extra_steps;
+  Eigen::MatrixXd extra_states;                    // n x E
+  std::vector<Eigen::MatrixXd> extra_sensitivity;  // E matrices n x P (with sensitivity)
   // scratch
   Eigen::VectorXd u, x, xs, k1, k2, k3, k4;
   Eigen::MatrixXd S, S_next, C, A1, A2, A3, A4, B1, B2, B3, B4, T, Pm, Q21, Q31, Q32, Q41, Q42, W,
@@ -54,6 +61,14 @@ class PathIntegrator {
   // A workspace; without `sensitivity` it holds no dx/dlambda matrices and
   // serves Integrate() only (the dense check integrates 1001 points).
   PathData CreateData(bool sensitivity = true) const;
+
+  // Asks `data` to record the states (and, when it has sensitivity buffers,
+  // the sensitivities) after the RK4 steps `steps` too, each in
+  // [1, (N - 1) substeps]; duplicates are dropped. Throws
+  // std::invalid_argument for a step out of range. Allocates (once).
+  void SetExtraSamples(std::vector<int> steps, PathData* data) const;
+  // Normalized time of RK4 step k.
+  double step_time(int k) const { return static_cast<double>(k) / ((path_points_ - 1) * substeps_); }
 
   // Fills data->states and data->inputs. Allocates nothing.
   void Integrate(const Eigen::Ref<const Eigen::VectorXd>& x0, const Eigen::VectorXd& lambda,

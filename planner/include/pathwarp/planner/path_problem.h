@@ -18,6 +18,7 @@ namespace pathwarp {
 struct PathMetrics {
   double end_point_error = 0;  // max_i |x_i(1) - goal_i| (headings modulo 2 pi)
   double max_violation = 0;    // max over constraint rows and path points of max(c, 0)
+  double max_hard_violation = 0;  // the same over the hard rows (collision) only
   double residual_norm = 0;    // |r|
 };
 
@@ -49,6 +50,14 @@ class PathProblem {
   int num_linear_rows() const { return static_cast<int>(E_.rows()); }
   int num_residuals() const { return num_end_rows() + num_penalty_rows_ + num_linear_rows(); }
 
+  // RK4 steps of the integrator (PathIntegrator::SetExtraSamples) where the
+  // penalties are evaluated too, between the path points: the exchange
+  // method for the continuous-time constraints adds the times where a dense
+  // check found a violation. Throws std::invalid_argument for a step out of
+  // range.
+  void SetExtraSamples(std::vector<int> steps);
+  const std::vector<int>& extra_samples() const { return extra_steps_; }
+
   PathWorkspace CreateWorkspace() const;
 
   // r (num_residuals). Allocates nothing.
@@ -66,12 +75,18 @@ class PathProblem {
  private:
   PathMetrics Evaluate(const Eigen::VectorXd& lambda, PathWorkspace* ws,
                        Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd>* G) const;
+  // adds the penalties of one sample (state x, sensitivity S when G is not
+  // null) to z and its rows of G
+  void AddSample(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::MatrixXd* S,
+                 PathWorkspace* ws, Eigen::Ref<Eigen::VectorXd> z, Eigen::Ref<Eigen::MatrixXd>* G,
+                 PathMetrics* m) const;
 
   const PathIntegrator* integrator_;
   Eigen::VectorXd x0_, goal_;
   std::vector<const PathConstraint*> constraints_;
   int num_penalty_rows_ = 0;
   Eigen::MatrixXd E_;
+  std::vector<int> extra_steps_;
 };
 
 // x - y with periodic components wrapped to (-pi, pi].

@@ -11,6 +11,27 @@
 
 namespace pathwarp {
 
+// What the global search did (plan.json "search").
+struct SearchReport {
+  bool ran = false;    // a search seed was tried
+  bool found = false;  // it found a path
+  int expansions = 0;  // nodes expanded
+  int generated = 0;   // nodes generated
+  double time_ms = 0;
+  double length = 0;  // of the searched path, scenario units
+  int cusps = 0;
+  std::string message;
+};
+
+// One seed of the portfolio and how its refinement ended (plan.json "seeds").
+struct SeedAttempt {
+  std::string seed;  // "search", "forward-back", ...
+  SolverStatus status = SolverStatus::kMaxIterations;
+  std::string message;
+  int iterations = 0;
+  double time_ms = 0;
+};
+
 struct Plan {
   std::string scenario;       // scenario name
   std::string scenario_file;  // absolute path of the scenario file it came from (may be empty)
@@ -23,6 +44,13 @@ struct Plan {
   Eigen::MatrixXd states;        // N x n
   Eigen::MatrixXd inputs;        // N x m
   SolverSummary summary;         // status, iterations, errors, history, time
+  // which seed the refinement started from: "given" (coefficients passed in;
+  // the command-line tools name it "from:NAME" or "from_plan:FILE"),
+  // "segments", "search", "search-greedy", "forward-back", "back-forward",
+  // "zero"; empty when nothing was refined (an infeasible start or goal)
+  std::string seed;
+  SearchReport search;
+  std::vector<SeedAttempt> attempts;  // in rank order, the ones that ran
 };
 
 }  // namespace pathwarp

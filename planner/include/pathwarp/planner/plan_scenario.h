@@ -26,11 +26,16 @@ std::vector<std::string> InputNames(const VehicleGeometry& vehicle);
 // "vehicle.trailers[0].length: expected a positive number, got -3").
 std::string ValidateScenario(const Scenario& scenario);
 
-// Plans `scenario`. `initial_coefficients` (m x (2K+1)), when not null,
-// replaces the piecewise-constant initial guess (chaining from an earlier
+// Plans `scenario` as a pipeline: seed (seed_portfolio.h: the scenario's own
+// guess first, then the global search and the other automatic seeds),
+// refine (path_refiner.h: Newton, then the dense check with the exchange
+// method), and sample the winner at the path points. `initial_coefficients`
+// (m x (2K+1)), when not null, is the first seed (chaining from an earlier
 // plan); a different shape throws std::invalid_argument. Throws
 // std::invalid_argument when ValidateScenario fails. Non-convergence is not
-// an exception: see plan.summary.status.
+// an exception: see plan.summary.status; an infeasible start or goal gives
+// status kInfeasible with the reason, and nothing is searched.
+// plan.summary.solve_time_ms is the whole job; plan.search the search's part.
 Plan PlanScenario(const Scenario& scenario, const Eigen::MatrixXd* initial_coefficients = nullptr);
 
 }  // namespace pathwarp

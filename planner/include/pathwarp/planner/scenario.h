@@ -76,6 +76,9 @@ struct GuessSegment {
   std::vector<double> trailer_steering_rates;  // rad per unit time, one per steerable trailer
 };
 
+// With no segments and neither from_scenario nor from_plan the guess is
+// automatic (`initial_guess: auto`, the default): the seed portfolio of
+// seed_portfolio.h, starting with the global search.
 struct InitialGuess {
   std::vector<GuessSegment> segments;  // used when from_scenario and from_plan are empty
   std::string from_scenario;           // name of another scenario in the same folder
@@ -89,6 +92,7 @@ struct PlannerSettings {
   int max_iterations = 100;
   bool rest_to_rest = true;  // speed zero at t = 0 and t = 1
   InitialGuess initial_guess;
+  double time_limit = 10;  // s, wall clock for the whole job (search and refinement)
 };
 
 struct SimulationSettings {

@@ -17,19 +17,21 @@
 namespace pathwarp {
 
 enum class SolverStatus {
-  kConverged,      // end-point error and max violation within tolerance
+  kConverged,      // end-point error and max violation within tolerance, no overlap
   kMaxIterations,  // iteration limit reached
   kStalled,        // no step length decreased the residual
   kSingular,       // G lost rank and the damped step did not help
+  kInfeasible,     // no path can exist (start or goal infeasible), or no seed was found
 };
 
-// "converged", "max_iterations", "stalled", "singular"
+// "converged", "max_iterations", "stalled", "singular", "infeasible"
 const char* SolverStatusName(SolverStatus status);
 
 struct IterationRecord {
   int iteration = 0;
   double end_point_error = 0;  // max |x(1) - goal| over state components
   double max_violation = 0;    // largest constraint excursion at the path points
+  double max_hard_violation = 0;  // the same over the hard (collision) rows
   double residual_norm = 0;    // |r|
   double step = 0;             // alpha of the step that led here (0 for iteration 0)
   bool damped = false;         // the step used the damped fallback
@@ -71,6 +73,9 @@ struct SolverOptions {
   double max_step = 0;
   // iterations without relative residual decrease above this are "stalled"
   double min_relative_decrease = 1e-6;
+  // wall-clock budget of one Solve, seconds (0: none); when it runs out the
+  // status is kMaxIterations with the message "time limit reached"
+  double time_limit_s = 0;
   // called after every iteration (never allocates on our side)
   std::function<void(const IterationRecord&)> callback;
 

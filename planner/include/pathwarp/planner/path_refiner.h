@@ -1,0 +1,83 @@
+// The refinement stage of the planning pipeline (seed -> refine -> verify):
+// the path-space Newton iteration of the paper from a seed, then the exact
+// dense check between the path points, and where that finds a violation the
+// exchange method for the semi-infinite constraint: penalty samples are
+// added at the violating times and Newton continues from where it stopped,
+// until the dense check passes or the rounds run out.
+//
+// A converged result reaches the goal within the tolerance, keeps every limit
+// within the tolerance at every dense sample, and has no overlap at all with
+// an obstacle at any dense sample (collision is hard; the clearance margin of
+// the contour map is the target the penalties aim for).
+#ifndef PATHWARP_PLANNER_PATH_REFINER_H_
+#define PATHWARP_PLANNER_PATH_REFINER_H_
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pathwarp/planner/collision_constraint.h"
+#include "pathwarp/planner/contour_map.h"
+#include "pathwarp/planner/dense_check.h"
+#include "pathwarp/planner/path_constraint.h"
+#include "pathwarp/planner/path_integrator.h"
+#include "pathwarp/planner/path_problem.h"
+#include "pathwarp/planner/scenario.h"
+#include "pathwarp/planner/solver.h"
+#include "pathwarp/planner/vehicle_model.h"
+
+namespace pathwarp {
+
+struct RefineOptions {
+  int dense_factor = 10;     // dense samples per path-point interval
+  int exchange_rounds = 4;   // rounds of added samples after the first solve
+  // a limit is sampled between the path points where the dense check finds
+  // it beyond this share of the tolerance
+  double exchange_limit_share = 0.5;
+
+  std::string Validate() const;
+};
+
+struct RefineSummary {
+  SolverSummary solver;  // the last Newton run; iterations summed over the rounds
+  DenseCheckResult dense;
+  int exchange_rounds = 0;  // rounds with added samples
+  int extra_samples = 0;    // samples added in all
+};
+
+class PathRefiner {
+ public:
+  // Builds the model, the constraints (limits, contour map and collision
+  // rows) and the path problem of a valid scenario (ValidateScenario).
+  // Immutable afterwards: Refine may run concurrently on one refiner.
+  explicit PathRefiner(const Scenario& scenario, RefineOptions options = {});
+  PathRefiner(const PathRefiner&) = delete;
+  PathRefiner& operator=(const PathRefiner&) = delete;
+
+  const Scenario& scenario() const { return *scenario_; }
+  const TractorTrailerModel& model() const { return model_; }
+  const PathIntegrator& integrator() const { return integrator_; }
+
+  // Newton from *lambda (m M), then verify and exchange; *lambda receives the
+  // last iterate. `time_limit_s` (> 0) bounds the whole call.
+  RefineSummary Refine(Eigen::VectorXd* lambda, double time_limit_s) const;
+
+ private:
+  SolverOptions Options(double time_limit_s) const;
+  std::unique_ptr<PathProblem> MakeProblem(const PathIntegrator& integrator) const;
+
+  const Scenario* scenario_;
+  RefineOptions options_;
+  TractorTrailerModel model_;
+  PathIntegrator integrator_;
+  std::unique_ptr<StateBoundConstraint> limits_;
+  ContourMap map_;
+  std::unique_ptr<CollisionConstraint> collision_;
+  std::vector<const PathConstraint*> constraints_;
+  std::unique_ptr<PathProblem> problem_;
+};
+
+}  // namespace pathwarp
+
+#endif  // PATHWARP_PLANNER_PATH_REFINER_H_

@@ -1,0 +1,57 @@
+// The seed stage of the planning pipeline (seed -> refine -> verify): the
+// initial paths that the path-space Newton iteration may start from, in rank
+// order, and the portfolio that refines them until one converges.
+//
+// Ranks: a guess the scenario gives (coefficients of an earlier plan, or
+// piecewise-constant segments) first; then the global search (Hybrid A*,
+// hybrid_astar.h, fitted by seed_fit.h), the same search greedier and
+// coarser, forward-then-back, back-then-forward, and zero inputs. Rank 0
+// runs alone; when it does not converge the others run on a small thread
+// pool. The answer is deterministic: the lowest-ranked seed that converges
+// wins, whatever the thread timing (seeds ranked above a known success are
+// skipped, never preferred); only the wall-clock limit can cut a seed short.
+#ifndef PATHWARP_PLANNER_SEED_PORTFOLIO_H_
+#define PATHWARP_PLANNER_SEED_PORTFOLIO_H_
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "pathwarp/planner/path_refiner.h"
+#include "pathwarp/planner/plan.h"
+
+namespace pathwarp {
+
+enum class SeedKind { kGiven, kSegments, kSearch, kSearchGreedy, kForwardBack, kBackForward, kZero };
+
+// "given", "segments", "search", "search-greedy", "forward-back",
+// "back-forward", "zero"
+const char* SeedKindName(SeedKind kind);
+
+struct PortfolioOptions {
+  int threads = 2;           // workers for the seeds after rank 0 (>= 1)
+  double time_limit_s = 10;  // the whole portfolio, seeds and refinement (> 0)
+
+  std::string Validate() const;
+};
+
+struct PortfolioResult {
+  Eigen::VectorXd lambda;  // the winner's coefficients (or rank 0's when none converged)
+  RefineSummary refine;    // its refinement
+  std::string seed;        // its SeedKindName
+  SearchReport search;     // of the first search seed that ran
+  std::vector<SeedAttempt> attempts;  // in rank order, the seeds that ran
+};
+
+// The seeds for a scenario: `given` (m M, PathIntegrator layout) when not
+// null, else the scenario's segments when it has any; then the automatic
+// ones.
+std::vector<SeedKind> SeedRanks(const Scenario& scenario, bool given);
+
+// Runs the portfolio of `ranks` on `refiner`. `given` is the kGiven seed.
+PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedKind>& ranks,
+                             const Eigen::VectorXd* given, const PortfolioOptions& options);
+
+}  // namespace pathwarp
+
+#endif  // PATHWARP_PLANNER_SEED_PORTFOLIO_H_

@@ -1,0 +1,192 @@
+#include "pathwarp/planner/path_refiner.h"
+
+#include <chrono>
+#include <sstream>
+#include <stdexcept>
+
+#include "pathwarp/planner/body_geometry.h"
+
+namespace pathwarp {
+namespace {
+
+// RK4 steps between consecutive path points (accuracy: tests/planner/
+// path_integrator_test.cc compares against 256 substeps: 4e-4 at 2 substeps
+// on the docking plan, 25 times below the default tolerance).
+constexpr int kSubsteps = 2;
+
+// penalty weights gamma and back-offs (docs/method.md). The limits act from
+// kLimitMargin inside the limit, so that the flat bottom of g (g'(0) = 0)
+// lies inside the feasible set and points just short of a limit already
+// pull the path back; feasibility is judged on the limit itself, so the
+// iteration ends long before the penalty of the back-off reaches zero.
+constexpr double kLimitWeight = 1.0;
+constexpr double kLimitMargin = 0.05;  // rad
+// collision rows weigh less than the end-point rows in the line search (the
+// min-norm step does not depend on row weights while G has full row rank)
+constexpr double kCollisionWeight = 0.3;
+// collision depths enter the penalty in units of the tractor width: deep
+// penetrations (a trailer half through a wall) stay out of the flat,
+// saturated part of g, where its slope vanishes
+constexpr double kCollisionScalePerWidth = 1.0;
+// trust region of the Newton step in the scaled coefficients (speed per
+// wheelbase, angle rates in rad): SolverOptions::max_step
+constexpr double kMaxStep = 5.0;
+// the path points must be within this share of the tolerance, leaving the
+// rest for excursions between them (checked densely afterwards)
+constexpr double kPathPointViolationShare = 0.5;
+// contour map grid spacing and clearance margin, per tractor width (1 in and
+// 0.5 in for the paper's 22 in wide vehicle)
+constexpr double kMapResolutionPerWidth = 1.0 / 22.0;
+constexpr double kClearancePerWidth = 0.5 / 22.0;
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+std::string RefineOptions::Validate() const {
+  if (dense_factor < 1) return "dense_factor: expected at least 1, got " + std::to_string(dense_factor);
+  if (exchange_rounds < 0) return "exchange_rounds: expected >= 0, got " + std::to_string(exchange_rounds);
+  if (!(exchange_limit_share > 0 && exchange_limit_share <= 1))
+    return "exchange_limit_share: expected a share in (0, 1]";
+  return "";
+}
+
+PathRefiner::PathRefiner(const Scenario& s, RefineOptions options)
+    : scenario_(&s),
+      options_(options),
+      model_(s.vehicle),
+      integrator_(model_, s.planner.harmonics, s.planner.path_points, kSubsteps) {
+  if (std::string e = options_.Validate(); !e.empty())
+    throw std::invalid_argument("RefineOptions: " + e);
+  // limits as state bounds, one penalty row per constraint
+  std::vector<StateBoundConstraint::Row> rows;
+  if (s.limits.steering)
+    rows.push_back({"steering", {{TractorTrailerModel::kSteering, 1.0}}, *s.limits.steering});
+  if (s.limits.jackknife) {
+    for (int k = 1; k <= model_.num_trailers(); ++k) {
+      rows.push_back({"jackknife" + std::to_string(k),
+                      {{model_.heading_index(k - 1), 1.0}, {model_.heading_index(k), -1.0}},
+                      *s.limits.jackknife});
+    }
+  }
+  if (s.limits.trailer_steering) {
+    for (int k = 1; k <= model_.num_trailers(); ++k) {
+      if (model_.trailer_steering_index(k) < 0) continue;
+      rows.push_back({"trailer" + std::to_string(k) + "_steering",
+                      {{model_.trailer_steering_index(k), 1.0}},
+                      *s.limits.trailer_steering});
+    }
+  }
+  if (!rows.empty()) {
+    limits_ = std::make_unique<StateBoundConstraint>(std::move(rows), kLimitWeight, kLimitMargin);
+    constraints_.push_back(limits_.get());
+  }
+
+  // obstacles: contour map + body points + obstacle corners
+  if (!s.obstacles.empty() && s.collision_points > 0) {
+    ContourMapOptions mo;
+    mo.resolution = s.vehicle.tractor.width * kMapResolutionPerWidth;
+    mo.margin = s.vehicle.tractor.width * kClearancePerWidth;
+    map_ = ContourMap(s.obstacles, mo);
+    std::vector<Eigen::Vector2d> vertices;
+    for (const Polygon& p : s.obstacles) vertices.insert(vertices.end(), p.begin(), p.end());
+    const std::vector<BodyRectangle> rects = BodyRectangles(s.vehicle);
+    collision_ = std::make_unique<CollisionConstraint>(
+        model_, map_, OutlinePoints(rects, s.collision_points), rects, std::move(vertices),
+        kCollisionWeight, mo.margin, kCollisionScalePerWidth * s.vehicle.tractor.width);
+    constraints_.push_back(collision_.get());
+  }
+  problem_ = MakeProblem(integrator_);
+}
+
+std::unique_ptr<PathProblem> PathRefiner::MakeProblem(const PathIntegrator& integrator) const {
+  const Scenario& s = *scenario_;
+  auto problem = std::make_unique<PathProblem>(integrator, s.start, s.goal, constraints_);
+  if (s.planner.rest_to_rest) {
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(1, integrator.num_parameters());
+    E.row(0).head(integrator.basis().size()) =
+        integrator.basis().EndValueFunctional();  // u1(0) = u1(1) = 0
+    problem->SetLinearEqualities(E);
+  }
+  return problem;
+}
+
+SolverOptions PathRefiner::Options(double time_limit_s) const {
+  SolverOptions o;
+  o.tolerance = scenario_->planner.tolerance;
+  o.max_iterations = scenario_->planner.max_iterations;
+  o.violation_tolerance = kPathPointViolationShare * scenario_->planner.tolerance;
+  o.max_step = kMaxStep;
+  o.time_limit_s = std::max(time_limit_s, 1e-3);
+  return o;
+}
+
+RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) const {
+  const auto t0 = Clock::now();
+  const Scenario& s = *scenario_;
+  const double tol = s.planner.tolerance;
+  RefineSummary out;
+  out.solver = NewtonSolver(*problem_, Options(time_limit_s)).Solve(lambda);
+
+  // verify between the path points; while it finds a violation, add samples
+  // at the violating times (on the dense grid: the exchange integrator takes
+  // dense_factor RK4 steps per interval, so dense sample k is its step k)
+  std::vector<int> violating;
+  const double limit_threshold = options_.exchange_limit_share * tol;
+  out.dense = DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold);
+  auto dense_ok = [&] { return out.dense.max_penetration <= 0 && out.dense.max_limit_excursion <= tol; };
+  if (out.solver.status == SolverStatus::kConverged && !dense_ok() && options_.exchange_rounds > 0) {
+    const PathIntegrator fine(model_, s.planner.harmonics, s.planner.path_points, options_.dense_factor);
+    std::unique_ptr<PathProblem> problem = MakeProblem(fine);
+    std::vector<int> samples;
+    int iterations = out.solver.iterations;
+    std::vector<IterationRecord> history = out.solver.history;
+    for (int round = 0; round < options_.exchange_rounds; ++round) {
+      for (int k : violating)
+        if (k > 0) samples.push_back(k);
+      problem->SetExtraSamples(samples);
+      samples = problem->extra_samples();
+      ++out.exchange_rounds;
+      out.extra_samples = static_cast<int>(samples.size());
+      const double left = time_limit_s - SecondsSince(t0);
+      if (left <= 0) break;
+      out.solver = NewtonSolver(*problem, Options(left)).Solve(lambda);
+      iterations += out.solver.iterations;
+      for (size_t h = 1; h < out.solver.history.size(); ++h) {
+        IterationRecord r = out.solver.history[h];
+        r.iteration = static_cast<int>(history.size());
+        history.push_back(r);
+      }
+      out.dense = DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold);
+      if (out.solver.status != SolverStatus::kConverged || dense_ok()) break;
+    }
+    out.solver.iterations = iterations;
+    out.solver.history = std::move(history);
+  }
+
+  // the verdict: a plan is converged only when the dense check agrees
+  out.solver.max_violation = out.dense.max_violation;
+  if (out.solver.status == SolverStatus::kConverged && !dense_ok()) {
+    out.solver.status = SolverStatus::kStalled;
+    out.solver.message =
+        "converged at the path points, but the dense check found " + out.dense.worst +
+        (out.dense.max_penetration > 0 ? " overlapping by " : " violated by ") +
+        Num(out.dense.max_violation) + " at t = " + Num(out.dense.worst_time) +
+        (out.exchange_rounds > 0
+             ? " after " + std::to_string(out.exchange_rounds) + " rounds of added samples"
+             : "");
+  }
+  out.solver.solve_time_ms = 1e3 * SecondsSince(t0);
+  return out;
+}
+
+}  // namespace pathwarp
