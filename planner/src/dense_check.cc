@@ -86,7 +86,8 @@ DenseCheckResult DenseCheck(const Scenario& scenario, const TractorTrailerModel&
     }
     DenseCheckResult one;
     checker.Check(data.states.col(j), integrator.path_time(j), &one);
-    if (one.max_penetration > 0 || one.max_limit_excursion > limit_threshold) violating->push_back(j);
+    if (one.max_penetration > 0 || one.max_limit_excursion > limit_threshold)
+      violating->push_back(j);
     r.samples += one.samples;
     r.max_limit_excursion = std::max(r.max_limit_excursion, one.max_limit_excursion);
     r.max_penetration = std::max(r.max_penetration, one.max_penetration);

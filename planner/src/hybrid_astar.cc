@@ -21,7 +21,8 @@ double Wrap(double a) { return std::remainder(a, kTwoPi); }
 
 std::uint64_t Mix(std::uint64_t h, std::int64_t v) {
   // splitmix64 step over the running hash and the next field
-  std::uint64_t z = h ^ (static_cast<std::uint64_t>(v) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2));
+  std::uint64_t z =
+      h ^ (static_cast<std::uint64_t>(v) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2));
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return z ^ (z >> 31);
@@ -45,27 +46,33 @@ double SteeringLimit(const Scenario& s) {
 
 std::string HybridAStarOptions::Validate() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  if (!positive(cell_per_width)) return "cell_per_width: expected a positive number, got " + Num(cell_per_width);
-  if (heading_bins < 4) return "heading_bins: expected at least 4, got " + std::to_string(heading_bins);
+  if (!positive(cell_per_width))
+    return "cell_per_width: expected a positive number, got " + Num(cell_per_width);
+  if (heading_bins < 4)
+    return "heading_bins: expected at least 4, got " + std::to_string(heading_bins);
   if (steering_values < 3 || steering_values % 2 == 0)
     return "steering_values: expected an odd number >= 3, got " + std::to_string(steering_values);
   if (trailer_steering_values < 1 || trailer_steering_values % 2 == 0) {
     return "trailer_steering_values: expected an odd number >= 1, got " +
            std::to_string(trailer_steering_values);
   }
-  if (!positive(step_per_width)) return "step_per_width: expected a positive number, got " + Num(step_per_width);
+  if (!positive(step_per_width))
+    return "step_per_width: expected a positive number, got " + Num(step_per_width);
   if (substeps < 1) return "substeps: expected at least 1, got " + std::to_string(substeps);
   if (!(reverse_cost >= 1)) return "reverse_cost: expected at least 1, got " + Num(reverse_cost);
   if (!(switch_per_width >= 0) || !(steering_change_per_width >= 0) || !(steering_cost >= 0))
     return "costs: expected non-negative numbers";
-  if (!(heuristic_weight >= 1)) return "heuristic_weight: expected at least 1, got " + Num(heuristic_weight);
-  if (!(clearance_per_width >= 0)) return "clearance_per_width: expected >= 0, got " + Num(clearance_per_width);
+  if (!(heuristic_weight >= 1))
+    return "heuristic_weight: expected at least 1, got " + Num(heuristic_weight);
+  if (!(clearance_per_width >= 0))
+    return "clearance_per_width: expected >= 0, got " + Num(clearance_per_width);
   if (!(limit_backoff >= 0)) return "limit_backoff: expected >= 0, got " + Num(limit_backoff);
   if (!positive(goal_position_per_width) || !positive(goal_angle_tolerance))
     return "goal tolerances: expected positive numbers";
   if (expansion_interval < 0) return "expansion_interval: expected >= 0";
   if (max_expansions < 1) return "max_expansions: expected at least 1";
-  if (!positive(time_limit_s)) return "time_limit_s: expected a positive number, got " + Num(time_limit_s);
+  if (!positive(time_limit_s))
+    return "time_limit_s: expected a positive number, got " + Num(time_limit_s);
   return "";
 }
 
@@ -78,6 +85,10 @@ HybridAStar::HybridAStar(const Scenario& scenario, const TractorTrailerModel& mo
     throw std::invalid_argument("HybridAStar: at most 4 steerable trailers");
   n_ = model.num_states();
   const Scenario& s = scenario;
+  if (s.start.size() != n_ || s.goal.size() != n_) {
+    throw std::invalid_argument("HybridAStar: start and goal must have " + std::to_string(n_) +
+                                " components (the model's state)");
+  }
   width_ = s.vehicle.tractor.width;
   cell_ = options_.cell_per_width * width_;
   step_ = options_.step_per_width * width_;
@@ -86,9 +97,9 @@ HybridAStar::HybridAStar(const Scenario& scenario, const TractorTrailerModel& mo
   steering_max_ = std::max(SteeringLimit(s) - options_.limit_backoff, 0.5 * SteeringLimit(s));
   radius_ = model.wheelbase() / std::tan(steering_max_);
   jackknife_max_ = s.limits.jackknife ? *s.limits.jackknife - options_.limit_backoff : 0;
-  trailer_steering_max_ =
-      s.limits.trailer_steering ? *s.limits.trailer_steering - options_.limit_backoff
-                                : 30.0 * M_PI / 180.0;
+  trailer_steering_max_ = s.limits.trailer_steering
+                              ? *s.limits.trailer_steering - options_.limit_backoff
+                              : 30.0 * M_PI / 180.0;
 
   // primitives: both directions x steering values x trailer wheel angles
   const int half = options_.steering_values / 2;
@@ -137,7 +148,8 @@ HybridAStar::HybridAStar(const Scenario& scenario, const TractorTrailerModel& mo
     }
   }
   double total_length = s.vehicle.tractor.length;
-  for (const TrailerGeometry& t : s.vehicle.trailers) total_length += t.body_length + std::abs(t.hitch_offset);
+  for (const TrailerGeometry& t : s.vehicle.trailers)
+    total_length += t.body_length + std::abs(t.hitch_offset);
   const double pad = 1.5 * total_length + 4 * radius_;
   region.min().array() -= pad;
   region.max().array() += pad;
@@ -208,13 +220,14 @@ bool HybridAStar::Drive(const Eigen::VectorXd& x, const Primitive& p, double len
   out = x;
   out[TractorTrailerModel::kSteering] = p.steering;
   for (int k = 1, s = 0; k <= m.num_trailers(); ++k) {
-    if (m.trailer_steering_index(k) >= 0) out[m.trailer_steering_index(k)] = p.trailer_steering[s++];
+    if (m.trailer_steering_index(k) >= 0)
+      out[m.trailer_steering_index(k)] = p.trailer_steering[s++];
   }
   // rear-axle speed 1: time is arc length
   u_.setZero();
   u_[0] = p.direction / std::cos(p.steering);
-  const int steps = std::max(options_.substeps,
-                             static_cast<int>(std::ceil(length / step_ * options_.substeps)));
+  const int steps =
+      std::max(options_.substeps, static_cast<int>(std::ceil(length / step_ * options_.substeps)));
   const double h = length / steps;
   for (int i = 0; i < steps; ++i) {
     m.Evaluate(out, u_, k1_, nullptr, nullptr);
@@ -261,8 +274,8 @@ std::uint64_t HybridAStar::Key(const Eigen::Ref<const Eigen::VectorXd>& x) const
   h = Mix(h, static_cast<std::int64_t>(std::floor(x[1] / cell_)));
   h = Mix(h, static_cast<std::int64_t>(std::floor((Wrap(x[m.heading_index(0)]) + M_PI) / bin)));
   for (int k = 1; k <= m.num_trailers(); ++k) {
-    h = Mix(h, static_cast<std::int64_t>(
-                   std::floor((Wrap(x[m.heading_index(k - 1)] - x[m.heading_index(k)]) + M_PI) / bin)));
+    h = Mix(h, static_cast<std::int64_t>(std::floor(
+                   (Wrap(x[m.heading_index(k - 1)] - x[m.heading_index(k)]) + M_PI) / bin)));
     if (m.trailer_steering_index(k) >= 0)
       h = Mix(h, std::lround(x[m.trailer_steering_index(k)] * 1000));
   }
@@ -326,8 +339,10 @@ HybridAStarResult HybridAStar::Search() {
                   ") or exceeds a limit");
   }
   if (grid_.GoalDistance(s.start.head<2>()) == kInf) {
-    return finish("no corridor as wide as the tractor joins the start to the goal around the "
-                  "obstacles (2-D grid of " + std::to_string(grid_.corners()) + " corners)");
+    return finish(
+        "no corridor as wide as the tractor joins the start to the goal around the "
+        "obstacles (2-D grid of " +
+        std::to_string(grid_.corners()) + " corners)");
   }
   // the start node
   state(0) = s.start;
@@ -414,10 +429,11 @@ HybridAStarResult HybridAStar::Search() {
 
   if (goal_node < 0) {
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    std::string why = timeout  ? "the time limit of " + Num(options_.time_limit_s) + " s ran out"
-                      : budget ? "the node budget of " + std::to_string(options_.max_expansions) +
-                                     " expansions ran out"
-                               : "every reachable lattice cell was explored without reaching the goal";
+    std::string why = timeout ? "the time limit of " + Num(options_.time_limit_s) + " s ran out"
+                      : budget
+                          ? "the node budget of " + std::to_string(options_.max_expansions) +
+                                " expansions ran out"
+                          : "every reachable lattice cell was explored without reaching the goal";
     return finish("searched " + std::to_string(result.expansions) + " states in " +
                   Num(std::round(ms)) + " ms: " + why);
   }
@@ -427,7 +443,8 @@ HybridAStarResult HybridAStar::Search() {
   for (int i = goal_node; i >= 0; i = node_parent_[i]) chain.push_back(i);
   std::reverse(chain.begin(), chain.end());
   std::vector<std::pair<Primitive, double>> pieces;
-  for (size_t c = 1; c < chain.size(); ++c) pieces.push_back({primitives_[node_primitive_[chain[c]]], step_});
+  for (size_t c = 1; c < chain.size(); ++c)
+    pieces.push_back({primitives_[node_primitive_[chain[c]]], step_});
   for (const auto& e : expansion_) pieces.push_back(e);
   result.states.resize(n_, static_cast<int>(chain.size()) + (expansion_.empty() ? 0 : 1));
   for (size_t c = 0; c < chain.size(); ++c) result.states.col(c) = state(chain[c]);

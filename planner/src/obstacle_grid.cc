@@ -24,8 +24,8 @@ std::string ObstacleGridOptions::Validate() const {
   return "";
 }
 
-ObstacleGrid::ObstacleGrid(const std::vector<Polygon>& obstacles,
-                           const Eigen::AlignedBox2d& region, const ObstacleGridOptions& options) {
+ObstacleGrid::ObstacleGrid(const std::vector<Polygon>& obstacles, const Eigen::AlignedBox2d& region,
+                           const ObstacleGridOptions& options) {
   if (std::string e = options.Validate(); !e.empty())
     throw std::invalid_argument("ObstacleGrid: " + e);
   if (region.isEmpty() || !region.min().allFinite() || !region.max().allFinite()) {
@@ -33,7 +33,8 @@ ObstacleGrid::ObstacleGrid(const std::vector<Polygon>& obstacles,
   }
   resolution_ = options.resolution;
   const Eigen::Vector2d size = region.sizes();
-  const double cx = std::ceil(size.x() / resolution_) + 1, cy = std::ceil(size.y() / resolution_) + 1;
+  const double cx = std::ceil(size.x() / resolution_) + 1,
+               cy = std::ceil(size.y() / resolution_) + 1;
   if (cx * cy > static_cast<double>(options.max_corners)) {
     throw std::invalid_argument("ObstacleGrid: the grid would have more than " +
                                 std::to_string(options.max_corners) + " corners");
@@ -63,9 +64,9 @@ double ObstacleGrid::ClearanceLowerBound(const Eigen::Vector2d& p) const {
   const int i = std::min(static_cast<int>(g.x()), nx_ - 2);
   const int j = std::min(static_cast<int>(g.y()), ny_ - 2);
   const double fx = g.x() - i, fy = g.y() - j;
-  const double d = (1 - fx) * (1 - fy) * distance_[Index(i, j)] +
-                   fx * (1 - fy) * distance_[Index(i + 1, j)] +
-                   (1 - fx) * fy * distance_[Index(i, j + 1)] + fx * fy * distance_[Index(i + 1, j + 1)];
+  const double d =
+      (1 - fx) * (1 - fy) * distance_[Index(i, j)] + fx * (1 - fy) * distance_[Index(i + 1, j)] +
+      (1 - fx) * fy * distance_[Index(i, j + 1)] + fx * fy * distance_[Index(i + 1, j + 1)];
   return d - resolution_ * M_SQRT1_2;
 }
 
@@ -77,7 +78,8 @@ void ObstacleGrid::ComputeGoalDistance(const Eigen::Vector2d& goal, double infla
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   // the goal corner is a source even when it is itself near a wall
-  goal_distance_[Index(gi, gj)] = (goal - (region_.min() + resolution_ * Eigen::Vector2d(gi, gj))).norm();
+  goal_distance_[Index(gi, gj)] =
+      (goal - (region_.min() + resolution_ * Eigen::Vector2d(gi, gj))).norm();
   open.push({goal_distance_[Index(gi, gj)], Index(gi, gj)});
   constexpr int kDi[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   constexpr int kDj[8] = {0, 0, 1, -1, 1, -1, 1, -1};

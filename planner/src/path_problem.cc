@@ -80,12 +80,12 @@ PathMetrics PathProblem::Evaluate(const Eigen::VectorXd& lambda, PathWorkspace* 
   if (jac) G_or_null->middleRows(n, p).setZero();
   if (p > 0) {
     for (int j = 0; j < N; ++j) {
-      AddSample(ws->path.states.col(j), jac ? &ws->path.sensitivity[j] : nullptr, ws, z,
-                G_or_null, &m);
+      AddSample(ws->path.states.col(j), jac ? &ws->path.sensitivity[j] : nullptr, ws, z, G_or_null,
+                &m);
     }
     for (int e = 0; e < static_cast<int>(ws->path.extra_steps.size()); ++e) {
-      AddSample(ws->path.extra_states.col(e), jac ? &ws->path.extra_sensitivity[e] : nullptr, ws,
-                z, G_or_null, &m);
+      AddSample(ws->path.extra_states.col(e), jac ? &ws->path.extra_sensitivity[e] : nullptr, ws, z,
+                G_or_null, &m);
     }
   }
 

@@ -53,8 +53,10 @@ double SecondsSince(Clock::time_point t0) {
 }  // namespace
 
 std::string RefineOptions::Validate() const {
-  if (dense_factor < 1) return "dense_factor: expected at least 1, got " + std::to_string(dense_factor);
-  if (exchange_rounds < 0) return "exchange_rounds: expected >= 0, got " + std::to_string(exchange_rounds);
+  if (dense_factor < 1)
+    return "dense_factor: expected at least 1, got " + std::to_string(dense_factor);
+  if (exchange_rounds < 0)
+    return "exchange_rounds: expected >= 0, got " + std::to_string(exchange_rounds);
   if (!(exchange_limit_share > 0 && exchange_limit_share <= 1))
     return "exchange_limit_share: expected a share in (0, 1]";
   return "";
@@ -143,9 +145,13 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) 
   std::vector<int> violating;
   const double limit_threshold = options_.exchange_limit_share * tol;
   out.dense = DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold);
-  auto dense_ok = [&] { return out.dense.max_penetration <= 0 && out.dense.max_limit_excursion <= tol; };
-  if (out.solver.status == SolverStatus::kConverged && !dense_ok() && options_.exchange_rounds > 0) {
-    const PathIntegrator fine(model_, s.planner.harmonics, s.planner.path_points, options_.dense_factor);
+  auto dense_ok = [&] {
+    return out.dense.max_penetration <= 0 && out.dense.max_limit_excursion <= tol;
+  };
+  if (out.solver.status == SolverStatus::kConverged && !dense_ok() &&
+      options_.exchange_rounds > 0) {
+    const PathIntegrator fine(model_, s.planner.harmonics, s.planner.path_points,
+                              options_.dense_factor);
     std::unique_ptr<PathProblem> problem = MakeProblem(fine);
     std::vector<int> samples;
     int iterations = out.solver.iterations;
@@ -166,7 +172,8 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) 
         r.iteration = static_cast<int>(history.size());
         history.push_back(r);
       }
-      out.dense = DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold);
+      out.dense =
+          DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold);
       if (out.solver.status != SolverStatus::kConverged || dense_ok()) break;
     }
     out.solver.iterations = iterations;

@@ -191,9 +191,9 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
   if (plan.summary.status == SolverStatus::kInfeasible) {
     plan.summary.end_point_error = 0;
     for (int i = 0; i < model.num_states(); ++i) {
-      plan.summary.end_point_error =
-          std::max(plan.summary.end_point_error,
-                   std::abs(WrappedDifference(model, i, plan.states(plan.states.rows() - 1, i), s.goal[i])));
+      plan.summary.end_point_error = std::max(
+          plan.summary.end_point_error,
+          std::abs(WrappedDifference(model, i, plan.states(plan.states.rows() - 1, i), s.goal[i])));
     }
   }
   return plan;

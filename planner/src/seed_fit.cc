@@ -22,7 +22,8 @@ struct AngleProfile {
   std::vector<double> value, time, width;
   double operator()(double t) const {
     double a = value[0];
-    for (size_t k = 0; k < time.size(); ++k) a += (value[k + 1] - value[k]) * Ramp((t - time[k]) / width[k]);
+    for (size_t k = 0; k < time.size(); ++k)
+      a += (value[k + 1] - value[k]) * Ramp((t - time[k]) / width[k]);
     return a;
   }
 };
@@ -86,11 +87,14 @@ Eigen::VectorXd FitSearchSeed(const std::vector<SearchSegment>& segments,
   const int ns = model.num_steerable();
   std::vector<int> state_index = {TractorTrailerModel::kSteering};
   for (int k = 1; k <= model.num_trailers(); ++k)
-    if (model.trailer_steering_index(k) >= 0) state_index.push_back(model.trailer_steering_index(k));
+    if (model.trailer_steering_index(k) >= 0)
+      state_index.push_back(model.trailer_steering_index(k));
   std::vector<AngleProfile> angles(1 + ns);
   for (int a = 0; a <= ns; ++a) {
     AngleProfile& p = angles[a];
-    auto seg_angle = [&](int i) { return a == 0 ? segments[i].steering : segments[i].trailer_steering[a - 1]; };
+    auto seg_angle = [&](int i) {
+      return a == 0 ? segments[i].steering : segments[i].trailer_steering[a - 1];
+    };
     p.value.push_back(start[state_index[a]]);
     // transition into segment 0 right after the start, where the speed is low
     const double first_span = seg_end[0] - run_start[0];
@@ -120,13 +124,18 @@ Eigen::VectorXd FitSearchSeed(const std::vector<SearchSegment>& segments,
     const double t = (q + 0.5) / Q;
     basis.Evaluate(t, phi);
     Phi.row(q) = phi.transpose();
-    int r = static_cast<int>(std::upper_bound(run_start.begin(), run_start.end(), t) - run_start.begin()) - 1;
+    int r = static_cast<int>(std::upper_bound(run_start.begin(), run_start.end(), t) -
+                             run_start.begin()) -
+            1;
     r = std::clamp(r, 0, R - 1);
     const double tau = run_start[r + 1] - run_start[r];
     const double th = (t - run_start[r]) / tau;
     int dir = 1;
     for (int i = 0; i < S; ++i)
-      if (run_of[i] == r) { dir = segments[i].direction; break; }
+      if (run_of[i] == r) {
+        dir = segments[i].direction;
+        break;
+      }
     for (int a = 0; a <= ns; ++a) angle(q, a) = angles[a](t);
     const double v = dir * run_length[r] / tau * (1 - std::cos(2 * M_PI * th));  // rear axle
     speed[q] = v / std::cos(angle(q, 0));

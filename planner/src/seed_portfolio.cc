@@ -31,8 +31,9 @@ Eigen::VectorXd SegmentSeed(const Scenario& s, const PathIntegrator& integrator)
     values[0].push_back(g.speed);
     values[1].push_back(g.steering_rate);
     for (int k = 0; k < m - 2; ++k) {
-      values[2 + k].push_back(
-          k < static_cast<int>(g.trailer_steering_rates.size()) ? g.trailer_steering_rates[k] : 0.0);
+      values[2 + k].push_back(k < static_cast<int>(g.trailer_steering_rates.size())
+                                  ? g.trailer_steering_rates[k]
+                                  : 0.0);
     }
   }
   Eigen::VectorXd lambda = Eigen::VectorXd::Zero(m * M);
@@ -166,7 +167,8 @@ const char* SeedKindName(SeedKind kind) {
 
 std::string PortfolioOptions::Validate() const {
   if (threads < 1) return "threads: expected at least 1, got " + std::to_string(threads);
-  if (!(time_limit_s > 0) || !std::isfinite(time_limit_s)) return "time_limit_s: expected a positive number";
+  if (!(time_limit_s > 0) || !std::isfinite(time_limit_s))
+    return "time_limit_s: expected a positive number";
   return "";
 }
 
@@ -236,7 +238,8 @@ PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedK
   Outcome& w = outcomes[winner];
   result.seed = SeedKindName(ranks[winner]);
   result.refine = w.refine;
-  result.lambda = w.lambda.size() ? w.lambda : Eigen::VectorXd::Zero(refiner.integrator().num_parameters());
+  result.lambda =
+      w.lambda.size() ? w.lambda : Eigen::VectorXd::Zero(refiner.integrator().num_parameters());
   if (best.load() == R) {
     // none converged: say what each seed did, in one line
     std::ostringstream m;
@@ -249,7 +252,8 @@ PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedK
     std::string text = m.str();
     text.pop_back();
     result.refine.solver.message = text;
-    if (w.attempt.status == SolverStatus::kInfeasible) result.refine.solver.status = SolverStatus::kInfeasible;
+    if (w.attempt.status == SolverStatus::kInfeasible)
+      result.refine.solver.status = SolverStatus::kInfeasible;
   }
   return result;
 }

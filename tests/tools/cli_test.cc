@@ -68,7 +68,8 @@ TEST(Cli, NotConvergedIsExitTwoWithTheStatusInTheFile) {
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
-  text.replace(text.find("max_iterations: 100"), 19, "max_iterations: 2");
+  // no Newton iteration at all: no seed of the portfolio can converge
+  text.replace(text.find("max_iterations: 100"), 19, "max_iterations: 0");
   text.replace(text.find("name: tt-dock-free"), 18, "name: short");
   const std::string file = tmp.Write("short.yaml", text);
   const Result r = RunCli("plan " + file + " -o " + tmp.path().string(), tmp);

@@ -110,8 +110,8 @@ OrderedJson PlanToJsonValue(const Plan& plan) {
   if (!plan.seed.empty()) j["seed"] = plan.seed;
   if (plan.search.ran) {
     const SearchReport& r = plan.search;
-    j["search"] = {{"found", r.found},       {"nodes", r.expansions},
-                   {"generated", r.generated}, {"time_ms", Number(r.time_ms)},
+    j["search"] = {{"found", r.found},           {"nodes", r.expansions},
+                   {"generated", r.generated},   {"time_ms", Number(r.time_ms)},
                    {"length", Number(r.length)}, {"cusps", r.cusps},
                    {"message", r.message}};
   }

@@ -400,10 +400,9 @@ void Loader::LoadObstacles(const YAML::Node& node, std::vector<Polygon>* obstacl
 
 void Loader::LoadPlanner(const YAML::Node& node, const VehicleGeometry& vehicle,
                          Scenario* scenario) {
-  const Map m = OpenMap(
-      node, "planner",
-      {"harmonics", "path_points", "tolerance", "max_iterations", "rest_to_rest", "initial_guess",
-       "time_limit"});
+  const Map m = OpenMap(node, "planner",
+                        {"harmonics", "path_points", "tolerance", "max_iterations", "rest_to_rest",
+                         "initial_guess", "time_limit"});
   PlannerSettings& p = scenario->planner;
   if (m.Has("harmonics")) p.harmonics = Integer(m.Get("harmonics"), "planner.harmonics", 1);
   if (m.Has("path_points")) {

@@ -38,12 +38,12 @@ namespace pathwarp {
 
 struct HybridAStarOptions {
   // lattice, per tractor width (scenario units follow the vehicle's size)
-  double cell_per_width = 0.25;  // x-y cell edge
-  int heading_bins = 72;         // over 2 pi, tractor heading and every hitch angle
-  int steering_values = 5;       // odd, >= 3: symmetric about 0, outermost at the limit
+  double cell_per_width = 0.25;     // x-y cell edge
+  int heading_bins = 72;            // over 2 pi, tractor heading and every hitch angle
+  int steering_values = 5;          // odd, >= 3: symmetric about 0, outermost at the limit
   int trailer_steering_values = 3;  // odd, >= 1, likewise for steerable trailers
-  double step_per_width = 0.4;   // rear-axle arc length of one primitive
-  int substeps = 4;              // RK4 steps (and collision checks) per primitive
+  double step_per_width = 0.4;      // rear-axle arc length of one primitive
+  int substeps = 4;                 // RK4 steps (and collision checks) per primitive
   // costs: arc length times (1, reverse_cost), plus per direction change
   // switch_per_width * width, plus per change of steering value
   // steering_change_per_width * width, plus steering_cost * |phi| / phi_max per length
@@ -72,10 +72,10 @@ struct HybridAStarOptions {
 
 // One piece of the found path: constant direction and wheel angles.
 struct SearchSegment {
-  int direction = 1;       // +1 forward, -1 backward
-  double steering = 0;     // phi (rad)
+  int direction = 1;                         // +1 forward, -1 backward
+  double steering = 0;                       // phi (rad)
   std::array<double, 4> trailer_steering{};  // alpha per steerable trailer (rad)
-  double length = 0;       // rear-axle arc length, scenario units (> 0)
+  double length = 0;                         // rear-axle arc length, scenario units (> 0)
 };
 
 struct HybridAStarResult {

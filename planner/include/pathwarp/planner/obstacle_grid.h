@@ -17,7 +17,7 @@
 namespace pathwarp {
 
 struct ObstacleGridOptions {
-  double resolution = 1.0;      // grid spacing, scenario length units, > 0
+  double resolution = 1.0;       // grid spacing, scenario length units, > 0
   long max_corners = 4'000'000;  // guard against a tiny resolution
 
   // "" when valid, else "resolution: expected a positive finite number, got 0".

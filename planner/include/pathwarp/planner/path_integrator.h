@@ -68,7 +68,9 @@ class PathIntegrator {
   // std::invalid_argument for a step out of range. Allocates (once).
   void SetExtraSamples(std::vector<int> steps, PathData* data) const;
   // Normalized time of RK4 step k.
-  double step_time(int k) const { return static_cast<double>(k) / ((path_points_ - 1) * substeps_); }
+  double step_time(int k) const {
+    return static_cast<double>(k) / ((path_points_ - 1) * substeps_);
+  }
 
   // Fills data->states and data->inputs. Allocates nothing.
   void Integrate(const Eigen::Ref<const Eigen::VectorXd>& x0, const Eigen::VectorXd& lambda,

@@ -16,10 +16,10 @@
 namespace pathwarp {
 
 struct PathMetrics {
-  double end_point_error = 0;  // max_i |x_i(1) - goal_i| (headings modulo 2 pi)
-  double max_violation = 0;    // max over constraint rows and path points of max(c, 0)
+  double end_point_error = 0;     // max_i |x_i(1) - goal_i| (headings modulo 2 pi)
+  double max_violation = 0;       // max over constraint rows and path points of max(c, 0)
   double max_hard_violation = 0;  // the same over the hard rows (collision) only
-  double residual_norm = 0;    // |r|
+  double residual_norm = 0;       // |r|
 };
 
 struct PathWorkspace {

@@ -30,8 +30,8 @@
 namespace pathwarp {
 
 struct RefineOptions {
-  int dense_factor = 10;     // dense samples per path-point interval
-  int exchange_rounds = 4;   // rounds of added samples after the first solve
+  int dense_factor = 10;    // dense samples per path-point interval
+  int exchange_rounds = 4;  // rounds of added samples after the first solve
   // a limit is sampled between the path points where the dense check finds
   // it beyond this share of the tolerance
   double exchange_limit_share = 0.5;

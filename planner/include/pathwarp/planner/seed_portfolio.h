@@ -22,7 +22,15 @@
 
 namespace pathwarp {
 
-enum class SeedKind { kGiven, kSegments, kSearch, kSearchGreedy, kForwardBack, kBackForward, kZero };
+enum class SeedKind {
+  kGiven,
+  kSegments,
+  kSearch,
+  kSearchGreedy,
+  kForwardBack,
+  kBackForward,
+  kZero
+};
 
 // "given", "segments", "search", "search-greedy", "forward-back",
 // "back-forward", "zero"
@@ -36,10 +44,10 @@ struct PortfolioOptions {
 };
 
 struct PortfolioResult {
-  Eigen::VectorXd lambda;  // the winner's coefficients (or rank 0's when none converged)
-  RefineSummary refine;    // its refinement
-  std::string seed;        // its SeedKindName
-  SearchReport search;     // of the first search seed that ran
+  Eigen::VectorXd lambda;             // the winner's coefficients (or rank 0's when none converged)
+  RefineSummary refine;               // its refinement
+  std::string seed;                   // its SeedKindName
+  SearchReport search;                // of the first search seed that ran
   std::vector<SeedAttempt> attempts;  // in rank order, the seeds that ran
 };
 

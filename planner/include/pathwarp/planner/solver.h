@@ -29,12 +29,12 @@ const char* SolverStatusName(SolverStatus status);
 
 struct IterationRecord {
   int iteration = 0;
-  double end_point_error = 0;  // max |x(1) - goal| over state components
-  double max_violation = 0;    // largest constraint excursion at the path points
-  double max_hard_violation = 0;  // the same over the hard (collision) rows
-  double residual_norm = 0;    // |r|
-  double step = 0;             // alpha of the step that led here (0 for iteration 0)
-  bool damped = false;         // the step used the damped fallback
+  double end_point_error = 0;     // max |x(1) - goal| over state components
+  double max_violation = 0;       // largest constraint excursion at the path points
+  double residual_norm = 0;       // |r|
+  double step = 0;                // alpha of the step that led here (0 for iteration 0)
+  bool damped = false;            // the step used the damped fallback
+  double max_hard_violation = 0;  // max_violation over the hard (collision) rows only
 };
 
 struct SolverSummary {

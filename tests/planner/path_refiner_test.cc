@@ -1,0 +1,177 @@
+// The seed and refine stages of the pipeline: the exchange method of the
+// continuous-time constraints (path_refiner.h), the seed fit (seed_fit.h)
+// and the portfolio's determinism (seed_portfolio.h).
+#include "pathwarp/planner/path_refiner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pathwarp/planner/dense_check.h"
+#include "pathwarp/planner/hybrid_astar.h"
+#include "pathwarp/planner/plan_scenario.h"
+#include "pathwarp/planner/seed_fit.h"
+#include "pathwarp/planner/seed_portfolio.h"
+#include "planner/test_scenarios.h"
+
+namespace pathwarp {
+namespace {
+
+using testing::Deg;
+
+Scenario Car() {
+  Scenario s;
+  s.name = "car";
+  s.units = LengthUnit::kMeter;
+  s.vehicle.tractor.wheelbase = 2.7;
+  s.vehicle.tractor.length = 4.5;
+  s.vehicle.tractor.width = 1.8;
+  s.vehicle.tractor.rear_overhang = 0.9;
+  s.vehicle.tractor.wheel_radius = 0.32;
+  s.vehicle.tractor.track = 1.55;
+  s.limits.steering = Deg(35);
+  s.start = Eigen::VectorXd::Zero(4);
+  s.goal = Eigen::VectorXd::Zero(4);
+  s.planner.harmonics = 10;
+  s.collision_points = 16;
+  return s;
+}
+
+// A car driving 20 m straight with only 3 path points (t = 0, 0.5, 1; the
+// axle at x = 0, 10, 20): a post at x = 5 lies between the path points, so
+// the straight seed is feasible at every path point and collides between
+// them.
+Scenario PostBetweenPathPoints() {
+  Scenario s = Car();
+  s.goal << 20, 0, 0, 0;
+  s.planner.path_points = 3;
+  s.planner.rest_to_rest = false;
+  s.planner.initial_guess.segments = {{1.0, 20, 0, {}}};
+  s.obstacles = {{{5, 0.3}, {5.6, 0.3}, {5.6, 0.9}, {5, 0.9}}};
+  return s;
+}
+
+Eigen::VectorXd StraightSeed(const PathRefiner& refiner) {
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(refiner.integrator().num_parameters());
+  lambda[0] = 20;  // constant speed 20 over normalized time: 20 m
+  return lambda;
+}
+
+TEST(PathRefiner, TheSeedCollidesOnlyBetweenThePathPoints) {
+  const Scenario s = PostBetweenPathPoints();
+  const PathRefiner refiner(s);
+  const Eigen::VectorXd lambda = StraightSeed(refiner);
+  PathData d = refiner.integrator().CreateData(false);
+  refiner.integrator().Integrate(s.start, lambda, &d);
+  for (int j = 0; j < 3; ++j)
+    EXPECT_LE(CheckState(s, refiner.model(), d.states.col(j)).max_penetration, 0);
+  EXPECT_GT(DenseCheck(s, refiner.model(), lambda, 10).max_penetration, 0.1);
+}
+
+// Without added samples the solve converges at the path points and the
+// dense check downgrades it; with them it goes around the post.
+TEST(PathRefiner, DenseViolationDowngradesWithoutExchange) {
+  const Scenario s = PostBetweenPathPoints();
+  RefineOptions o;
+  o.exchange_rounds = 0;
+  const PathRefiner refiner(s, o);
+  Eigen::VectorXd lambda = StraightSeed(refiner);
+  const RefineSummary r = refiner.Refine(&lambda, 10);
+  EXPECT_EQ(r.solver.status, SolverStatus::kStalled);
+  EXPECT_NE(r.solver.message.find("the dense check found"), std::string::npos) << r.solver.message;
+  EXPECT_GT(r.dense.max_penetration, 0);
+}
+
+TEST(PathRefiner, ExchangeMethodRemovesTheViolationBetweenPathPoints) {
+  const Scenario s = PostBetweenPathPoints();
+  const PathRefiner refiner(s);
+  Eigen::VectorXd lambda = StraightSeed(refiner);
+  const RefineSummary r = refiner.Refine(&lambda, 10);
+  ASSERT_EQ(r.solver.status, SolverStatus::kConverged) << r.solver.message;
+  EXPECT_GE(r.exchange_rounds, 1);
+  EXPECT_GT(r.extra_samples, 0);
+  const DenseCheckResult dense = DenseCheck(s, refiner.model(), lambda, 10);
+  EXPECT_EQ(dense.max_penetration, 0) << dense.worst;
+  EXPECT_LE(dense.max_violation, s.planner.tolerance);
+  EXPECT_LE(r.solver.end_point_error, s.planner.tolerance);
+}
+
+// The fitted seed drives the car close to where the search ended.
+TEST(SeedFit, FittedInputsFollowTheSearchedPath) {
+  Scenario s = Car();
+  s.start << 0, 0, 0, 0;
+  s.goal << 6, 4, 0, M_PI / 2;
+  s.planner.harmonics = 15;
+  const TractorTrailerModel model(s.vehicle);
+  HybridAStar search(s, model);
+  const HybridAStarResult found = search.Search();
+  ASSERT_TRUE(found.found) << found.message;
+  const PathRefiner refiner(s);
+  const Eigen::VectorXd lambda =
+      FitSearchSeed(found.segments, model, s.start, s.goal, refiner.integrator().basis());
+  PathData d = refiner.integrator().CreateData(false);
+  refiner.integrator().Integrate(s.start, lambda, &d);
+  const Eigen::VectorXd end = d.states.col(d.states.cols() - 1);
+  EXPECT_LT((end.head<2>() - s.goal.head<2>()).norm(), 0.1 * found.length) << end.transpose();
+  EXPECT_LT(
+      std::abs(std::remainder(
+          end[TractorTrailerModel::kHeading] - s.goal[TractorTrailerModel::kHeading], 2 * M_PI)),
+      0.2);
+  EXPECT_THROW(FitSearchSeed({}, model, s.start, s.goal, refiner.integrator().basis()),
+               std::invalid_argument);
+}
+
+TEST(SeedPortfolio, RanksPutTheGivenGuessFirst) {
+  Scenario s = Car();
+  std::vector<SeedKind> r = SeedRanks(s, false);
+  ASSERT_EQ(r.size(), 5u);
+  EXPECT_EQ(r[0], SeedKind::kSearch);
+  EXPECT_EQ(r.back(), SeedKind::kZero);
+  s.planner.initial_guess.segments = {{1.0, 8, 0, {}}};
+  EXPECT_EQ(SeedRanks(s, false)[0], SeedKind::kSegments);
+  EXPECT_EQ(SeedRanks(s, true)[0], SeedKind::kGiven);
+  EXPECT_STREQ(SeedKindName(SeedKind::kBackForward), "back-forward");
+}
+
+// The answer does not depend on the number of threads: the lowest-ranked
+// seed that converges wins.
+TEST(SeedPortfolio, ResultIsTheSameOnOneAndTwoThreads) {
+  // rank 0 (a useless given guess: no motion) cannot converge in 3 iterations
+  Scenario s = Car();
+  s.goal << 0, 2.2, 0, 0;  // parallel parking one width to the left
+  s.planner.max_iterations = 30;
+  const PathRefiner refiner(s);
+  const Eigen::VectorXd none = Eigen::VectorXd::Zero(refiner.integrator().num_parameters());
+  const std::vector<SeedKind> ranks = {SeedKind::kGiven, SeedKind::kForwardBack,
+                                       SeedKind::kBackForward, SeedKind::kSearch};
+  PortfolioOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  one.time_limit_s = two.time_limit_s = 60;
+  const PortfolioResult a = RunPortfolio(refiner, ranks, &none, one);
+  const PortfolioResult b = RunPortfolio(refiner, ranks, &none, two);
+  ASSERT_EQ(a.refine.solver.status, SolverStatus::kConverged) << a.refine.solver.message;
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.attempts.size(), b.attempts.size());
+  EXPECT_EQ(a.refine.solver.iterations, b.refine.solver.iterations);
+  EXPECT_EQ((a.lambda - b.lambda).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_NE(a.seed, "given");
+}
+
+TEST(SeedPortfolio, NoSeedConvergedSaysWhatEachDid) {
+  Scenario s = Car();
+  s.goal << 0, 2.2, 0, 0;
+  s.planner.max_iterations = 0;
+  const PathRefiner refiner(s);
+  PortfolioOptions o;
+  o.threads = 2;
+  const PortfolioResult r = RunPortfolio(refiner, SeedRanks(s, false), nullptr, o);
+  EXPECT_NE(r.refine.solver.status, SolverStatus::kConverged);
+  EXPECT_EQ(r.attempts.size(), 5u);
+  EXPECT_EQ(r.refine.solver.message.rfind("no seed converged: search: ", 0), 0u)
+      << r.refine.solver.message;
+  EXPECT_EQ(r.refine.solver.message.find('\n'), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pathwarp
