@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 
@@ -154,31 +156,47 @@ HybridAStar::HybridAStar(const Scenario& scenario, const TractorTrailerModel& mo
   region.min().array() -= pad;
   region.max().array() += pad;
   ObstacleGridOptions go;
-  go.resolution = std::max(width_ / 8, std::sqrt(region.volume() / 2.0e6));
+  go.resolution = std::max(width_ / 4, std::sqrt(region.volume() / 2.5e5));
   grid_ = ObstacleGrid(collide ? s.obstacles : std::vector<Polygon>{}, region, go);
   // heuristic around the obstacles: the tractor's axle midpoint stays half a
   // width from every obstacle (less the grid's own error)
   grid_.ComputeGoalDistance(s.goal.head<2>(),
                             std::max(0.0, 0.5 * s.vehicle.tractor.width - 1.5 * go.resolution));
 
+  if (model.num_trailers() > 0) {
+    Eigen::Vector2d p;
+    double heading;
+    model.BodyPose(s.goal, model.num_bodies() - 1, &p, &heading);
+    last_goal_ = {p.x(), p.y(), heading};
+  }
+
   // buffers
   const int cap = options_.max_expansions * 2 + 16;
-  node_state_.resize(static_cast<size_t>(cap) * n_);
-  node_g_.resize(cap);
-  node_parent_.resize(cap);
-  node_primitive_.resize(cap);
-  node_closed_.resize(cap);
-  node_key_.resize(cap);
+  capacity_ = cap;
+  node_state_.Allocate(static_cast<size_t>(cap) * n_);
+  node_g_.Allocate(cap);
+  node_parent_.Allocate(cap);
+  node_primitive_.Allocate(cap);
+  node_closed_.Allocate(cap);
+  node_key_.Allocate(cap);
   std::uint64_t tsize = 1;
   while (tsize < static_cast<std::uint64_t>(cap) * 2) tsize <<= 1;
-  table_key_.resize(tsize);
-  table_node_.resize(tsize);
+  table_key_.Allocate(tsize);
+  table_node_.Allocate(tsize);
   table_mask_ = tsize - 1;
   heap_.reserve(static_cast<size_t>(cap) * 4);
   for (Eigen::VectorXd* v : {&x_, &xs_, &k1_, &k2_, &k3_, &k4_, &child_}) v->setZero(n_);
   u_.setZero(model.num_inputs());
   rect_.assign(4, Eigen::Vector2d::Zero());
   expansion_.reserve(16);
+}
+
+template <class T>
+void HybridAStar::ZeroArray<T>::Allocate(size_t n) {
+  T* p = static_cast<T*>(std::calloc(std::max<size_t>(n, 1), sizeof(T)));
+  if (!p) throw std::bad_alloc();
+  data_.reset(p);
+  size_ = n;
 }
 
 bool HybridAStar::StateValid(const Eigen::Ref<const Eigen::VectorXd>& x) const {
@@ -247,7 +265,16 @@ double HybridAStar::Heuristic(const Eigen::Ref<const Eigen::VectorXd>& x) const 
   const Eigen::VectorXd& g = scenario_->goal;
   const Pose2 from{x[0], x[1], x[TractorTrailerModel::kHeading]};
   const Pose2 to{g[0], g[1], g[TractorTrailerModel::kHeading]};
-  const double rs = ReedsSheppDistance(from, to, radius_);
+  double rs = ReedsSheppDistance(from, to, radius_);
+  // with trailers, the last trailer's axle must reach its goal pose too: its
+  // Reeds-Shepp length (at the tractor's radius: a guide, not a bound)
+  if (model_->num_trailers() > 0) {
+    const int last = model_->num_bodies() - 1;
+    Eigen::Vector2d p;
+    double heading;
+    model_->BodyPose(x, last, &p, &heading);
+    rs = std::max(rs, ReedsSheppDistance({p.x(), p.y(), heading}, last_goal_, radius_));
+  }
   const double grid = grid_.GoalDistance(x.head<2>());
   return options_.heuristic_weight * std::max(rs, grid);
 }
@@ -311,8 +338,14 @@ HybridAStarResult HybridAStar::Search() {
   const auto t0 = Clock::now();
   HybridAStarResult result;
   const Scenario& s = *scenario_;
-  const int cap = static_cast<int>(node_g_.size());
-  std::fill(table_node_.begin(), table_node_.end(), -1);
+  const int cap = capacity_;
+  // empty the table: only the slots of the last search's nodes are in use
+  for (int i = 0; i < last_count_; ++i) {
+    std::uint64_t slot = node_key_[i] & table_mask_;
+    while (table_node_[slot] != i + 1) slot = (slot + 1) & table_mask_;
+    table_node_[slot] = 0;
+  }
+  last_count_ = 0;
   heap_.clear();
   expansion_.clear();
   int count = 0;
@@ -321,7 +354,7 @@ HybridAStarResult HybridAStar::Search() {
   };
   auto find_slot = [&](std::uint64_t key) {
     std::uint64_t i = key & table_mask_;
-    while (table_node_[i] >= 0 && table_key_[i] != key) i = (i + 1) & table_mask_;
+    while (table_node_[i] != 0 && table_key_[i] != key) i = (i + 1) & table_mask_;
     return i;
   };
   auto push = [&](double f, int node) {
@@ -354,9 +387,10 @@ HybridAStarResult HybridAStar::Search() {
   {
     const std::uint64_t slot = find_slot(node_key_[0]);
     table_key_[slot] = node_key_[0];
-    table_node_[slot] = 0;
+    table_node_[slot] = 1;
   }
   count = 1;
+  last_count_ = 1;
   push(Heuristic(s.start), 0);
 
   const double switch_cost = options_.switch_per_width * width_;
@@ -403,7 +437,7 @@ HybridAStarResult HybridAStar::Search() {
       }
       const std::uint64_t key = Key(child_);
       const std::uint64_t slot = find_slot(key);
-      int target = table_node_[slot];
+      int target = table_node_[slot] - 1;
       if (target >= 0) {
         if (node_closed_[target] || g >= node_g_[target]) continue;
       } else {
@@ -412,8 +446,9 @@ HybridAStarResult HybridAStar::Search() {
           break;
         }
         target = count++;
+        last_count_ = count;
         table_key_[slot] = key;
-        table_node_[slot] = target;
+        table_node_[slot] = target + 1;
         node_key_[target] = key;
         node_closed_[target] = 0;
       }

@@ -37,11 +37,18 @@ Eigen::VectorXd FitSearchSeed(const std::vector<SearchSegment>& segments,
   const int m = model.num_inputs(), M = basis.size(), K = basis.harmonics();
   const int S = static_cast<int>(segments.size());
 
-  // runs: maximal groups of segments with one direction
+  // runs: maximal groups of segments with one direction; the vehicle comes
+  // to rest between runs. Backing up with trailers is unstable (an error in
+  // where the wheels turn grows along the run), so there every change of the
+  // wheel angles gets a run of its own: the wheels turn at rest and the
+  // fitted path keeps to the searched one.
   std::vector<int> run_of(S);
   std::vector<double> run_length;
+  const bool unstable_reverse = model.num_trailers() > 0;
   for (int i = 0; i < S; ++i) {
-    if (i == 0 || segments[i].direction != segments[i - 1].direction) run_length.push_back(0);
+    const bool new_run = i == 0 || segments[i].direction != segments[i - 1].direction ||
+                         (unstable_reverse && segments[i].direction < 0);
+    if (new_run) run_length.push_back(0);
     run_of[i] = static_cast<int>(run_length.size()) - 1;
     run_length.back() += segments[i].length;
   }

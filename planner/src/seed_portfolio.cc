@@ -64,8 +64,8 @@ HybridAStarOptions SearchOptions(SeedKind kind, double time_limit_s) {
     o.heading_bins = 48;
     o.heuristic_weight = 3.0;
     o.clearance_per_width = 0.04;
-    o.goal_position_per_width = 0.35;
-    o.goal_angle_tolerance = 0.15;
+    o.goal_position_per_width = 0.6;
+    o.goal_angle_tolerance = 0.25;
   }
   return o;
 }

@@ -63,11 +63,13 @@ void ExpectFeasibleSegments(const Scenario& s, const HybridAStarResult& r) {
     }
   }
   // the end of the driven path is the search's end, within its tolerance
-  EXPECT_LE((x.head<2>() - s.goal.head<2>()).norm(), 0.25 * s.vehicle.tractor.width + 1e-6);
+  const HybridAStarOptions o;
+  EXPECT_LE((x.head<2>() - s.goal.head<2>()).norm(),
+            o.goal_position_per_width * s.vehicle.tractor.width + 1e-6);
   EXPECT_LE(
       std::abs(std::remainder(
           x[TractorTrailerModel::kHeading] - s.goal[TractorTrailerModel::kHeading], 2 * M_PI)),
-      0.1 + 1e-6);
+      o.goal_angle_tolerance + 1e-6);
 }
 
 TEST(HybridAStarOptions, ValidateNamesTheField) {
@@ -126,7 +128,7 @@ TEST(HybridAStar, TractorTrailerBacksIntoTheBay) {
   HybridAStar search(s, model);
   const HybridAStarResult r = search.Search();
   ASSERT_TRUE(r.found) << r.message;
-  EXPECT_LE(r.end_error, 0.25 * 22 + 1e-9);
+  EXPECT_LE(r.end_error, HybridAStarOptions().goal_position_per_width * 22 + 1e-9);
   for (int c = 0; c < r.states.cols(); ++c) {
     const DenseCheckResult check = CheckState(s, model, r.states.col(c));
     EXPECT_LE(check.max_penetration, 0) << "state " << c << ": " << check.worst;

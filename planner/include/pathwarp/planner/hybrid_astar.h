@@ -10,8 +10,9 @@
 //
 // Lattice: cells of (x, y, tractor heading, every hitch angle[, trailer wheel
 // angle]); a cell keeps the cheapest state that reached it. Heuristic: the
-// larger of the obstacle-free Reeds-Shepp length of the tractor to its goal
-// pose and the 2-D grid distance around the obstacles, times a weight.
+// larger of the obstacle-free Reeds-Shepp lengths of the tractor and of the
+// last trailer's axle to their goal poses and the 2-D grid distance around
+// the obstacles, times a weight.
 // Analytic expansion: from time to time, the Reeds-Shepp path of the tractor
 // to its goal pose is driven (trailers following); it ends the search when it
 // is collision-free and ends within the goal tolerance (for a car alone it
@@ -27,10 +28,13 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "pathwarp/planner/obstacle_grid.h"
+#include "pathwarp/planner/reeds_shepp.h"
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/planner/vehicle_model.h"
 
@@ -43,7 +47,7 @@ struct HybridAStarOptions {
   int steering_values = 5;          // odd, >= 3: symmetric about 0, outermost at the limit
   int trailer_steering_values = 3;  // odd, >= 1, likewise for steerable trailers
   double step_per_width = 0.4;      // rear-axle arc length of one primitive
-  int substeps = 4;                 // RK4 steps (and collision checks) per primitive
+  int substeps = 2;                 // RK4 steps (and collision checks) per primitive
   // costs: arc length times (1, reverse_cost), plus per direction change
   // switch_per_width * width, plus per change of steering value
   // steering_change_per_width * width, plus steering_cost * |phi| / phi_max per length
@@ -51,7 +55,7 @@ struct HybridAStarOptions {
   double switch_per_width = 2.0;
   double steering_change_per_width = 0.1;
   double steering_cost = 0.05;
-  double heuristic_weight = 1.5;
+  double heuristic_weight = 2.0;
   // the bodies are inflated by this (per width) in the collision check, and
   // the angle limits backed off by limit_backoff (rad), leaving room for
   // the refinement
@@ -59,11 +63,11 @@ struct HybridAStarOptions {
   double limit_backoff = 0.06;
   // the search ends when every heading is within goal_angle_tolerance (rad)
   // and the tractor's axle within goal_position_per_width * width of the goal
-  double goal_position_per_width = 0.25;
-  double goal_angle_tolerance = 0.1;
+  double goal_position_per_width = 0.5;
+  double goal_angle_tolerance = 0.2;
   // analytic expansion every `expansion_interval` expansions (0: never)
   int expansion_interval = 10;
-  int max_expansions = 200000;
+  int max_expansions = 100000;
   double time_limit_s = 10;
 
   // "" when valid, else "field: expected ..., got ...".
@@ -134,6 +138,7 @@ class HybridAStar {
   double width_ = 1, cell_ = 1, step_ = 1, clearance_ = 0, radius_ = 1;
   double steering_max_ = 0.5, jackknife_max_ = 0, trailer_steering_max_ = 0;
   double goal_position_tol_ = 1;
+  Pose2 last_goal_{};  // the last trailer's axle pose at the goal
   std::vector<Primitive> primitives_;
   ObstacleGrid grid_;
   // obstacles as convex parts with their bounding boxes
@@ -145,16 +150,37 @@ class HybridAStar {
   };
   std::vector<Body> bodies_;
 
+  // Zero-filled storage from calloc: large blocks come from the kernel as
+  // untouched zero pages, so a pool sized for the node budget costs only
+  // the pages a search really uses (no memset at construction).
+  template <class T>
+  class ZeroArray {
+   public:
+    void Allocate(size_t n);
+    T& operator[](size_t i) { return data_.get()[i]; }
+    const T& operator[](size_t i) const { return data_.get()[i]; }
+    size_t size() const { return size_; }
+
+   private:
+    struct Free {
+      void operator()(T* p) const { std::free(p); }
+    };
+    std::unique_ptr<T, Free> data_;
+    size_t size_ = 0;
+  };
+
   // node pool (structure of arrays)
-  std::vector<double> node_state_;  // n per node
-  std::vector<double> node_g_;
-  std::vector<int> node_parent_;
-  std::vector<int> node_primitive_;
-  std::vector<char> node_closed_;
-  std::vector<std::uint64_t> node_key_;
-  // open addressing table key -> node
-  std::vector<std::uint64_t> table_key_;
-  std::vector<int> table_node_;
+  ZeroArray<double> node_state_;  // n per node
+  ZeroArray<double> node_g_;
+  ZeroArray<int> node_parent_;
+  ZeroArray<int> node_primitive_;
+  ZeroArray<char> node_closed_;
+  ZeroArray<std::uint64_t> node_key_;
+  int capacity_ = 0;    // nodes
+  int last_count_ = 0;  // nodes of the last search (their table slots to clear)
+  // open addressing table key -> node + 1 (0: empty)
+  ZeroArray<std::uint64_t> table_key_;
+  ZeroArray<int> table_node_;
   std::uint64_t table_mask_ = 0;
   // binary heap of (f, node)
   std::vector<std::pair<double, int>> heap_;
