@@ -24,23 +24,19 @@ if(PATHWARP_BUILD_SIM)
 endif()
 
 # regression: every scenario planned and replayed, compared with the committed
-# baseline (tests/regression/baseline.json; `pathwarp batch scenarios --baseline
-# tests/regression/baseline.json --update-baseline` rewrites it); and the same
-# comparison failing, naming the scenario and metric, when the tracking
-# controller's gains are deliberately weakened
+# baseline (tests/regression/baseline.json; from the source folder,
+# `build/bin/pathwarp batch scenarios -j 2 --baseline tests/regression/baseline.json
+# --update-baseline -o build/regression/update` rewrites it, keeping its
+# tolerances: docs/testing.md); and the same
+# comparison failing, naming the scenario and metric, for each deliberately
+# broken tracking controller of tests/regression/mutation_test.cc
 if(PATHWARP_BUILD_SIM)
   set(PATHWARP_BASELINE ${PROJECT_SOURCE_DIR}/tests/regression/baseline.json)
   add_test(NAME regression_scenarios
     COMMAND pathwarp batch ${PROJECT_SOURCE_DIR}/scenarios --baseline ${PATHWARP_BASELINE}
             -o ${PROJECT_BINARY_DIR}/regression/scenarios)
   set_tests_properties(regression_scenarios PROPERTIES LABELS regression TIMEOUT 900)
-  add_test(NAME regression_detects_degraded_gain
-    COMMAND pathwarp batch ${PROJECT_SOURCE_DIR}/scenarios/tt-dock-collision.yaml
-            --baseline ${PATHWARP_BASELINE} --testing-lqr-tolerance-scale 1000
-            -o ${PROJECT_BINARY_DIR}/regression/degraded)
-  set_tests_properties(regression_detects_degraded_gain PROPERTIES LABELS regression TIMEOUT 300
-    PASS_REGULAR_EXPRESSION
-    "regression: tt-dock-collision: tracking_error_m: baseline [0-9.e-]+ m, now [0-9.e-]+ m")
+  pathwarp_add_tests(regression pathwarp::tools)
 endif()
 
 if(PATHWARP_BUILD_BENCHMARKS)

@@ -479,6 +479,7 @@ ReplayReport Run(const Setup& s, const ReplayOptions& options, const std::string
         for (int b = 0; b < num_bodies; ++b) x_fb[model.heading_index(b)] = heading[b];
         for (int si : steer_states) x_fb[si] = phi_c[si];
         lqr->Feedback(k, x_fb, &e, &du);
+        if (options.feedback_filter) options.feedback_filter(k, x_fb, *lqr, &du);
         u += du;
       }
     }

@@ -167,12 +167,12 @@ TEST(BaselineTest, EqualRowsPass) {
 TEST(BaselineTest, ToleranceIsTheLargerOfAbsoluteAndRelative) {
   const Baseline baseline = MakeBaseline({Row("a")});
   BatchRow r = Row("a");
-  r.tracking_error_m = 0.002 + 0.00099;  // within 1 mm
+  r.tracking_error_m = 0.002 + 0.00029;  // within 15 % of 2 mm
   r.iterations = 12;                     // within 2
-  r.slip_mps = 0.004 + 0.00099;
+  r.slip_mps = 0.004 + 0.00059;          // within 15 % of 4 mm/s
   EXPECT_TRUE(CompareWithBaseline(baseline, {r}).Passed());
 
-  r.tracking_error_m = 0.0031;  // beyond 1 mm (and 20 %)
+  r.tracking_error_m = 0.00231;  // beyond 15 %
   r.iterations = 13;
   const BaselineComparison c = CompareWithBaseline(baseline, {r});
   ASSERT_EQ(c.regressions.size(), 2u);
@@ -181,7 +181,18 @@ TEST(BaselineTest, ToleranceIsTheLargerOfAbsoluteAndRelative) {
             "(allowed <= 12)");
   EXPECT_EQ(c.regressions[1].ToString(),
             "regression: a: tracking_error_m: baseline 0.002 m, "
-            "now 0.0031 m (allowed <= 0.003 m)");
+            "now 0.00231 m (allowed <= 0.0023 m)");
+
+  // small values: the 0.05 mm floor dominates
+  BatchRow small = Row("s");
+  small.final_error_m = 0.0001;
+  const Baseline small_baseline = MakeBaseline({small});
+  small.final_error_m = 0.000149;
+  EXPECT_TRUE(CompareWithBaseline(small_baseline, {small}).Passed());
+  small.final_error_m = 0.000151;
+  const BaselineComparison f = CompareWithBaseline(small_baseline, {small});
+  ASSERT_EQ(f.regressions.size(), 1u);
+  EXPECT_EQ(f.regressions[0].metric, "final_error_m");
 
   // large values: 20 % dominates
   BatchRow big = Row("b");
@@ -193,7 +204,7 @@ TEST(BaselineTest, ToleranceIsTheLargerOfAbsoluteAndRelative) {
   EXPECT_FALSE(CompareWithBaseline(big_baseline, {big}).Passed());
 }
 
-TEST(BaselineTest, ExactMetricsAndImprovements) {
+TEST(BaselineTest, VerdictAndCollisionsMustMatchExactly) {
   BatchRow was = Row("a");
   was.verdict = "infeasible: max_slip collision";
   was.feasible = false;
@@ -201,23 +212,35 @@ TEST(BaselineTest, ExactMetricsAndImprovements) {
   was.status = "max_iterations";
   const Baseline baseline = MakeBaseline({was});
 
+  // better figures are notes; a better verdict or fewer collisions are
+  // changes the baseline must record
   BatchRow better = was;
-  better.verdict = "infeasible: collision";  // fewer failed checks
-  better.collisions = 1;
   better.status = "converged";
   better.tracking_error_m = 0.0001;
   BaselineComparison c = CompareWithBaseline(baseline, {better});
   EXPECT_TRUE(c.Passed());
-  EXPECT_EQ(c.notes.size(), 4u);  // status, verdict, tracking error, collisions
+  EXPECT_EQ(c.notes.size(), 2u);  // status, tracking error
+  better.verdict = "infeasible: collision";
+  better.collisions = 1;
+  c = CompareWithBaseline(baseline, {better});
+  ASSERT_EQ(c.regressions.size(), 2u);
+  EXPECT_EQ(c.regressions[0].ToString(),
+            "regression: a: verdict: baseline \"infeasible: max_slip collision\", now "
+            "\"infeasible: collision\"; now passing: max_slip (--update-baseline records it)");
+  EXPECT_EQ(c.regressions[1].ToString(),
+            "regression: a: collisions: baseline 2, now 1 (allowed == 2)");
 
   BatchRow worse = was;
   worse.verdict = "infeasible: max_slip hitch_range";
   worse.collisions = 3;
   c = CompareWithBaseline(baseline, {worse});
   ASSERT_EQ(c.regressions.size(), 2u);
-  EXPECT_EQ(c.regressions[0].metric, "verdict");
+  EXPECT_EQ(c.regressions[0].ToString(),
+            "regression: a: verdict: baseline \"infeasible: max_slip collision\", now "
+            "\"infeasible: max_slip hitch_range\"; now failing: hitch_range; now passing: "
+            "collision");
   EXPECT_EQ(c.regressions[1].ToString(),
-            "regression: a: collisions: baseline 2, now 3 (allowed <= 2)");
+            "regression: a: collisions: baseline 2, now 3 (allowed == 2)");
 
   // a converged scenario must stay converged; an error always regresses
   const Baseline converged = MakeBaseline({Row("a")});
@@ -228,11 +251,19 @@ TEST(BaselineTest, ExactMetricsAndImprovements) {
   EXPECT_EQ(c.regressions[0].ToString(), "regression: a: status: baseline converged, now stalled");
 }
 
-TEST(BaselineTest, DivergedReplaysCompareOnlyStatusVerdictAndIterations) {
+TEST(BaselineTest, DivergedReplaysAreRecordedByVerdictOnly) {
   BatchRow was = Row("a");
   was.verdict = "infeasible: simulation_stable max_slip";
   was.feasible = false;
+  was.tracking_error_m = 1.3;
+  was.collisions = 430;
   const Baseline baseline = MakeBaseline({was});
+  const BaselineEntry& entry = baseline.scenarios.at("a");
+  EXPECT_TRUE(std::isnan(entry.tracking_error_m));
+  EXPECT_TRUE(std::isnan(entry.final_error_m));
+  EXPECT_TRUE(std::isnan(entry.slip_mps));
+  EXPECT_EQ(entry.collisions, -1);
+  // chaotic figures do not matter ...
   BatchRow now = was;
   now.tracking_error_m = 2.0;
   now.collisions = 9;
@@ -240,13 +271,23 @@ TEST(BaselineTest, DivergedReplaysCompareOnlyStatusVerdictAndIterations) {
   EXPECT_TRUE(c.Passed());
   ASSERT_EQ(c.notes.size(), 1u);
   EXPECT_NE(c.notes[0].find("diverged"), std::string::npos);
+  // ... status, iterations and the failed checks do
   now.iterations = 20;
   EXPECT_FALSE(CompareWithBaseline(baseline, {now}).Passed());
+  now = was;
+  now.verdict = "infeasible: simulation_stable max_slip collision";
+  c = CompareWithBaseline(baseline, {now});
+  ASSERT_EQ(c.regressions.size(), 1u);
+  EXPECT_EQ(c.regressions[0].metric, "verdict");
   // a replay that newly diverges is compared in full
   const Baseline stable = MakeBaseline({Row("a")});
-  now = was;
-  c = CompareWithBaseline(stable, {now});
+  c = CompareWithBaseline(stable, {was});
   ASSERT_FALSE(c.Passed());
+  EXPECT_EQ(c.regressions[0].metric, "verdict");
+  EXPECT_EQ(c.regressions[1].metric, "tracking_error_m");
+  // and one that no longer diverges differs in its verdict
+  c = CompareWithBaseline(baseline, {Row("a")});
+  ASSERT_EQ(c.regressions.size(), 1u);
   EXPECT_EQ(c.regressions[0].metric, "verdict");
 }
 
@@ -265,15 +306,26 @@ TEST(BaselineTest, JsonRoundTrip) {
   unreplayed.replayed = false;
   BaselineTolerances tolerances;
   tolerances.slip_mps = {0.002, 0.5};
-  const Baseline baseline = MakeBaseline({Row("a"), unreplayed}, tolerances);
-  const std::string path = dir.Write("baseline.json", BaselineToJson(baseline));
+  BatchRow diverged = Row("d");
+  diverged.verdict = "infeasible: simulation_stable collision";
+  diverged.feasible = false;
+  diverged.collisions = 12;
+  const Baseline baseline = MakeBaseline({Row("a"), unreplayed, diverged}, tolerances);
+  const std::string text = BaselineToJson(baseline);
+  const std::string path = dir.Write("baseline.json", text);
   const Baseline read = ReadBaseline(path);
   EXPECT_DOUBLE_EQ(read.tolerances.slip_mps.absolute, 0.002);
   EXPECT_DOUBLE_EQ(read.tolerances.slip_mps.relative, 0.5);
-  ASSERT_EQ(read.scenarios.size(), 2u);
+  ASSERT_EQ(read.scenarios.size(), 3u);
   EXPECT_DOUBLE_EQ(read.scenarios.at("a").tracking_error_m, 0.002);
   EXPECT_TRUE(std::isnan(read.scenarios.at("u").tracking_error_m));
-  EXPECT_TRUE(CompareWithBaseline(read, {Row("a"), unreplayed}).Passed());
+  EXPECT_EQ(read.scenarios.at("d").collisions, -1);
+  EXPECT_TRUE(std::isnan(read.scenarios.at("d").slip_mps));
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_TRUE(j["scenarios"]["d"]["collisions"].is_null());
+  EXPECT_TRUE(j["scenarios"]["d"]["tracking_error_m"].is_null());
+  EXPECT_EQ(j["scenarios"]["d"]["verdict"], "infeasible: simulation_stable collision");
+  EXPECT_TRUE(CompareWithBaseline(read, {Row("a"), unreplayed, diverged}).Passed());
 }
 
 TEST(BaselineTest, ReadErrorsNameTheFileAndKey) {
@@ -289,42 +341,6 @@ TEST(BaselineTest, ReadErrorsNameTheFileAndKey) {
   EXPECT_EQ(Message([&] { ReadBaseline(key); }),
             key + ": scenarios.a.iterations: expected an integer, got 1.5");
 }
-
-#ifdef PATHWARP_HAVE_SIM
-// The committed baseline catches a deliberately degraded tracking controller:
-// LQR state tolerances 1000 times larger weaken the gains, and the docking's
-// tracking error grows beyond the baseline's tolerance.
-TEST(BaselineTest, DegradedControllerGainFailsTheCommittedBaseline) {
-  const std::string root = PATHWARP_SOURCE_DIR;
-  const Baseline baseline = ReadBaseline(root + "/tests/regression/baseline.json");
-  const std::string file = root + "/scenarios/tt-dock-collision.yaml";
-
-  BatchOptions healthy;
-  const std::vector<BatchRow> rows = RunBatch({file}, healthy);
-  ASSERT_TRUE(rows[0].error.empty()) << rows[0].error;
-  const BaselineComparison ok = CompareWithBaseline(baseline, rows);
-  for (const Regression& r : ok.regressions) ADD_FAILURE() << r.ToString();
-
-  BatchOptions degraded;
-  degraded.replay.weights.position *= 1000;
-  degraded.replay.weights.steering *= 1000;
-  degraded.replay.weights.heading *= 1000;
-  const std::vector<BatchRow> worse = RunBatch({file}, degraded);
-  const BaselineComparison c = CompareWithBaseline(baseline, worse);
-  ASSERT_FALSE(c.Passed());
-  bool tracking = false;
-  for (const Regression& r : c.regressions) {
-    EXPECT_EQ(r.scenario, "tt-dock-collision");
-    if (r.metric != "tracking_error_m") continue;
-    tracking = true;
-    EXPECT_NE(r.ToString().find("regression: tt-dock-collision: tracking_error_m: baseline "),
-              std::string::npos)
-        << r.ToString();
-    EXPECT_NE(r.ToString().find(", now "), std::string::npos);
-  }
-  EXPECT_TRUE(tracking);
-}
-#endif  // PATHWARP_HAVE_SIM
 
 }  // namespace
 }  // namespace pathwarp

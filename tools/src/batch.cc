@@ -147,12 +147,9 @@ std::set<std::string> FailedCheckNames(const std::string& verdict) {
   return names;
 }
 
-// true when `verdict` fails only checks that `baseline` failed too
-bool FailedChecksWithin(const std::string& verdict, const std::string& baseline) {
-  if (baseline.rfind("infeasible", 0) != 0) return false;
-  const std::set<std::string> now = FailedCheckNames(verdict);
-  const std::set<std::string> was = FailedCheckNames(baseline);
-  return std::includes(was.begin(), was.end(), now.begin(), now.end());
+// true when the verdict says the replay diverged (simulation_stable failed)
+bool Diverged(const std::string& verdict) {
+  return FailedCheckNames(verdict).count("simulation_stable") > 0;
 }
 
 bool Better(double value, double baseline, const Tolerance& tol) {
@@ -496,13 +493,27 @@ BaselineComparison CompareWithBaseline(const Baseline& baseline,
         improve("status", b.status, status);
       }
     }
-    // verdict: anything that is not "feasible" and differs regresses
+    // verdict (and so the failed checks' names): exactly the baseline's; a
+    // better one is a change to record with --update-baseline, not a pass
     if (row.replayed && row.verdict != b.verdict) {
-      if (row.feasible || FailedChecksWithin(row.verdict, b.verdict)) {
-        improve("verdict", b.verdict, row.verdict);
+      std::string change;
+      if (b.verdict.empty()) {
+        change = " (not replayed in the baseline)";
       } else {
-        regress("verdict", "\"" + b.verdict + "\"", "\"" + row.verdict + "\"");
+        const std::set<std::string> now = FailedCheckNames(row.verdict);
+        const std::set<std::string> was = FailedCheckNames(b.verdict);
+        std::string failing, passing;
+        for (const std::string& name : now) {
+          if (!was.count(name)) failing += (failing.empty() ? "" : " ") + name;
+        }
+        for (const std::string& name : was) {
+          if (!now.count(name)) passing += (passing.empty() ? "" : " ") + name;
+        }
+        if (!failing.empty()) change += "; now failing: " + failing;
+        if (!passing.empty()) change += "; now passing: " + passing;
+        if (!passing.empty() && failing.empty()) change += " (--update-baseline records it)";
       }
+      regress("verdict", "\"" + b.verdict + "\"", "\"" + row.verdict + "\"" + change);
     } else if (!row.replayed && row.error.empty() && !b.verdict.empty()) {
       regress("verdict", "\"" + b.verdict + "\"", "not replayed");
     }
@@ -516,16 +527,16 @@ BaselineComparison CompareWithBaseline(const Baseline& baseline,
         improve("iterations", std::to_string(b.iterations), std::to_string(row.iterations));
       }
     }
-    // a replay that diverged (the simulation_stable check failed) now and in
-    // the baseline has figures of a vehicle off its path: not compared
-    const bool diverged = FailedCheckNames(row.verdict).count("simulation_stable") > 0 &&
-                          FailedCheckNames(b.verdict).count("simulation_stable") > 0;
-    if (row.replayed && diverged) {
+    // a replay that diverged (the simulation_stable check failed) has figures
+    // of a vehicle off its path: the baseline records only its verdict
+    const bool diverged_now = Diverged(row.verdict);
+    const bool diverged_before = Diverged(b.verdict) || b.collisions < 0;
+    if (row.replayed && diverged_now && diverged_before) {
       out.notes.push_back("note: " + row.scenario +
                           ": the replay diverged, as in the baseline; its tracking, slip and "
                           "collision figures are not compared");
     }
-    if (row.replayed && !diverged) {
+    if (row.replayed && !diverged_before) {
       struct Metric {
         const char* name;
         double now, was;
@@ -546,11 +557,10 @@ BaselineComparison CompareWithBaseline(const Baseline& baseline,
           improve(m.name, Format(m.was) + m.unit, Format(m.now) + m.unit);
         }
       }
-      if (row.collisions > b.collisions) {
+      // the collision count: exactly the baseline's
+      if (row.collisions != b.collisions) {
         regress("collisions", std::to_string(b.collisions), std::to_string(row.collisions),
-                "<= " + std::to_string(b.collisions));
-      } else if (row.collisions < b.collisions) {
-        improve("collisions", std::to_string(b.collisions), std::to_string(row.collisions));
+                "== " + std::to_string(b.collisions));
       }
     }
   }
@@ -570,10 +580,12 @@ Baseline MakeBaseline(const std::vector<BatchRow>& rows, const BaselineTolerance
     e.status = r.error.empty() ? r.status : "error";
     e.verdict = r.replayed ? r.verdict : "";
     e.iterations = r.iterations;
-    e.tracking_error_m = r.replayed ? r.tracking_error_m : NAN;
-    e.final_error_m = r.replayed ? r.final_error_m : NAN;
-    e.slip_mps = r.replayed ? r.slip_mps : NAN;
-    e.collisions = r.collisions;
+    // a diverged replay: verdict (status, iterations) only
+    const bool figures = r.replayed && !Diverged(r.verdict);
+    e.tracking_error_m = figures ? r.tracking_error_m : NAN;
+    e.final_error_m = figures ? r.final_error_m : NAN;
+    e.slip_mps = figures ? r.slip_mps : NAN;
+    e.collisions = figures ? r.collisions : -1;
     b.scenarios[r.scenario] = e;
   }
   return b;
@@ -591,10 +603,10 @@ std::string BaselineToJson(const Baseline& baseline) {
   j["comment"] =
       "Written by `pathwarp batch scenarios --baseline FILE --update-baseline`. A value v "
       "regresses against its baseline b when v > b + max(absolute, relative * |b|); status "
-      "(a converged scenario must stay converged), verdict (may not fail a check the "
-      "baseline passed) and collisions (may not grow) are compared exactly. Tracking, slip "
-      "and collisions of a replay that diverged (simulation_stable failed) both now and in "
-      "the baseline are not compared.";
+      "(a converged scenario must stay converged), the verdict with its failed checks and "
+      "the collision count must match exactly. A replay that diverged (simulation_stable "
+      "failed) is recorded by its verdict only: its tracking, slip and collision figures are "
+      "null. docs/testing.md explains the tolerances.";
   const BaselineTolerances& t = baseline.tolerances;
   j["tolerances"]["iterations"] = tolerance(t.iterations);
   j["tolerances"]["tracking_error_m"] = tolerance(t.tracking_error_m);
@@ -609,7 +621,7 @@ std::string BaselineToJson(const Baseline& baseline) {
     s["tracking_error_m"] = Number(e.tracking_error_m);
     s["final_error_m"] = Number(e.final_error_m);
     s["slip_mps"] = Number(e.slip_mps);
-    s["collisions"] = e.collisions;
+    s["collisions"] = e.collisions >= 0 ? Json(e.collisions) : Json(nullptr);
     scenarios[name] = s;
   }
   j["scenarios"] = scenarios;
@@ -655,7 +667,10 @@ Baseline ReadBaseline(const std::string& path) {
     e.tracking_error_m = reader.Real(s, "tracking_error_m", key + ".tracking_error_m");
     e.final_error_m = reader.Real(s, "final_error_m", key + ".final_error_m");
     e.slip_mps = reader.Real(s, "slip_mps", key + ".slip_mps");
-    e.collisions = reader.Integer(s, "collisions", key + ".collisions");
+    e.collisions = s.contains("collisions") && s["collisions"].is_null()
+                       ? -1
+                       : reader.Integer(s, "collisions", key + ".collisions");
+    if (e.collisions < -1) reader.Fail(key + ".collisions", "expected a count >= 0 or null");
     b.scenarios[name] = e;
   }
   return b;

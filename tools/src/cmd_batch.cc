@@ -26,8 +26,6 @@ struct BatchCliOptions {
   std::string output_dir = "out/batch";
   std::string baseline;
   bool update_baseline = false;
-  // testing: multiplies the LQR's allowed state errors (weakens the gains)
-  double lqr_tolerance_scale = 1;
 };
 
 #ifdef PATHWARP_HAVE_SIM
@@ -96,9 +94,6 @@ int RunBatchCommand(const BatchCliOptions& options) {
   batch.jobs = options.jobs;
 #ifdef PATHWARP_HAVE_SIM
   mju_user_warning = WarningToStderr;
-  batch.replay.weights.position *= options.lqr_tolerance_scale;
-  batch.replay.weights.steering *= options.lqr_tolerance_scale;
-  batch.replay.weights.heading *= options.lqr_tolerance_scale;
 #endif
   Progress progress;
   batch.on_done = [&progress](const BatchRow& row, int done, int total) {
@@ -161,10 +156,6 @@ Command AddBatchCommand(CLI::App& app) {
                   "is 2 only for regressions against it");
   sub->add_flag("--update-baseline", options->update_baseline,
                 "Rewrite the --baseline file with this run's metrics (keeps its tolerances)");
-  sub->add_option("--testing-lqr-tolerance-scale", options->lqr_tolerance_scale,
-                  "For tests: multiply the LQR's allowed state errors, weakening its gains")
-      ->check(CLI::PositiveNumber)
-      ->group("");
   return {sub, [options] { return RunBatchCommand(*options); }};
 }
 

@@ -58,6 +58,14 @@ struct ReplayOptions {
   // the first settle) and the wheel commands (WheelCommandMap order) just
   // before they are applied, to make them deliberately inconsistent.
   std::function<void(double, WheelCommands*)> command_filter;
+  // For tests (the regression suite's mutation tests, docs/testing.md):
+  // called at every feedback step of the "tracking" controller with the
+  // reference step k, the state x it measured and the controller, after
+  // du = -K e was computed, to change du deliberately (weaker gains, an
+  // error left unwrapped).
+  std::function<void(int k, const Eigen::VectorXd& x, const TrackingController& lqr,
+                     Eigen::VectorXd* du)>
+      feedback_filter;
 
   // True when usable; otherwise false and, when `error` is not null, a
   // message naming the first bad field.

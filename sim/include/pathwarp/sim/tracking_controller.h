@@ -37,6 +37,7 @@ class TrackingController {
   TrackingController(const TractorTrailerModel& model, const ReferenceTrajectory& ref,
                      int steps_per_control, const LqrWeights& weights = {});
 
+  const ReferenceTrajectory& reference() const { return ref_; }
   int steps_per_control() const { return steps_per_control_; }
   int num_control_steps() const { return static_cast<int>(gains_.size()); }
   // m x n gain of control step j (applied from reference step j * steps_per_control)

@@ -103,18 +103,22 @@ struct Tolerance {
   double relative = 0;
 };
 
+// The defaults sit just above what a sound change moves: the feasible
+// replays' tracking and final errors are 0.2-1 mm, and weakening the gains
+// 3x, a 1 deg steering bias or a heading error left unwrapped each move one
+// of them by more than 15 % (docs/testing.md has the measurements).
 struct BaselineTolerances {
   Tolerance iterations{2, 0.2};
-  Tolerance tracking_error_m{1e-3, 0.2};
-  Tolerance final_error_m{1e-3, 0.2};
-  Tolerance slip_mps{1e-3, 0.2};
+  Tolerance tracking_error_m{5e-5, 0.15};
+  Tolerance final_error_m{5e-5, 0.15};
+  Tolerance slip_mps{1e-4, 0.15};
   // status, verdict and the collision count are compared exactly: a
   // converged scenario that no longer converges (or any that now fails with
-  // an error), a verdict that fails a check the baseline passed, and any
-  // more collisions regress. Tracking error, final error, slip and
-  // collisions are not compared when the replay diverged (failed
-  // simulation_stable) both now and in the baseline: they are then figures
-  // of a vehicle off its path.
+  // an error), a verdict that differs in any failed check (better or worse:
+  // --update-baseline records an improvement) and a different number of
+  // collisions regress. A replay that diverged (failed simulation_stable) is
+  // recorded by its status, iterations and verdict only: its tracking, slip
+  // and collision figures are those of a vehicle off its path.
 };
 
 // The metrics of one scenario as committed.
@@ -125,6 +129,8 @@ struct BaselineEntry {
   double tracking_error_m = 0;
   double final_error_m = 0;
   double slip_mps = 0;
+  // the figures of a diverged replay are not recorded: NaN (null in the
+  // file) and collisions -1
   int collisions = 0;
 };
 
@@ -164,7 +170,8 @@ Baseline MakeBaseline(const std::vector<BatchRow>& rows, const BaselineTolerance
 // baseline.json text: {format: "pathwarp-baseline/1", tolerances {iterations
 // {absolute, relative}, tracking_error_m {...}, final_error_m {...}, slip_mps
 // {...}}, scenarios {NAME: {status, verdict, iterations, tracking_error_m,
-// final_error_m, slip_mps, collisions}}}, scenarios sorted by name.
+// final_error_m, slip_mps, collisions}}}, scenarios sorted by name; the
+// figures of a diverged replay are null.
 std::string BaselineToJson(const Baseline& baseline);
 
 // Reads baseline.json; a missing "tolerances" (or one of its keys) takes the

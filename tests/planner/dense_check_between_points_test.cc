@@ -1,0 +1,133 @@
+// What only the dense check sees: a limit or an obstacle between two path
+// points, where the solver's rows (one per path point) never look.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "pathwarp/planner/dense_check.h"
+#include "pathwarp/planner/path_integrator.h"
+#include "pathwarp/planner/plan.h"
+#include "pathwarp/planner/plan_scenario.h"
+#include "pathwarp/planner/solver.h"
+#include "planner/test_scenarios.h"
+
+namespace pathwarp {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// the paper's tractor alone, few path points, no limits or obstacles
+Scenario Car(int harmonics, int path_points) {
+  Scenario s;
+  s.name = "car-between-points";
+  s.units = LengthUnit::kInch;
+  s.vehicle.tractor = testing::PaperTractor();
+  s.start = Eigen::VectorXd::Zero(4);
+  s.goal = Eigen::VectorXd::Zero(4);
+  s.planner.harmonics = harmonics;
+  s.planner.path_points = path_points;
+  return s;
+}
+
+// The tractor drives a rest-to-rest straight line (speed a (1 - cos 2 pi t))
+// while its steering swings phi(t) = b sin(2 pi K t) with K = path_points - 1:
+// zero at every path point t = j / K, +-b halfway between them.
+Eigen::MatrixXd SwingingSteering(const Scenario& s, double a, double b) {
+  const int K = s.planner.harmonics, M = 2 * K + 1;
+  Eigen::MatrixXd lambda = Eigen::MatrixXd::Zero(s.vehicle.num_inputs(), M);
+  lambda(0, 0) = a;
+  lambda(0, 1) = -a;
+  lambda(1, 2 * K - 1) = b * 2 * kPi * K;  // steering rate b 2 pi K cos(2 pi K t)
+  return lambda;
+}
+
+// A plan whose steering is within its limit at every path point (and whose
+// end point is the goal) but not in between: the solver converges at the
+// path points at once, and the dense check turns that into `stalled`, naming
+// what it found. (Issue 10's exchange method adds rows at such times and
+// iterates; max_iterations = 0 keeps this case about the downgrade.)
+TEST(DenseCheckBetweenPoints, SteeringPeakBetweenPathPointsEndsStalled) {
+  Scenario s = Car(10, 11);
+  s.limits.steering = testing::Deg(20);
+  s.planner.max_iterations = 0;
+  const Eigen::MatrixXd guess = SwingingSteering(s, 100, testing::Deg(35));
+
+  // the goal is where the planner's own integration of the guess ends
+  s.goal = Eigen::VectorXd::Zero(4);
+  const Plan probe = PlanScenario(s, &guess);
+  ASSERT_EQ(probe.states.rows(), 11);  // path points x states
+  s.goal = probe.states.row(10).transpose();
+  // the steering at the path points is zero (within the limit)
+  EXPECT_LT(probe.states.col(2).cwiseAbs().maxCoeff(), 1e-9) << probe.states.col(2).transpose();
+
+  const Plan plan = PlanScenario(s, &guess);
+  EXPECT_EQ(plan.summary.status, SolverStatus::kStalled) << plan.summary.message;
+  EXPECT_EQ(plan.summary.iterations, 0);
+  EXPECT_NE(plan.summary.message.find("converged at the path points, but the dense check found "
+                                      "steering violated by"),
+            std::string::npos)
+      << plan.summary.message;
+  // the excursion is the dense check's: the peak beyond the limit (35 - 20
+  // deg) as sampled 10 times per path interval, 35 sin(72 deg) - 20 deg
+  EXPECT_NEAR(plan.summary.max_violation, testing::Deg(35 * std::sin(testing::Deg(72)) - 20),
+              1e-4);  // integrated
+  EXPECT_LE(plan.summary.max_violation, testing::Deg(15));
+
+  // with the peak below the limit the same plan converges
+  s.limits.steering = testing::Deg(40);
+  const Plan within = PlanScenario(s, &guess);
+  EXPECT_EQ(within.summary.status, SolverStatus::kConverged) << within.summary.message;
+  EXPECT_EQ(within.summary.max_violation, 0.0);
+}
+
+// A straight run fast enough that the tractor (48 in long) moves 100 in
+// between path points, past a 2 in thick wall across its lane placed where
+// no path point puts the body. Checking the body at the path points only
+// (CheckState at each) finds nothing; the dense check finds the overlap.
+TEST(DenseCheckBetweenPoints, ThinObstacleBetweenPathPointsIsFoundOnlyByTheDenseCheck) {
+  Scenario s = Car(4, 11);
+  s.collision_points = 16;
+  s.planner.rest_to_rest = false;
+  // rear axle at x = 1000 t: path point j at x = 100 j, the body spans
+  // [x - 11, x + 37]; the wall at x in [560, 562] lies between j = 5 and 6
+  s.obstacles = {{{560, -30}, {562, -30}, {562, 30}, {560, 30}}};
+  s.goal << 1000, 0, 0, 0;
+  const TractorTrailerModel model(s.vehicle);
+  const int M = 2 * s.planner.harmonics + 1;
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(M * model.num_inputs());
+  lambda[0] = 1000;
+
+  // path points only
+  const PathIntegrator integrator(model, s.planner.harmonics, s.planner.path_points, 2);
+  PathData data = integrator.CreateData(/*sensitivity=*/false);
+  integrator.Integrate(s.start, lambda, &data);
+  ASSERT_EQ(data.states.cols(), 11);  // states x path points
+  double at_path_points = 0;
+  for (int j = 0; j < 11; ++j) {
+    const Eigen::VectorXd x = data.states.col(j);
+    EXPECT_NEAR(x[0], 100.0 * j, 1e-9);
+    at_path_points = std::max(at_path_points, CheckState(s, model, x).max_penetration);
+  }
+  EXPECT_EQ(at_path_points, 0.0);
+
+  // dense
+  const DenseCheckResult dense = DenseCheck(s, model, lambda);
+  EXPECT_GT(dense.max_penetration, 1.0);  // the whole 2 in wall inside the body
+  EXPECT_EQ(dense.worst.rfind("tractor x obstacles[0]", 0), 0u) << dense.worst;
+  EXPECT_GT(dense.worst_time, 0.5);
+  EXPECT_LT(dense.worst_time, 0.6);
+
+  // the planner: converged at the path points, stalled by the dense check
+  s.planner.max_iterations = 0;
+  const Eigen::MatrixXd guess = Eigen::Map<const Eigen::MatrixXd>(lambda.data(), M, 2).transpose();
+  const Plan plan = PlanScenario(s, &guess);
+  EXPECT_EQ(plan.summary.status, SolverStatus::kStalled) << plan.summary.message;
+  EXPECT_NE(plan.summary.message.find("dense check found tractor x obstacles[0]"),
+            std::string::npos)
+      << plan.summary.message;
+}
+
+}  // namespace
+}  // namespace pathwarp
