@@ -86,6 +86,23 @@ const ReplayCheck* FindCheck(const ReplayReport& r, const std::string& name) {
   return nullptr;
 }
 
+// The tracking controller's errors are at most `factor` times those of the
+// open loop on the same plan (ReplayReport::open_loop): the maximum and the
+// final position error, and the final heading error when the open loop has
+// one (a straight run ends on its heading either way).
+void ExpectTracksBetterThanOpenLoop(const ReplayReport& r, double factor = 0.3) {
+  ASSERT_TRUE(r.open_loop);
+  const TrackingFigures& open = r.open_loop->tracking;
+  EXPECT_LE(r.tracking.max_position_error_m, factor * open.max_position_error_m)
+      << "open loop " << open.max_position_error_m;
+  EXPECT_LE(r.tracking.final_position_error_m, factor * open.final_position_error_m)
+      << "open loop " << open.final_position_error_m;
+  if (open.final_heading_error_deg > 1e-3) {
+    EXPECT_LE(r.tracking.final_heading_error_deg, factor * open.final_heading_error_deg)
+        << "open loop " << open.final_heading_error_deg;
+  }
+}
+
 // a steerable-trailer version of the paper's vehicle
 Scenario SteerableTrailerVehicle() {
   Scenario s = PaperVehicle();
@@ -178,7 +195,8 @@ TEST_F(ReplayTest, StraightLineTracksClosely) {
   Print("straight", r);
   EXPECT_TRUE(r.feasible) << r.Verdict();
   EXPECT_TRUE(r.completed);
-  EXPECT_LT(r.tracking.max_position_error_m, 1e-3);
+  // measured: 0.08 mm tracked, 1.16 mm open loop
+  ExpectTracksBetterThanOpenLoop(r);
   EXPECT_LT(r.tracking.final_heading_error_deg, 0.01);
   EXPECT_LT(r.slip.max_lateral_mps, 1e-3);
   EXPECT_LT(r.slip.max_longitudinal_mps, 1e-3);
@@ -194,17 +212,14 @@ TEST_F(ReplayTest, GentleTurnTracksClosely) {
   const ReplayReport r = Replay(s, SmoothPlan(s, 100, 0.6), {}, &rec);
   Print("turn", r);
   EXPECT_TRUE(r.feasible) << r.Verdict();
-  EXPECT_LT(r.tracking.max_position_error_m, 2e-3);
-  EXPECT_LT(r.tracking.final_heading_error_deg, 0.05);
+  // measured: 0.41 mm tracked, 1.75 mm open loop; final heading 0.0054 deg, 0.027
+  ExpectTracksBetterThanOpenLoop(r);
   EXPECT_LT(r.tracking.max_hitch_error_deg, 0.1);
   EXPECT_LT(std::max(r.slip.max_lateral_mps, r.slip.max_longitudinal_mps), 2e-3);
   EXPECT_NEAR(r.limits.max_steering_deg, 0.6 / kPi * 180 / kPi, 0.5);
   // the two slip measurements agree; the slip is not zero
   EXPECT_GT(r.slip.max_lateral_mps, 1e-5);
   EXPECT_LT(r.slip.max_cross_check_difference_mps, 1e-9);
-  // tracking beats open loop
-  ASSERT_TRUE(r.open_loop);
-  EXPECT_LT(r.tracking.max_position_error_m, r.open_loop->tracking.max_position_error_m);
   // the recording: frames at 30 fps over the whole replay, traces, goal
   EXPECT_NEAR(rec.frames.size(), r.duration_s * 30, 2);
   EXPECT_EQ(rec.planned_axle_traces.size(), 2u);
@@ -224,9 +239,19 @@ TEST_F(ReplayTest, SteeringRateFeedbackAndOpenLoopRun) {
   Print("steerable trailer, open loop", open);
   EXPECT_FALSE(open.open_loop);
   EXPECT_EQ(open.controller, "open-loop");
+  EXPECT_TRUE(open.feasible) << open.Verdict();
   const ReplayReport r = Replay(s, plan);
   Print("steerable trailer", r);
   EXPECT_TRUE(r.feasible) << r.Verdict();
+  // the open-loop replay is the one the tracking replay compares with
+  ASSERT_TRUE(r.open_loop);
+  EXPECT_DOUBLE_EQ(r.open_loop->tracking.max_position_error_m, open.tracking.max_position_error_m);
+  EXPECT_DOUBLE_EQ(r.open_loop->tracking.final_position_error_m,
+                   open.tracking.final_position_error_m);
+  // without feedback the steerable trailer drifts by millimetres (measured
+  // 1.90 mm); with it, 0.26 mm
+  EXPECT_GT(open.tracking.max_position_error_m, 1e-3);
+  ExpectTracksBetterThanOpenLoop(r);
   EXPECT_LT(std::max(r.slip.max_lateral_mps, r.slip.max_longitudinal_mps), 5e-3);
   EXPECT_NE(FindCheck(r, "trailer_steering_range"), nullptr);
 }
@@ -334,12 +359,9 @@ TEST_F(ReplayTest, DockCollisionIsFeasibleAndTracksClosely) {
   Print("dock-collision", r);
   EXPECT_TRUE(r.feasible) << r.Verdict();
   EXPECT_EQ(r.collisions.count, 0);
-  EXPECT_LT(r.tracking.max_position_error_m, 5e-3);
-  EXPECT_LT(r.tracking.final_heading_error_deg, 0.1);
-  EXPECT_LT(std::max(r.slip.max_lateral_mps, r.slip.max_longitudinal_mps), 5e-3);
-  ASSERT_TRUE(r.open_loop);
-  EXPECT_LT(r.tracking.max_position_error_m, r.open_loop->tracking.max_position_error_m);
-  EXPECT_LT(r.tracking.final_position_error_m, r.open_loop->tracking.final_position_error_m);
+  // measured: 0.32 mm (final 0.17) tracked, 2.10 mm (final 1.67) open loop
+  ExpectTracksBetterThanOpenLoop(r);
+  EXPECT_LT(std::max(r.slip.max_lateral_mps, r.slip.max_longitudinal_mps), 2e-3);
 }
 
 // tracking beats open loop on the docking plan that is feasible for the joints
@@ -350,14 +372,13 @@ TEST_F(ReplayTest, TrackingBeatsOpenLoopOnTheDocking) {
   const ReplayReport r = Replay(s, plan);
   Print("dock-limits without the dock", r);
   EXPECT_TRUE(r.feasible) << r.Verdict();
-  ASSERT_TRUE(r.open_loop);
-  EXPECT_LT(r.tracking.max_position_error_m, r.open_loop->tracking.max_position_error_m);
-  EXPECT_LT(r.tracking.final_position_error_m, r.open_loop->tracking.final_position_error_m);
-  EXPECT_LT(r.tracking.max_position_error_m, 5e-3);
-  EXPECT_LT(r.tracking.final_heading_error_deg, 0.1);
+  // measured: 0.90 mm (final 0.10) tracked, 4.38 mm (final 3.05) open loop
+  ExpectTracksBetterThanOpenLoop(r);
 }
 
-// halving the step changes neither the verdict nor the figures materially
+// halving the step changes neither the verdict nor the figures by more than
+// 15 % (measured: max error 0.90 and 1.01 mm, final 0.10 and 0.11 mm, slip
+// 0.76 mm/s both)
 TEST_F(ReplayTest, HalvingTheTimestepKeepsVerdictAndFigures) {
   Scenario s;
   const Plan plan = PlanScenarioFile(ScenarioPath("tt-dock-limits"), &s);
@@ -371,10 +392,16 @@ TEST_F(ReplayTest, HalvingTheTimestepKeepsVerdictAndFigures) {
   Print("2 ms", a);
   Print("1 ms", b);
   EXPECT_EQ(a.Verdict(), b.Verdict());
-  EXPECT_NEAR(a.tracking.max_position_error_m, b.tracking.max_position_error_m, 1e-3);
-  EXPECT_NEAR(a.tracking.final_position_error_m, b.tracking.final_position_error_m, 1e-3);
-  EXPECT_NEAR(a.slip.max_lateral_mps, b.slip.max_lateral_mps, 1e-3);
-  EXPECT_NEAR(a.limits.max_steering_deg, b.limits.max_steering_deg, 0.2);
+  const auto expect_within = [](double x, double y, double relative, const char* what) {
+    EXPECT_LE(std::abs(x - y), relative * std::max(std::abs(x), std::abs(y)))
+        << what << ": " << x << " at 2 ms, " << y << " at 1 ms";
+  };
+  expect_within(a.tracking.max_position_error_m, b.tracking.max_position_error_m, 0.15,
+                "max position error");
+  expect_within(a.tracking.final_position_error_m, b.tracking.final_position_error_m, 0.15,
+                "final position error");
+  expect_within(a.slip.max_lateral_mps, b.slip.max_lateral_mps, 0.15, "lateral slip");
+  expect_within(a.limits.max_steering_deg, b.limits.max_steering_deg, 0.01, "steering");
 }
 
 }  // namespace
