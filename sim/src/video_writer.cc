@@ -232,7 +232,7 @@ void VideoWriter::Close() {
   closed_ = true;
 }
 
-VideoInfo ProbeVideo(const std::string& path) {
+VideoInfo ProbeVideo(const std::string& path, std::vector<std::vector<unsigned char>>* rgb_frames) {
   const auto fail = [&path](const std::string& what, int rc) {
     return std::runtime_error("cannot read video '" + path + "': " + what +
                               (rc < 0 ? ": " + AvError(rc) : std::string()));
@@ -245,7 +245,9 @@ VideoInfo ProbeVideo(const std::string& path) {
     AVCodecContext* codec = nullptr;
     AVPacket* packet = nullptr;
     AVFrame* frame = nullptr;
+    SwsContext* sws = nullptr;
     ~Cleanup() {
+      sws_freeContext(sws);
       av_frame_free(&frame);
       av_packet_free(&packet);
       avcodec_free_context(&codec);
@@ -269,6 +271,7 @@ VideoInfo ProbeVideo(const std::string& path) {
   if (rc < 0) throw fail("cannot open decoder", rc);
 
   VideoInfo info;
+  if (rgb_frames) rgb_frames->clear();
   info.codec = decoder->name;
   info.fps = av_q2d(stream->avg_frame_rate);
   if (format->duration != AV_NOPTS_VALUE) {
@@ -284,6 +287,21 @@ VideoInfo ProbeVideo(const std::string& path) {
       const char* name = av_get_pix_fmt_name(static_cast<AVPixelFormat>(cleanup.frame->format));
       info.pixel_format = name ? name : "";
       ++info.frames;
+      if (rgb_frames) {
+        // back to RGB with the encoder's BT.709 limited-range coefficients
+        const AVFrame* f = cleanup.frame;
+        cleanup.sws = sws_getCachedContext(
+            cleanup.sws, f->width, f->height, static_cast<AVPixelFormat>(f->format), f->width,
+            f->height, AV_PIX_FMT_RGB24, SWS_BICUBIC, nullptr, nullptr, nullptr);
+        if (!cleanup.sws) throw fail("cannot convert the frames to RGB", 0);
+        const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
+        sws_setColorspaceDetails(cleanup.sws, bt709, 0, bt709, 1, 0, 1 << 16, 1 << 16);
+        std::vector<unsigned char> rgb(static_cast<size_t>(f->width) * f->height * 3);
+        uint8_t* dst[1] = {rgb.data()};
+        const int dst_stride[1] = {3 * f->width};
+        sws_scale(cleanup.sws, f->data, f->linesize, 0, f->height, dst, dst_stride);
+        rgb_frames->push_back(std::move(rgb));
+      }
       av_frame_unref(cleanup.frame);
     }
   };

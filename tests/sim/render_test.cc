@@ -13,6 +13,7 @@
 
 #include "pathwarp/sim/image_io.h"
 #include "pathwarp/sim/mujoco_model.h"
+#include "sim/look_at.h"
 #include "sim/synthetic_replay.h"
 
 namespace pathwarp {
@@ -116,7 +117,7 @@ TEST_F(RenderTest, FrameIsNotBlank) {
   for (size_t i = 0; i < rgb.size(); i += 3)
     colours.insert(rgb[i] << 16 | rgb[i + 1] << 8 | rgb[i + 2]);
   EXPECT_GT(colours.size(), 50u);
-  WritePng("/tmp/pathwarp_render_model_top.png", 320, 240, rgb);
+  WritePng(testing::LookAtPath("render_model_top.png"), 320, 240, rgb);
 }
 
 // the tractor's chassis centre, projected with the camera MuJoCo used, lands
@@ -154,7 +155,7 @@ TEST_F(RenderTest, TractorAppearsWhereTheTopCameraProjectsIt) {
   for (const size_t frame : {size_t{0}, replay_.recording.frames.size() - 1}) {
     SetFrame(frame);
     ExpectTractorAtProjection(renderer, m_, d_.get(),
-                              "/tmp/pathwarp_render_top_" + std::to_string(frame) + ".png");
+                              testing::LookAtPath("render_top_" + std::to_string(frame) + ".png"));
   }
 }
 
@@ -165,7 +166,7 @@ TEST_F(RenderTest, TractorAppearsWhereTheChaseCameraProjectsIt) {
   chase.model_camera = "chase";
   renderer.SetCamera(chase);
   SetFrame(replay_.recording.frames.size() - 1);
-  ExpectTractorAtProjection(renderer, m_, d_.get(), "/tmp/pathwarp_render_chase.png");
+  ExpectTractorAtProjection(renderer, m_, d_.get(), testing::LookAtPath("render_chase.png"));
 }
 
 TEST_F(RenderTest, OverlayIsDrawnInItsColours) {
@@ -194,7 +195,7 @@ TEST_F(RenderTest, OverlayIsDrawnInItsColours) {
   }
   EXPECT_GT(magenta, 200);  // about 4 px x 200 px
   EXPECT_GT(green, 100);
-  WritePng("/tmp/pathwarp_render_overlay.png", opt.width, opt.height, rgb);
+  WritePng(testing::LookAtPath("render_overlay.png"), opt.width, opt.height, rgb);
 }
 
 TEST_F(RenderTest, UnknownCameraListsTheValidOnes) {

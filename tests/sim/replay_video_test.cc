@@ -4,7 +4,9 @@
 #include <mujoco/mujoco.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -13,7 +15,9 @@
 
 #include "pathwarp/sim/image_io.h"
 #include "pathwarp/sim/video_writer.h"
+#include "sim/look_at.h"
 #include "sim/synthetic_replay.h"
+#include "tools/temp_dir.h"
 
 namespace pathwarp {
 namespace {
@@ -24,16 +28,11 @@ class ReplayVideoTest : public ::testing::Test {
  protected:
   void SetUp() override {
     replay_ = testing::MakeStraightReplay(46, 30, 0.5);  // 1.5 s
-    dir_ = fs::temp_directory_path() /
-           (std::string("pathwarp_replay_video_test_") +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = tmp_.path();                                  // a fresh folder of this test's own
     opt_.width = 320;
     opt_.height = 240;
     opt_.progress = ProgressMode::kNone;
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   size_t FileCount() const {
     return static_cast<size_t>(
@@ -41,6 +40,7 @@ class ReplayVideoTest : public ::testing::Test {
   }
 
   testing::SyntheticReplay replay_;
+  ::pathwarp::testing::TempDir tmp_;
   fs::path dir_;
   RenderOptions opt_;
 };
@@ -60,7 +60,7 @@ TEST_F(ReplayVideoTest, VideoHasOneFramePerRecordedFrameAndStills) {
   EXPECT_EQ(final_frame.height, 240);
   EXPECT_EQ(FileCount(), 3u);
   // for looking at
-  fs::copy_file(dir_ / "replay_final.png", "/tmp/pathwarp_replay_top_final.png",
+  fs::copy_file(dir_ / "replay_final.png", testing::LookAtPath("replay_top_final.png"),
                 fs::copy_options::overwrite_existing);
 }
 
@@ -116,8 +116,8 @@ TEST_F(ReplayVideoTest, BadInputsAreClearErrorsAndLeaveNoFile) {
   snapshot.snapshot_times_s = {9};
   expect_error(snapshot, mp4, "snapshot time 9 s is outside the recording");
   // a parent that is a regular file (kept outside dir_, which must stay empty)
-  const std::filesystem::path blocker =
-      std::filesystem::temp_directory_path() / ("pathwarp_blocker_" + std::to_string(::getpid()));
+  const ::pathwarp::testing::TempDir other;
+  const std::filesystem::path blocker = other.path() / "blocker";
   std::ofstream(blocker) << "not a folder";
   const std::string unwritable = (blocker / "replay.mp4").string();
   expect_error(opt_, unwritable, unwritable);
@@ -140,17 +140,99 @@ TEST_F(ReplayVideoTest, MissingFolderIsCreated) {
   EXPECT_TRUE(std::filesystem::exists(mp4));
 }
 
+// share of pixels whose colours differ by more than 30 levels in a channel
+double ChangedShare(const RgbImage& a, const RgbImage& b) {
+  EXPECT_EQ(a.rgb.size(), b.rgb.size());
+  size_t changed = 0;
+  for (size_t i = 0; i + 2 < std::min(a.rgb.size(), b.rgb.size()); i += 3) {
+    for (int c = 0; c < 3; ++c) {
+      if (std::abs(int{a.rgb[i + c]} - int{b.rgb[i + c]}) > 30) {
+        ++changed;
+        break;
+      }
+    }
+  }
+  return static_cast<double>(changed) / (a.rgb.size() / 3);
+}
+
+// the tractor's translucent orange over the grey ground (render_test.cc):
+// the share of such pixels and their centroid (fractions of the image)
+struct TractorPixels {
+  double share = 0;
+  double x = 0, y = 0;
+};
+TractorPixels FindTractor(const RgbImage& im) {
+  TractorPixels t;
+  size_t n = 0;
+  for (int y = 0; y < im.height; ++y) {
+    for (int x = 0; x < im.width; ++x) {
+      const unsigned char* p = im.rgb.data() + 3 * (static_cast<size_t>(y) * im.width + x);
+      if (p[0] - p[1] > 45 && p[0] - p[2] > 70 && p[1] >= p[2]) {
+        ++n;
+        t.x += (x + 0.5) / im.width;
+        t.y += (y + 0.5) / im.height;
+      }
+    }
+  }
+  if (n > 0) t.x /= n, t.y /= n;
+  t.share = static_cast<double>(n) / (static_cast<double>(im.width) * im.height);
+  return t;
+}
+
+// share of the pixels of the image's top fifth, right of the overlay's text
+// table, with the sky's light blue (blue well above red)
+double SkyShareOfTopRows(const RgbImage& im) {
+  size_t n = 0, sky = 0;
+  for (int y = 0; y < im.height / 5; ++y) {
+    for (int x = im.width / 3; x < im.width; ++x) {
+      const unsigned char* p = im.rgb.data() + 3 * (static_cast<size_t>(y) * im.width + x);
+      ++n;
+      if (p[2] - p[0] > 20) ++sky;
+    }
+  }
+  return n > 0 ? static_cast<double>(sky) / n : 0;
+}
+
+// a still of each camera: the size asked for, the tractor in view, the chase
+// camera's picture not the top camera's, and a later time not the same
+// picture (the chase camera follows the tractor, the ground moves under it)
 TEST_F(ReplayVideoTest, StillOfOneFrame) {
   const std::string png = (dir_ / "still.png").string();
   opt_.width = 640;
   opt_.height = 480;
   RenderStill(replay_.model.get(), replay_.recording, 1.0, opt_, png);
-  const RgbImage still = ReadPng(png);
-  EXPECT_EQ(still.width, 640);
-  fs::copy_file(png, "/tmp/pathwarp_still_top.png", fs::copy_options::overwrite_existing);
+  const RgbImage top = ReadPng(png);
+  EXPECT_EQ(top.width, 640);
+  EXPECT_EQ(top.height, 480);
+  fs::copy_file(png, testing::LookAtPath("still_top.png"), fs::copy_options::overwrite_existing);
   opt_.camera = "chase";
   RenderStill(replay_.model.get(), replay_.recording, 1.0, opt_, png);
-  fs::copy_file(png, "/tmp/pathwarp_still_chase.png", fs::copy_options::overwrite_existing);
+  const RgbImage chase = ReadPng(png);
+  fs::copy_file(png, testing::LookAtPath("still_chase.png"), fs::copy_options::overwrite_existing);
+  EXPECT_EQ(chase.width, 640);
+  EXPECT_EQ(chase.height, 480);
+  RenderStill(replay_.model.get(), replay_.recording, 0.0, opt_, png);
+  const RgbImage chase_start = ReadPng(png);
+
+  const TractorPixels t_top = FindTractor(top), t_chase = FindTractor(chase);
+  const double differ = ChangedShare(top, chase);
+  std::printf(
+      "stills at 1 s: tractor %.3f of the top view at (%.2f, %.2f), %.3f of the chase "
+      "view at (%.2f, %.2f); %.3f of the pixels differ between them\n",
+      t_top.share, t_top.x, t_top.y, t_chase.share, t_chase.x, t_chase.y, differ);
+  EXPECT_GT(t_top.share, 0.01);
+  EXPECT_GT(t_chase.share, 0.01);
+  // the chase camera, behind and above the tractor, sees it in the middle of
+  // the lower half, and the sky above the horizon (the top camera sees none)
+  EXPECT_NEAR(t_chase.x, 0.5, 0.05);
+  EXPECT_GT(t_chase.y, 0.5);
+  EXPECT_GT(SkyShareOfTopRows(chase), 0.5);
+  EXPECT_LT(SkyShareOfTopRows(top), 0.05);
+  EXPECT_GT(differ, 0.5);
+  // the tractor stays framed as it drives
+  const TractorPixels t_start = FindTractor(chase_start);
+  EXPECT_NEAR(t_start.share, t_chase.share, 0.5 * t_chase.share);
+  EXPECT_NEAR(t_start.x, t_chase.x, 0.05);
 }
 
 TEST(ParseImageSizeTest, ParsesAndRejects) {

@@ -3,11 +3,16 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "tools/temp_dir.h"
 
 namespace pathwarp {
 namespace {
@@ -17,14 +22,8 @@ namespace fs = std::filesystem;
 class VideoWriterTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("pathwarp_video_test_" +
-            std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = tmp_.path();  // a fresh folder of this test's own
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // files in the test folder (to check that nothing is left behind)
   size_t FileCount() const {
@@ -32,6 +31,7 @@ class VideoWriterTest : public ::testing::Test {
         std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
   }
 
+  testing::TempDir tmp_;
   fs::path dir_;
 };
 
@@ -49,6 +49,18 @@ std::vector<unsigned char> Frame(int width, int height, int k) {
   return rgb;
 }
 
+// peak signal-to-noise ratio of `b` against `a` (dB), 8-bit channels
+double Psnr(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double sum = 0;
+  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    const double d = static_cast<double>(a[i]) - b[i];
+    sum += d * d;
+  }
+  const double mse = sum / static_cast<double>(a.size());
+  return mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : 99;
+}
+
 TEST_F(VideoWriterTest, Mp4DecodesToTheFramesWritten) {
   const std::string path = (dir_ / "clip.mp4").string();
   VideoOptions opt;
@@ -63,7 +75,8 @@ TEST_F(VideoWriterTest, Mp4DecodesToTheFramesWritten) {
   ASSERT_TRUE(fs::exists(path));
   EXPECT_EQ(FileCount(), 1u);  // the temporary file is gone
 
-  const VideoInfo info = ProbeVideo(path);
+  std::vector<std::vector<unsigned char>> decoded;
+  const VideoInfo info = ProbeVideo(path, &decoded);
   EXPECT_EQ(info.frames, 40);
   EXPECT_EQ(info.width, 320);
   EXPECT_EQ(info.height, 240);
@@ -71,6 +84,25 @@ TEST_F(VideoWriterTest, Mp4DecodesToTheFramesWritten) {
   EXPECT_EQ(info.pixel_format, "yuv420p");
   EXPECT_NEAR(info.fps, 25, 1e-6);
   EXPECT_NEAR(info.duration_s, 40.0 / 25, 0.05);
+
+  // the pixels: every decoded frame is the one written, in order, within the
+  // loss of 4:2:0 H.264 (above 35 dB), and not its neighbour (the gradient
+  // moves 4 px a frame)
+  ASSERT_EQ(decoded.size(), 40u);
+  double worst = 99, best_neighbour = 0;
+  for (int k = 0; k < 40; ++k) {
+    const double own = Psnr(Frame(opt.width, opt.height, k), decoded[k]);
+    worst = std::min(worst, own);
+    EXPECT_GT(own, 35) << "frame " << k;  // measured 38.4 dB
+    const int other = k == 0 ? 1 : k - 1;
+    const double neighbour = Psnr(Frame(opt.width, opt.height, other), decoded[k]);
+    best_neighbour = std::max(best_neighbour, neighbour);
+    EXPECT_LT(neighbour, own - 3) << "frame " << k << " against frame " << other;
+  }
+  std::printf(
+      "decoded frames: PSNR at least %.1f dB against their own frame, at most %.1f dB "
+      "against a neighbour\n",
+      worst, best_neighbour);
 }
 
 TEST_F(VideoWriterTest, AbandonedWriterLeavesNoFile) {
@@ -86,8 +118,8 @@ TEST_F(VideoWriterTest, AbandonedWriterLeavesNoFile) {
 TEST_F(VideoWriterTest, UnwritablePathNamesTheFile) {
   // a parent that is a regular file cannot be created as a folder (kept
   // outside dir_, which must stay empty)
-  const std::filesystem::path blocker = std::filesystem::temp_directory_path() /
-                                        ("pathwarp_video_blocker_" + std::to_string(::getpid()));
+  const testing::TempDir other;
+  const std::filesystem::path blocker = other.path() / "blocker";
   std::ofstream(blocker) << "not a folder";
   const std::string path = (blocker / "clip.mp4").string();
   try {

@@ -6,6 +6,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace pathwarp {
 
@@ -79,9 +80,13 @@ struct VideoInfo {
   std::string pixel_format;  // e.g. "yuv420p"
 };
 
-// Opens and decodes the first video stream of `path`. Throws
-// std::runtime_error naming the file when it cannot be read or decoded.
-VideoInfo ProbeVideo(const std::string& path);
+// Opens and decodes the first video stream of `path`. When `rgb_frames` is
+// not null it receives every decoded frame in order, converted back to 8-bit
+// RGB (height x width x 3 bytes, top row first, as VideoWriter::AddFrame
+// takes them). Throws std::runtime_error naming the file when it cannot be
+// read or decoded.
+VideoInfo ProbeVideo(const std::string& path,
+                     std::vector<std::vector<unsigned char>>* rgb_frames = nullptr);
 
 }  // namespace pathwarp
 
