@@ -149,7 +149,6 @@ TEST(ContourMapTest, GridCoversObstaclesWithPadding) {
   EXPECT_EQ(map.ny(), 59);   // (25 + 4) / 0.5 + 1
   EXPECT_EQ(map.resolution(), 0.5);
   EXPECT_EQ(map.margin(), 1.5);
-  EXPECT_GE(map.build_time_ms(), 0);
   // the outer two rings of corners are free, so Cost() is continuous at the border
   for (int i = 0; i < map.nx(); ++i) {
     for (int j : {0, 1, map.ny() - 2, map.ny() - 1}) EXPECT_EQ(map.CornerCost(i, j), 0);

@@ -1,11 +1,14 @@
 // The command-line tool as users run it: exit codes, one-line errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tools/temp_dir.h"
 
@@ -98,6 +101,55 @@ TEST(Cli, ReplayOfAMissingPlanIsExitOne) {
   const Result r = RunCli("replay " + (tmp.path() / "none.json").string(), tmp);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("none.json"), std::string::npos) << r.err;
+}
+
+// a plan.json replay cannot use: exit 1, one line on stderr naming the file
+// and the problem, and no output written
+TEST(Cli, ReplayOfABadPlanFileIsOneLineAndExitOne) {
+  testing::TempDir tmp;
+  const Result plan =
+      RunCli("plan " + kScenarios + "car-parallel-park.yaml -o " + tmp.path().string(), tmp);
+  ASSERT_EQ(plan.code, 0) << plan.err;
+  const std::string text = testing::ReadAll((tmp.path() / "plan.json").string());
+  const std::string key = "\"scenario_file\": \"" + kScenarios + "car-parallel-park.yaml\"";
+  ASSERT_NE(text.find(key), std::string::npos) << text;
+  const auto with_scenario_file = [&](const std::string& replacement) {
+    std::string t = text;
+    t.replace(t.find(key), key.size(), replacement);
+    return t;
+  };
+  const std::string folder = (tmp.path() / "a_folder.yaml").string();
+  std::filesystem::create_directories(folder);
+  const std::string broken = tmp.Write("broken.yaml", "name: [unclosed\n");
+
+  struct Case {
+    std::string name, text, extra, expected;
+  };
+  const std::vector<Case> cases = {
+      {"no_scenario_file.json", with_scenario_file("\"scenario_file_was\": \"\""), "",
+       "no_scenario_file.json: scenario_file: missing: the plan does not name its scenario "
+       "file (give --scenario FILE)"},
+      {"missing_scenario.json",
+       with_scenario_file("\"scenario_file\": \"" + (tmp.path() / "gone.yaml").string() + "\""), "",
+       "missing_scenario.json: scenario_file: cannot read the scenario file '"},
+      {"folder_scenario.json", with_scenario_file("\"scenario_file\": \"" + folder + "\""), "",
+       "folder_scenario.json: scenario_file: cannot read the scenario file '" + folder + "'"},
+      {"broken_scenario.json", with_scenario_file("\"scenario_file\": \"" + broken + "\""), "",
+       "broken.yaml"},
+      {"truncated.json", text.substr(0, text.size() / 2), "",
+       "truncated.json: invalid JSON: parse error at line "},
+      {"mismatch.json", text, " --scenario " + kScenarios + "tt-dock-collision.yaml",
+       "mismatch.json: plan does not fit the scenario: "},
+  };
+  for (const Case& c : cases) {
+    const std::string file = tmp.Write(c.name, c.text);
+    const std::string out = (tmp.path() / ("out_" + c.name)).string();
+    const Result r = RunCli("replay " + file + c.extra + " -o " + out, tmp);
+    EXPECT_EQ(r.code, 1) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.name << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.name;
+  }
 }
 
 TEST(Cli, UnknownCommandIsExitOne) {

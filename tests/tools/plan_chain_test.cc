@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 #include "pathwarp/planner/solver.h"
@@ -38,6 +39,21 @@ TEST(PlanChainTest, PlansTheFromScenarioFirst) {
   EXPECT_EQ(plan.coefficients.rows(), 2);
   EXPECT_EQ(plan.coefficients.cols(), 7);
   EXPECT_EQ(plan.states.cols(), 4);
+
+  // next's initial guess is base's plan: the same problem, started from its
+  // solution, converges at once to the same coefficients
+  const Plan base = PlanScenarioFile((dir.path() / "base.yaml").string());
+  ASSERT_EQ(base.summary.status, SolverStatus::kConverged) << base.summary.message;
+  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
+  std::printf("base: %d iterations; next, from base: %d\n", base.summary.iterations,
+              plan.summary.iterations);
+  EXPECT_GT(base.summary.iterations, 1);
+  EXPECT_LE(plan.summary.iterations, 1);
+  EXPECT_LT((plan.coefficients - base.coefficients).cwiseAbs().maxCoeff(),
+            1e-6 * base.coefficients.cwiseAbs().maxCoeff())
+      << "next\n"
+      << plan.coefficients << "\nbase\n"
+      << base.coefficients;
 }
 
 TEST(PlanChainTest, CycleIsAnInputError) {
