@@ -7,15 +7,16 @@
 #include <string>
 #include <vector>
 
+#include "tools/temp_dir.h"
+
 namespace pathwarp {
 namespace {
 
 namespace fs = std::filesystem;
 
 TEST(ImageIoTest, PngRoundTripsExactly) {
-  const fs::path dir = fs::temp_directory_path() / "pathwarp_image_io_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::TempDir tmp;
+  const fs::path& dir = tmp.path();
   const int w = 37, h = 21;  // odd sizes: rows are not padded
   std::vector<unsigned char> rgb(w * h * 3);
   for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<unsigned char>(i * 7 % 251);
@@ -26,13 +27,11 @@ TEST(ImageIoTest, PngRoundTripsExactly) {
   EXPECT_EQ(back.width, w);
   EXPECT_EQ(back.height, h);
   EXPECT_EQ(back.rgb, rgb);
-  fs::remove_all(dir);
 }
 
 TEST(ImageIoTest, ErrorsNameTheFileAndLeaveNothing) {
-  const fs::path dir = fs::temp_directory_path() / "pathwarp_image_io_test_errors";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::TempDir tmp;
+  const fs::path& dir = tmp.path();
   const std::vector<unsigned char> rgb(4 * 4 * 3, 0);
   const std::string unwritable = (dir / "missing" / "still.png").string();
   try {
@@ -44,7 +43,6 @@ TEST(ImageIoTest, ErrorsNameTheFileAndLeaveNothing) {
   EXPECT_THROW(WritePng((dir / "short.png").string(), 5, 4, rgb), std::invalid_argument);
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 0);
   EXPECT_THROW(ReadPng((dir / "none.png").string()), std::runtime_error);
-  fs::remove_all(dir);
 }
 
 }  // namespace

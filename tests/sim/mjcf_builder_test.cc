@@ -17,6 +17,7 @@
 #include "pathwarp/sim/mujoco_model.h"
 #include "planner/test_scenarios.h"
 #include "sim/mujoco_fixture.h"
+#include "tools/temp_dir.h"
 
 namespace pathwarp {
 namespace {
@@ -558,9 +559,8 @@ TEST_F(ObstacleTest, ProbeSitsInsideTheBayWithoutContact) {
 
 TEST_F(ObstacleTest, WrittenFileLoadsInMuJoCosOwnTools) {
   const std::string xml = BuildMjcf(s_);
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("pathwarp_mjcf_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const ::pathwarp::testing::TempDir tmp;
+  const std::filesystem::path& dir = tmp.path();
   const std::filesystem::path file = dir / "model.xml";
   std::ofstream(file) << xml;
   std::string warning;
@@ -573,7 +573,6 @@ TEST_F(ObstacleTest, WrittenFileLoadsInMuJoCosOwnTools) {
                           (dir / "model.mjb").string() + "' > /dev/null 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_TRUE(std::filesystem::exists(dir / "model.mjb"));
-  std::filesystem::remove_all(dir);
 }
 
 // ---------------------------------------------------------------- errors and helpers
