@@ -191,6 +191,14 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) 
         (out.exchange_rounds > 0
              ? " after " + std::to_string(out.exchange_rounds) + " rounds of added samples"
              : "");
+  } else if (out.solver.status != SolverStatus::kConverged && !dense_ok() &&
+             out.exchange_rounds > 0) {
+    // the exchange rounds ran out of iterations or time: say what they were fixing
+    out.solver.message += " in round " + std::to_string(out.exchange_rounds) +
+                          " of added samples (the dense check found " + out.dense.worst +
+                          (out.dense.max_penetration > 0 ? " overlapping by " : " violated by ") +
+                          Num(out.dense.max_violation) + " at t = " + Num(out.dense.worst_time) +
+                          ")";
   }
   out.solver.solve_time_ms = 1e3 * SecondsSince(t0);
   return out;

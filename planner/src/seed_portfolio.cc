@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -113,7 +114,10 @@ Outcome RunSeed(const PathRefiner& refiner, SeedKind kind, const Eigen::VectorXd
         o.attempt.time_ms = 1e3 * SecondsSince(t0);
         return o;
       }
-      o.lambda = FitSearchSeed(r.segments, refiner.model(), s.start, s.goal, integrator.basis());
+      // no segments: the start is already within the goal region
+      o.lambda = r.segments.empty() ? Eigen::VectorXd::Zero(integrator.num_parameters())
+                                    : FitSearchSeed(r.segments, refiner.model(), s.start, s.goal,
+                                                    integrator.basis());
       break;
     }
     case SeedKind::kForwardBack:
@@ -206,10 +210,22 @@ PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedK
   std::atomic<int> best(outcomes[0].attempt.status == SolverStatus::kConverged ? 0 : R);
   if (best.load() == R && R > 1) {
     std::atomic<int> next(1);
+    // an exception in a worker (a bug, or std::bad_alloc) is rethrown here
+    // after every thread has joined
+    std::mutex error_mutex;
+    std::exception_ptr error;
     auto worker = [&] {
       for (int r = next++; r < R; r = next++) {
         if (r > best.load() || left() <= 0) continue;
-        Outcome o = RunSeed(refiner, ranks[r], given, left());
+        Outcome o;
+        try {
+          o = RunSeed(refiner, ranks[r], given, left());
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(error_mutex);
+          if (!error) error = std::current_exception();
+          next = R;  // stop the others too
+          return;
+        }
         if (o.attempt.status == SolverStatus::kConverged) {
           int b = best.load();
           while (r < b && !best.compare_exchange_weak(b, r)) {
@@ -223,6 +239,7 @@ PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedK
     for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
     worker();
     for (std::thread& t : pool) t.join();
+    if (error) std::rethrow_exception(error);
   }
 
   PortfolioResult result;

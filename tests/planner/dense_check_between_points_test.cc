@@ -8,6 +8,7 @@
 
 #include "pathwarp/planner/dense_check.h"
 #include "pathwarp/planner/path_integrator.h"
+#include "pathwarp/planner/path_refiner.h"
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/plan_scenario.h"
 #include "pathwarp/planner/solver.h"
@@ -56,24 +57,46 @@ TEST(DenseCheckBetweenPoints, SteeringPeakBetweenPathPointsEndsStalled) {
 
   // the goal is where the planner's own integration of the guess ends
   s.goal = Eigen::VectorXd::Zero(4);
-  const Plan probe = PlanScenario(s, &guess);
-  ASSERT_EQ(probe.states.rows(), 11);  // path points x states
-  s.goal = probe.states.row(10).transpose();
-  // the steering at the path points is zero (within the limit)
-  EXPECT_LT(probe.states.col(2).cwiseAbs().maxCoeff(), 1e-9) << probe.states.col(2).transpose();
+  Eigen::VectorXd lambda(guess.size());
+  for (int i = 0; i < guess.rows(); ++i)
+    lambda.segment(i * guess.cols(), guess.cols()) = guess.row(i).transpose();
+  {
+    const PathRefiner probe(s);
+    PathData d = probe.integrator().CreateData(/*sensitivity=*/false);
+    probe.integrator().Integrate(s.start, lambda, &d);
+    ASSERT_EQ(d.states.cols(), 11);  // states x path points
+    s.goal = d.states.col(10);
+    // the steering at the path points is zero (within the limit)
+    EXPECT_LT(d.states.row(2).cwiseAbs().maxCoeff(), 1e-9) << d.states.row(2);
+  }
 
-  const Plan plan = PlanScenario(s, &guess);
-  EXPECT_EQ(plan.summary.status, SolverStatus::kStalled) << plan.summary.message;
-  EXPECT_EQ(plan.summary.iterations, 0);
-  EXPECT_NE(plan.summary.message.find("converged at the path points, but the dense check found "
-                                      "steering violated by"),
+  // the refinement alone, without added samples: converged at the path
+  // points, downgraded by the dense check
+  RefineOptions no_exchange;
+  no_exchange.exchange_rounds = 0;
+  const PathRefiner refiner(s, no_exchange);
+  const RefineSummary r = refiner.Refine(&lambda, 10);
+  EXPECT_EQ(r.solver.status, SolverStatus::kStalled) << r.solver.message;
+  EXPECT_EQ(r.solver.iterations, 0);
+  EXPECT_NE(r.solver.message.find("converged at the path points, but the dense check found "
+                                  "steering violated by"),
             std::string::npos)
-      << plan.summary.message;
+      << r.solver.message;
   // the excursion is the dense check's: the peak beyond the limit (35 - 20
   // deg) as sampled 10 times per path interval, 35 sin(72 deg) - 20 deg
-  EXPECT_NEAR(plan.summary.max_violation, testing::Deg(35 * std::sin(testing::Deg(72)) - 20),
+  EXPECT_NEAR(r.solver.max_violation, testing::Deg(35 * std::sin(testing::Deg(72)) - 20),
               1e-4);  // integrated
-  EXPECT_LE(plan.summary.max_violation, testing::Deg(15));
+  EXPECT_LE(r.solver.max_violation, testing::Deg(15));
+
+  // the whole planner never reports the given guess converged: its attempt
+  // names the dense check's finding
+  const Plan plan = PlanScenario(s, &guess);
+  ASSERT_FALSE(plan.attempts.empty());
+  EXPECT_EQ(plan.attempts[0].seed, "given");
+  EXPECT_NE(plan.attempts[0].status, SolverStatus::kConverged);
+  EXPECT_NE(plan.attempts[0].message.find("dense check found steering violated by"),
+            std::string::npos)
+      << plan.attempts[0].message;
 
   // with the peak below the limit the same plan converges
   s.limits.steering = testing::Deg(40);
@@ -119,14 +142,19 @@ TEST(DenseCheckBetweenPoints, ThinObstacleBetweenPathPointsIsFoundOnlyByTheDense
   EXPECT_GT(dense.worst_time, 0.5);
   EXPECT_LT(dense.worst_time, 0.6);
 
-  // the planner: converged at the path points, stalled by the dense check
+  // the planner: the guess satisfies every path point, but it is never
+  // reported converged: with no Newton iteration allowed, the dense check's
+  // violation cannot be removed (path_refiner_test covers the downgrade and
+  // the exchange rounds that fix it when iterations are allowed)
   s.planner.max_iterations = 0;
   const Eigen::MatrixXd guess = Eigen::Map<const Eigen::MatrixXd>(lambda.data(), M, 2).transpose();
   const Plan plan = PlanScenario(s, &guess);
-  EXPECT_EQ(plan.summary.status, SolverStatus::kStalled) << plan.summary.message;
-  EXPECT_NE(plan.summary.message.find("dense check found tractor x obstacles[0]"),
-            std::string::npos)
+  EXPECT_NE(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
+  EXPECT_EQ(plan.summary.message.rfind("no seed converged: given: ", 0), 0u)
       << plan.summary.message;
+  ASSERT_FALSE(plan.attempts.empty());
+  EXPECT_EQ(plan.attempts[0].seed, "given");
+  EXPECT_NE(plan.attempts[0].status, SolverStatus::kConverged);
 }
 
 }  // namespace
