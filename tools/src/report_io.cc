@@ -115,6 +115,15 @@ std::string ReportToJson(const ReplayReport& r, const std::string& plan_path,
   limits["hitch_limit_active_s"] = Number(l.hitch_limit_active_s);
   j["limits"] = limits;
 
+  // clearance_monitor.h: null without obstacles
+  const ClearanceFigures& cl = r.clearance;
+  Json clearance;
+  clearance["min_m"] = Number(cl.min_m);
+  clearance["body"] = cl.min_m ? Json(cl.body) : Json(nullptr);
+  clearance["obstacle"] = cl.min_m ? Json(cl.obstacle) : Json(nullptr);
+  clearance["time_s"] = cl.min_m ? Number(cl.time_s) : Json(nullptr);
+  j["clearance"] = clearance;
+
   Json checks = Json::array();
   for (const ReplayCheck& check : r.checks) {
     Json cj;

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/sim/mjcf_builder.h"
+#include "pathwarp/sim/model_error.h"
 #include "pathwarp/sim/recording.h"
 #include "pathwarp/sim/tracking_controller.h"
 #include "pathwarp/sim/wheel_commands.h"
@@ -135,6 +137,15 @@ struct LimitFigures {
   std::string worst_steer_joint;  // joint of the largest commanded angle
 };
 
+// Distance from the simulated body outlines (the scenario's body rectangles
+// at the simulated poses) to the obstacle polygons, smallest over the run.
+struct ClearanceFigures {
+  std::optional<double> min_m;  // 0 when a body overlaps an obstacle; unset without obstacles
+  std::string body;             // "tractor", "trailer1", ...: the closest body
+  int obstacle = -1;            // index into the scenario's obstacles
+  double time_s = 0;            // since the plan started
+};
+
 // The open-loop figures reported next to a tracking replay.
 struct OpenLoopFigures {
   bool feasible = false;
@@ -157,6 +168,7 @@ struct ReplayReport {
   SlipFigures slip;
   CollisionFigures collisions;
   LimitFigures limits;
+  ClearanceFigures clearance;
   std::vector<ReplayCheck> checks;
   std::string warnings;  // DescribeWarnings and other instabilities; "" when none
   std::optional<OpenLoopFigures> open_loop;
@@ -175,6 +187,33 @@ struct ReplayReport {
 // vehicle; std::runtime_error when MuJoCo cannot load the model.
 ReplayReport Replay(const Scenario& scenario, const Plan& plan, const ReplayOptions& options = {},
                     ReplayRecording* recording = nullptr);
+
+namespace internal {
+struct ReplaySetup;  // replay.cc
+}  // namespace internal
+
+// The same prepared once for many replays of one plan (validation): the
+// nominal model, the reference, its wheel commands and the controller's
+// gains are built by the constructor (which throws like Replay); Run may
+// then be called concurrently from several threads.
+class Replayer {
+ public:
+  Replayer(const Scenario& scenario, const Plan& plan, const ReplayOptions& options = {});
+  ~Replayer();
+  Replayer(const Replayer&) = delete;
+  Replayer& operator=(const Replayer&) = delete;
+
+  // One replay as Replay does it, of the nominal model when `error` is null,
+  // otherwise of a model built with `error` (model_error.h; throws
+  // std::invalid_argument when it is not valid for the vehicle).
+  ReplayReport Run(const ModelError* error = nullptr, ReplayRecording* recording = nullptr) const;
+
+  // the controller used ("tracking" or "open-loop")
+  const std::string& controller() const;
+
+ private:
+  std::unique_ptr<internal::ReplaySetup> setup_;
+};
 
 }  // namespace pathwarp
 

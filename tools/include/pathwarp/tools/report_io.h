@@ -28,7 +28,8 @@ inline constexpr const char* kReportFormat = "pathwarp-replay/1";
 // first_time_s, max_penetration_m}], ground_contact_steps,
 // ground_contact_geoms []}, limits {max_steering_deg, max_jackknife_deg,
 // max_wheel_steer_deg, max_commanded_wheel_steer_deg, steer_range_deg,
-// hitch_range_deg, steer_limit_active_s, hitch_limit_active_s}, checks
+// hitch_range_deg, steer_limit_active_s, hitch_limit_active_s}, clearance
+// {min_m, body, obstacle, time_s} (all null without obstacles), checks
 // [{name, passed, value, threshold, message}], warnings, and open_loop
 // {feasible, max_position_error_m, rms_position_error_m,
 // final_position_error_m, final_heading_error_deg, max_heading_error_deg,

@@ -1,0 +1,29 @@
+#include "pathwarp/sim/frame_recorder.h"
+
+#include <utility>
+
+namespace pathwarp {
+
+FrameRecorder::FrameRecorder(const ReplayContext& context, double fps,
+                             const TrackingMonitor* tracking, ReplayRecording* recording)
+    : c_(context), fps_(fps), tracking_(tracking), recording_(recording) {
+  recording_->fps = fps;
+  recording_->frames.clear();
+}
+
+void FrameRecorder::Measure(const ReplayStep& step) {
+  const double time = step.step * c_.dt;
+  if (time < next_frame_ - 1e-9) return;
+  const mjData* d = step.d;
+  RecordedFrame frame;
+  frame.time_s = time;
+  frame.qpos.assign(d->qpos, d->qpos + c_.m->nq);
+  frame.position_error_m = tracking_->position_error();
+  for (int a : c_.ids->axle_sites) {
+    frame.axles.emplace_back(d->site_xpos[3 * a], d->site_xpos[3 * a + 1]);
+  }
+  recording_->frames.push_back(std::move(frame));
+  next_frame_ += 1.0 / fps_;
+}
+
+}  // namespace pathwarp
