@@ -42,3 +42,18 @@ planner:
     - {until: 1.0, speed: -150, steering_rate: 0}
 simulation:
   max_speed: 0.5
+validation:                  # pathwarp validate: what the real vehicle may differ in
+  samples: 1000
+  seed: 1
+  min_success: 0.99
+  perturbations:
+    friction: {uniform: [0.6, 1.0]}
+    mass_scale: {normal: [1, 0.1]}          # each body drawn independently
+    inertia_scale: {normal: [1, 0.1]}
+    hitch_offset_error: {normal: [0, 0.1]}  # in
+    wheel_radius_error: {normal: [0, 0.005]}
+    steering_bias: {normal: [0, 0.2]}       # deg
+    steering_gain_error: {normal: [0, 0.01]}
+    actuator_delay: {uniform: [0, 0.02]}    # s
+    start_error: {x: {normal: [0, 0.2]}, y: {normal: [0, 0.2]}, heading: {normal: [0, 0.2]}}
+    feedback_noise: {position: 0.02, heading: 0.05}

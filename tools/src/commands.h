@@ -35,6 +35,12 @@ Command AddReplayCommand(CLI::App& app);
 // pathwarp batch PATH... [-j N] [-o DIR] [--baseline FILE] [--update-baseline]
 Command AddBatchCommand(CLI::App& app);
 
+// pathwarp validate PLAN.json [--samples N] [--seed S] [-j J] [-o DIR] [--shard I/N]
+Command AddValidateCommand(CLI::App& app);
+
+// pathwarp merge DIR... [-o DIR]
+Command AddMergeCommand(CLI::App& app);
+
 }  // namespace pathwarp::cli
 
 #endif  // PATHWARP_TOOLS_SRC_COMMANDS_H_

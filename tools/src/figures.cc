@@ -993,4 +993,195 @@ void WritePlanFigures(const Scenario& scenario, const Plan& plan, const std::str
   WriteFileAtomically((base / "angles.png").string(), angles.png);
 }
 
+// ---------------------------------------------------------------------------
+// validation figures
+
+RenderedFigure RenderHistogramsFigure(const std::string& title, const std::string& subtitle,
+                                      const std::vector<HistogramPanel>& panels,
+                                      const FigureOptions& options) {
+  if (const std::string problem = options.Validate(); !problem.empty()) {
+    throw std::invalid_argument("FigureOptions: " + problem);
+  }
+  if (panels.empty()) throw std::invalid_argument("RenderHistogramsFigure: no panels");
+  constexpr int kBins = 20;
+  const FigureColor bar{0.25, 0.45, 0.75};
+  return Render(
+      [&](cairo_t* cr) {
+        Layout layout(options);
+        FillBackground(cr);
+        DrawTitle(cr, title, subtitle, options, layout);
+        const double gap = 30 * layout.u;
+        const double panel_w =
+            (options.width - layout.left - 20 * layout.u - gap * (panels.size() - 1)) /
+            panels.size();
+        for (size_t p = 0; p < panels.size(); ++p) {
+          const HistogramPanel& panel = panels[p];
+          std::vector<double> v;
+          for (double x : panel.values) {
+            if (std::isfinite(x)) v.push_back(x);
+          }
+          double lo = 0, hi = 1;
+          if (!v.empty()) {
+            lo = std::min(0.0, *std::min_element(v.begin(), v.end()));
+            hi = *std::max_element(v.begin(), v.end());
+          }
+          if (panel.threshold) hi = std::max(hi, *panel.threshold * 1.05);
+          if (!(hi > lo)) hi = lo + 1;
+          std::vector<int> counts(kBins, 0);
+          for (double x : v) {
+            const int b = std::clamp(static_cast<int>((x - lo) / (hi - lo) * kBins), 0, kBins - 1);
+            ++counts[b];
+          }
+          const int peak = std::max(1, *std::max_element(counts.begin(), counts.end()));
+          Frame f;
+          f.left = layout.left + p * (panel_w + gap);
+          f.top = layout.top;
+          f.width = panel_w;
+          f.height = options.height - layout.top - layout.bottom;
+          f.x0 = lo;
+          f.x1 = hi;
+          f.y0 = 0;
+          f.y1 = peak * 1.1;
+          const double x_step = NiceStep(hi - lo, 4), y_step = NiceStep(f.y1, 5);
+          DrawGrid(cr, f, x_step, y_step, layout);
+          SetColor(cr, bar, 0.85);
+          for (int b = 0; b < kBins; ++b) {
+            if (counts[b] == 0) continue;
+            const double x0 = lo + (hi - lo) * b / kBins, x1 = lo + (hi - lo) * (b + 1) / kBins;
+            cairo_rectangle(cr, f.X(x0), f.Y(counts[b]), f.X(x1) - f.X(x0),
+                            f.Y(0) - f.Y(counts[b]));
+          }
+          cairo_fill(cr);
+          if (panel.threshold) {
+            cairo_save(cr);
+            SetColor(cr, kGoalColor);
+            const double dash = 6 * layout.u;
+            cairo_set_dash(cr, &dash, 1, 0);
+            cairo_set_line_width(cr, 1.5 * layout.u);
+            cairo_move_to(cr, f.X(*panel.threshold), f.top);
+            cairo_line_to(cr, f.X(*panel.threshold), f.bottom());
+            cairo_stroke(cr);
+            cairo_restore(cr);
+          }
+          DrawAxes(cr, f, x_step, y_step, panel.x_label, p == 0 ? "samples" : "", layout);
+        }
+      },
+      options, "histograms figure");
+}
+
+RenderedFigure RenderTracesFigure(const Scenario& scenario, const Plan& plan,
+                                  const std::vector<std::vector<Eigen::Vector2d>>& traces,
+                                  const std::vector<bool>& feasible, const std::string& subtitle,
+                                  const FigureOptions& options) {
+  CheckInput(scenario, plan, options);
+  if (feasible.size() != traces.size()) {
+    throw std::invalid_argument("RenderTracesFigure: one feasible flag per trace expected");
+  }
+  PathFigureData d = ComputePathData(scenario, plan, options);
+  for (const auto& trace : traces) {
+    for (const Eigen::Vector2d& q : trace) {
+      if (q.allFinite()) d.frame.extend(q);
+    }
+  }
+  const FigureColor ok{0.20, 0.40, 0.80}, bad{0.85, 0.10, 0.10};
+  return Render(
+      [&](cairo_t* cr) {
+        Layout layout(options);
+        FillBackground(cr);
+        const std::vector<LegendEntry> entries = {
+            {"plan",
+             [&](cairo_t* c, double x, double y, double w, double h) {
+               SetColor(c, kText);
+               cairo_set_line_width(c, 0.8 * layout.u);
+               const double dash[] = {4 * layout.u, 3 * layout.u};
+               cairo_set_dash(c, dash, 2, 0);
+               cairo_move_to(c, x, y + h / 2);
+               cairo_line_to(c, x + w, y + h / 2);
+               cairo_stroke(c);
+               cairo_set_dash(c, nullptr, 0, 0);
+             }},
+            {"feasible sample",
+             [&](cairo_t* c, double x, double y, double w, double h) {
+               SetColor(c, ok);
+               cairo_set_line_width(c, 2 * layout.u);
+               cairo_move_to(c, x, y + h / 2);
+               cairo_line_to(c, x + w, y + h / 2);
+               cairo_stroke(c);
+             }},
+            {"infeasible sample", [&](cairo_t* c, double x, double y, double w, double h) {
+               SetColor(c, bad);
+               cairo_set_line_width(c, 2 * layout.u);
+               cairo_move_to(c, x, y + h / 2);
+               cairo_line_to(c, x + w, y + h / 2);
+               cairo_stroke(c);
+             }}};
+        FitLegend(cr, entries, options, &layout);
+        DrawTitle(cr, ScenarioName(scenario, plan) + ": sampled traces", subtitle, options, layout);
+        Frame f = EqualAspectFrame(layout.PlotArea(options), d.frame);
+        const double step = NiceStep(std::max(f.x1 - f.x0, f.y1 - f.y0), 8);
+        DrawGrid(cr, f, step, step, layout);
+        cairo_save(cr);
+        cairo_rectangle(cr, f.left, f.top, f.width, f.height);
+        cairo_clip(cr);
+        for (const Polygon& obstacle : scenario.obstacles) {
+          if (obstacle.size() < 3) continue;
+          PolygonPath(cr, f, obstacle);
+          SetColor(cr, kObstacleFill);
+          cairo_fill_preserve(cr);
+          SetColor(cr, kObstacleEdge);
+          cairo_set_line_width(cr, 1.5 * layout.u);
+          cairo_stroke(cr);
+        }
+        // feasible first, the infeasible ones on top
+        for (int pass = 0; pass < 2; ++pass) {
+          for (size_t i = 0; i < traces.size(); ++i) {
+            if (feasible[i] != (pass == 0) || traces[i].size() < 2) continue;
+            SetColor(cr, pass == 0 ? ok : bad, pass == 0 ? 0.35 : 0.8);
+            cairo_set_line_width(cr, 2.5 * layout.u);
+            bool first = true;
+            for (const Eigen::Vector2d& q : traces[i]) {
+              if (!q.allFinite()) continue;
+              if (first) {
+                cairo_move_to(cr, f.X(q.x()), f.Y(q.y()));
+              } else {
+                cairo_line_to(cr, f.X(q.x()), f.Y(q.y()));
+              }
+              first = false;
+            }
+            cairo_stroke(cr);
+          }
+        }
+        // the plan's tractor trace: thin and dashed, so that the samples
+        // (often within millimetres of it) show on both sides
+        SetColor(cr, kText);
+        cairo_set_line_width(cr, 0.8 * layout.u);
+        const double dash[] = {4 * layout.u, 3 * layout.u};
+        cairo_set_dash(cr, dash, 2, 0);
+        bool first = true;
+        for (int i = 0; i < plan.states.rows(); ++i) {
+          const double x = plan.states(i, 0), y = plan.states(i, 1);
+          if (!std::isfinite(x) || !std::isfinite(y)) continue;
+          if (first) {
+            cairo_move_to(cr, f.X(x), f.Y(y));
+          } else {
+            cairo_line_to(cr, f.X(x), f.Y(y));
+          }
+          first = false;
+        }
+        cairo_stroke(cr);
+        cairo_set_dash(cr, nullptr, 0, 0);
+        for (const auto& [color, state] :
+             {std::pair{kStartColor, &scenario.start}, std::pair{kGoalColor, &scenario.goal}}) {
+          SetColor(cr, color);
+          cairo_arc(cr, f.X((*state)[0]), f.Y((*state)[1]), 5 * layout.u, 0, 2 * kPi);
+          cairo_fill(cr);
+        }
+        cairo_restore(cr);
+        DrawAxes(cr, f, step, step, std::string("x (") + LengthUnitName(scenario.units) + ")",
+                 std::string("y (") + LengthUnitName(scenario.units) + ")", layout);
+        DrawLegend(cr, f, entries, "", layout);
+      },
+      options, "traces figure");
+}
+
 }  // namespace pathwarp

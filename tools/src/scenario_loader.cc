@@ -125,6 +125,18 @@ class Loader {
   void LoadInitialGuess(const YAML::Node& node, const VehicleGeometry& vehicle, Scenario* scenario);
   void LoadSimulation(const YAML::Node& node, SimulationSettings* simulation);
   void LoadEnvironment(const YAML::Node& node, EnvironmentSettings* environment);
+  // validation: (Monte Carlo under model error)
+  void LoadValidation(const YAML::Node& node, const VehicleGeometry& vehicle,
+                      ValidationSettings* validation);
+  // a number, {uniform: [lo, hi]} or {normal: [mean, sd]}, times `scale`;
+  // values (bounds, the mean) must lie above `min` (at or above when
+  // `min_inclusive`)
+  Distribution LoadDistribution(const YAML::Node& node, const std::string& key, double scale,
+                                double min, bool min_inclusive);
+  // one distribution for all `count` items, or a list of `count`
+  std::vector<Distribution> LoadDistributions(const YAML::Node& node, const std::string& key,
+                                              size_t count, const std::string& what, double min,
+                                              bool min_inclusive);
   // checks the mesh files import; appends the environment's footprint to the obstacles
   void LoadMeshes(Scenario* scenario);
   void CheckGuessPlan(const Scenario& scenario);
@@ -534,6 +546,142 @@ void Loader::LoadEnvironment(const YAML::Node& node, EnvironmentSettings* enviro
   }
 }
 
+Distribution Loader::LoadDistribution(const YAML::Node& node, const std::string& key, double scale,
+                                      double min, bool min_inclusive) {
+  const auto in_range = [&](double v) { return min_inclusive ? v >= min : v > min; };
+  const std::string range =
+      std::isinf(min) ? "" : std::string(min_inclusive ? " >= " : " > ") + FormatNumber(min);
+  Distribution dist;
+  if (node.IsScalar()) {
+    dist.a = Number(node, key);
+    if (!in_range(dist.a)) Fail(node, key, "expected a number" + range + ", got " + Describe(node));
+    dist.a *= scale;
+    return dist;
+  }
+  if (!node.IsMap() || node.size() != 1) {
+    Fail(node, key,
+         "expected a number, {uniform: [lo, hi]} or {normal: [mean, sd]}, got " + Describe(node));
+  }
+  const Map m = OpenMap(node, key, {"uniform", "normal"});
+  if (m.Has("uniform")) {
+    const std::string k = Join(key, "uniform");
+    const std::vector<double> v = Numbers(m.Get("uniform"), k, 2, "numbers [lo, hi]", false);
+    if (!in_range(v[0]) || !in_range(v[1])) {
+      Fail(m.Get("uniform"), k, "expected bounds" + range + ", got " + Describe(m.Get("uniform")));
+    }
+    if (v[1] < v[0]) {
+      Fail(m.Get("uniform"), k,
+           "expected lo <= hi, got [" + FormatNumber(v[0]) + ", " + FormatNumber(v[1]) + "]");
+    }
+    dist.kind = Distribution::Kind::kUniform;
+    dist.a = v[0] * scale;
+    dist.b = v[1] * scale;
+  } else {
+    const std::string k = Join(key, "normal");
+    const std::vector<double> v = Numbers(m.Get("normal"), k, 2, "numbers [mean, sd]", false);
+    if (!in_range(v[0])) Fail(m.Get("normal"), k, "expected a mean" + range);
+    if (v[1] < 0) {
+      Fail(m.Get("normal"), k, "expected a standard deviation >= 0, got " + FormatNumber(v[1]));
+    }
+    dist.kind = Distribution::Kind::kNormal;
+    dist.a = v[0] * scale;
+    dist.b = v[1] * scale;
+  }
+  return dist;
+}
+
+std::vector<Distribution> Loader::LoadDistributions(const YAML::Node& node, const std::string& key,
+                                                    size_t count, const std::string& what,
+                                                    double min, bool min_inclusive) {
+  if (!node.IsSequence()) {
+    return std::vector<Distribution>(count, LoadDistribution(node, key, 1, min, min_inclusive));
+  }
+  const std::vector<YAML::Node> items = List(node, key);
+  if (items.size() != count) {
+    Fail(node, key,
+         "expected one distribution for all or " + std::to_string(count) + " (" + what +
+             "), got a list of " + std::to_string(items.size()));
+  }
+  std::vector<Distribution> dists;
+  for (size_t i = 0; i < items.size(); ++i) {
+    dists.push_back(LoadDistribution(items[i], Index(key, i), 1, min, min_inclusive));
+  }
+  return dists;
+}
+
+void Loader::LoadValidation(const YAML::Node& node, const VehicleGeometry& vehicle,
+                            ValidationSettings* validation) {
+  const Map m = OpenMap(node, "validation", {"samples", "seed", "min_success", "perturbations"});
+  ValidationSettings& v = *validation;
+  if (m.Has("samples")) v.samples = Integer(m.Get("samples"), "validation.samples", 1);
+  if (m.Has("seed")) v.seed = static_cast<uint64_t>(Integer(m.Get("seed"), "validation.seed", 0));
+  if (m.Has("min_success")) {
+    v.min_success = Number(m.Get("min_success"), "validation.min_success");
+    if (v.min_success < 0 || v.min_success > 1) {
+      Fail(m.Get("min_success"), "validation.min_success",
+           "expected a probability in [0, 1], got " + Describe(m.Get("min_success")));
+    }
+  }
+  if (!m.Has("perturbations")) return;
+  const std::string key = "validation.perturbations";
+  const Map p = OpenMap(
+      m.Get("perturbations"), key,
+      {"friction", "mass_scale", "inertia_scale", "hitch_offset_error", "wheel_radius_error",
+       "steering_bias", "steering_gain_error", "actuator_delay", "start_error", "feedback_noise"});
+  const double inf = std::numeric_limits<double>::infinity();
+  const size_t bodies = 1 + vehicle.trailers.size();
+  const auto one = [&](const char* name, double scale, double min, bool inclusive) {
+    return LoadDistribution(p.Get(name), Join(key, name), scale, min, inclusive);
+  };
+  if (p.Has("friction")) v.friction = one("friction", 1, 0, false);
+  if (p.Has("mass_scale")) {
+    v.mass_scale = LoadDistributions(p.Get("mass_scale"), Join(key, "mass_scale"), bodies,
+                                     "one per body, tractor first", 0, false);
+  }
+  if (p.Has("inertia_scale")) {
+    v.inertia_scale = LoadDistributions(p.Get("inertia_scale"), Join(key, "inertia_scale"), bodies,
+                                        "one per body, tractor first", 0, false);
+  }
+  if (p.Has("wheel_radius_error")) {
+    v.wheel_radius_error =
+        LoadDistributions(p.Get("wheel_radius_error"), Join(key, "wheel_radius_error"), bodies,
+                          "one per body, tractor first", -1, false);
+  }
+  if (p.Has("hitch_offset_error")) {
+    if (vehicle.trailers.empty()) {
+      Fail(p.Get("hitch_offset_error"), Join(key, "hitch_offset_error"),
+           "the vehicle has no trailers");
+    }
+    v.hitch_offset_error =
+        LoadDistributions(p.Get("hitch_offset_error"), Join(key, "hitch_offset_error"),
+                          vehicle.trailers.size(), "one per trailer", -inf, false);
+  }
+  if (p.Has("steering_bias")) v.steering_bias = one("steering_bias", kRadPerDeg, -inf, false);
+  if (p.Has("steering_gain_error"))
+    v.steering_gain_error = one("steering_gain_error", 1, -1, false);
+  if (p.Has("actuator_delay")) v.actuator_delay = one("actuator_delay", 1, 0, true);
+  if (p.Has("start_error")) {
+    const std::string k = Join(key, "start_error");
+    const Map s = OpenMap(p.Get("start_error"), k, {"x", "y", "heading"});
+    if (s.Has("x")) v.start_x = LoadDistribution(s.Get("x"), Join(k, "x"), 1, -inf, false);
+    if (s.Has("y")) v.start_y = LoadDistribution(s.Get("y"), Join(k, "y"), 1, -inf, false);
+    if (s.Has("heading")) {
+      v.start_heading =
+          LoadDistribution(s.Get("heading"), Join(k, "heading"), kRadPerDeg, -inf, false);
+    }
+  }
+  if (p.Has("feedback_noise")) {
+    const std::string k = Join(key, "feedback_noise");
+    const Map s = OpenMap(p.Get("feedback_noise"), k, {"position", "heading"});
+    if (s.Has("position")) {
+      v.feedback_position_noise = NonNegative(s.Get("position"), Join(k, "position"));
+    }
+    if (s.Has("heading")) {
+      v.feedback_heading_noise = NonNegative(s.Get("heading"), Join(k, "heading")) * kRadPerDeg;
+    }
+  }
+}
+
 void Loader::LoadMeshes(Scenario* s) {
 #ifdef PATHWARP_HAVE_SIM
   // vehicle meshes: readable and usable (they are only placed in the MuJoCo model)
@@ -605,9 +753,10 @@ Scenario Loader::Load() {
     throw InputError(path_, "", "expected a mapping at the top level, got " + Describe(root),
                      LineOf(root));
   }
-  const Map top = OpenMap(root, "",
-                          {"name", "units", "vehicle", "start", "goal", "limits", "obstacles",
-                           "collision_points", "planner", "simulation", "environment"});
+  const Map top =
+      OpenMap(root, "",
+              {"name", "units", "vehicle", "start", "goal", "limits", "obstacles",
+               "collision_points", "planner", "simulation", "environment", "validation"});
 
   Scenario s;
   s.source_path = path_;
@@ -647,6 +796,7 @@ Scenario Loader::Load() {
   if (top.Has("planner")) LoadPlanner(top.Get("planner"), s.vehicle, &s);
   if (top.Has("simulation")) LoadSimulation(top.Get("simulation"), &s.simulation);
   if (top.Has("environment")) LoadEnvironment(top.Get("environment"), &s.environment);
+  if (top.Has("validation")) LoadValidation(top.Get("validation"), s.vehicle, &s.validation);
   LoadMeshes(&s);
 
   // semantic checks, then the plan named as initial guess

@@ -6,6 +6,7 @@
 #define PATHWARP_PLANNER_SCENARIO_H_
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -110,6 +111,36 @@ struct EnvironmentSettings {
   std::string up = "z";  // the mesh's up axis: x, y or z (+ or - prefix allowed)
 };
 
+// One perturbation's distribution (validation): a fixed value, uniform in
+// [a, b], or normal with mean a and standard deviation b. Samples of a
+// normal are clipped to the quantity's valid range (docs/scenario-format.md).
+struct Distribution {
+  enum class Kind { kFixed, kUniform, kNormal };
+  Kind kind = Kind::kFixed;
+  double a = 0, b = 0;
+};
+
+// Monte Carlo validation under model error (`pathwarp validate`): what may
+// differ between the real vehicle and the planner's. Absent perturbations do
+// not vary. Lengths in the scenario's units, angles in radians, times in s.
+struct ValidationSettings {
+  int samples = 100;  // default of --samples
+  uint64_t seed = 1;  // default of --seed
+  double min_success = 0.95;
+  std::optional<Distribution> friction;  // tyre friction coefficient (absolute)
+  // per body (tractor first): one distribution for every body, drawn
+  // independently, or one per body
+  std::vector<Distribution> mass_scale, inertia_scale;
+  std::vector<Distribution> wheel_radius_error;     // relative
+  std::vector<Distribution> hitch_offset_error;     // per trailer (one for all, or one each)
+  std::optional<Distribution> steering_bias;        // rad
+  std::optional<Distribution> steering_gain_error;  // relative
+  std::optional<Distribution> actuator_delay;       // s
+  std::optional<Distribution> start_x, start_y, start_heading;
+  double feedback_position_noise = 0;  // standard deviation, scenario units
+  double feedback_heading_noise = 0;   // rad
+};
+
 struct Scenario {
   std::string name;
   std::string source_path;  // file it was read from (for messages); may be empty
@@ -125,6 +156,7 @@ struct Scenario {
   int collision_points = 28;
   PlannerSettings planner;
   SimulationSettings simulation;
+  ValidationSettings validation;
 };
 
 }  // namespace pathwarp

@@ -5,7 +5,10 @@
 #ifndef PATHWARP_TOOLS_FIGURES_H_
 #define PATHWARP_TOOLS_FIGURES_H_
 
+#include <Eigen/Core>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/scenario.h"
@@ -71,6 +74,30 @@ RenderedFigure RenderAnglesFigure(const Scenario& scenario, const Plan& plan,
 // the Render functions for bad input.
 void WritePlanFigures(const Scenario& scenario, const Plan& plan, const std::string& dir,
                       const FigureOptions& options = {});
+
+// One panel of RenderHistogramsFigure: the values' histogram (non-finite
+// values left out) with an optional threshold drawn as a dashed red line.
+struct HistogramPanel {
+  std::string x_label;
+  std::vector<double> values;
+  std::optional<double> threshold;
+};
+
+// Histograms side by side (validation statistics), 20 bins each over the
+// values' range (and the threshold's). Throws std::invalid_argument for
+// invalid options or no panels, std::runtime_error when cairo fails.
+RenderedFigure RenderHistogramsFigure(const std::string& title, const std::string& subtitle,
+                                      const std::vector<HistogramPanel>& panels,
+                                      const FigureOptions& options = {});
+
+// The top view with many driven traces (scenario units): obstacles, the
+// plan's tractor trace, each trace thin and translucent (blue, red where
+// `feasible` is false), start and goal positions. Same preconditions as
+// RenderPathFigure; feasible.size() == traces.size().
+RenderedFigure RenderTracesFigure(const Scenario& scenario, const Plan& plan,
+                                  const std::vector<std::vector<Eigen::Vector2d>>& traces,
+                                  const std::vector<bool>& feasible, const std::string& subtitle,
+                                  const FigureOptions& options = {});
 
 }  // namespace pathwarp
 
