@@ -260,6 +260,23 @@ TEST(RunValidation, SameNumbersWhateverTheThreadsAndShards) {
   EXPECT_THROW(MergeValidationRuns(twice, paths), InputError);
 }
 
+// the scenario's nominal validation block (scenarios/tt-dock-collision.yaml):
+// at least 99 % of its samples replay feasibly
+TEST(RunValidation, NominalDistributionOfTheDockingPlanSucceeds) {
+  const Docking& d = GetDocking();
+  ASSERT_TRUE(d.scenario.validation.friction) << "the scenario has no validation block";
+  ValidationOptions o;
+  o.samples = 100;
+  o.seed = d.scenario.validation.seed;
+  o.jobs = 2;
+  const ValidationRun run = RunValidation(d.scenario, d.plan, "plan.json", o);
+  const ValidationSummary s = Summarize(run);
+  EXPECT_EQ(s.evaluated, 100);
+  EXPECT_GE(s.success_probability, 0.99) << ValidationToJson(run).substr(0, 2000);
+  EXPECT_LE(s.interval_lo, s.success_probability);
+  EXPECT_GE(s.interval_hi, s.success_probability);
+}
+
 TEST(RunValidation, BadOptions) {
   const Docking& d = GetDocking();
   ValidationOptions o;
