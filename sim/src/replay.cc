@@ -391,13 +391,24 @@ ReplayReport Run(const Setup& s, const SimModel& sim, const std::string& control
   now.heading = &heading;
   now.commands = &commands;
 
-  const auto wall_start = std::chrono::steady_clock::now();
+  // optional profile: clock readings between the loop's phases
+  using Clock = std::chrono::steady_clock;
+  const bool profile = options.profile;
+  ReplayProfile prof;
+  Clock::time_point t0, t1, t2, t3, t4;
+  const auto seconds = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
+
+  const auto wall_start = Clock::now();
   int step = 0;
   for (; step < total; ++step) {
     const int i_plan = step - steps_before;  // reference step of this time
     const int k = std::clamp(i_plan, 0, N);
     const double t = i_plan * dt;
+    if (profile) t0 = Clock::now();
     mj_step1(m, d);
+    if (profile) t1 = Clock::now();
     for (int b = 0; b < num_bodies; ++b) {
       const mjtNum* R = d->xmat + 9 * ids.bodies[b];
       heading[b] = std::atan2(R[3], R[0]);
@@ -461,20 +472,41 @@ ReplayReport Run(const Setup& s, const SimModel& sim, const std::string& control
     }
 
     // ---- measure the state at time t
+    if (profile) t2 = Clock::now();
     now.step = step;
     now.k = k;
     now.t = t;
     for (ReplayMonitor* monitor : monitors) monitor->Measure(now);
+    if (profile) {
+      t3 = Clock::now();
+      prof.contacts += d->ncon;
+    }
 
     mj_step2(m, d);
+    if (profile) {
+      t4 = Clock::now();
+      prof.step1_s += seconds(t0, t1);
+      prof.commands_s += seconds(t1, t2);
+      prof.monitors_s += seconds(t2, t3);
+      prof.step2_s += seconds(t3, t4);
+      prof.solver_iterations += d->solver_iter;
+    }
     // instabilities stop the replay
-    if (stability.Unstable(d, t)) {
+    const bool unstable = stability.Unstable(d, t);
+    if (profile) prof.monitors_s += seconds(t4, Clock::now());
+    if (unstable) {
       ++step;
       break;
     }
   }
-  r.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  r.wall_time_s = seconds(wall_start, Clock::now());
+  if (profile) {
+    prof.steps = step;
+    prof.loop_s = r.wall_time_s;
+    prof.mujoco_collision_s = d->timer[mjTIMER_POS_COLLISION].duration;
+    prof.mujoco_constraint_s = d->timer[mjTIMER_CONSTRAINT].duration;
+    r.profile = prof;
+  }
   r.completed = step == total && stability.instabilities() == 0;
   r.duration_s = step * dt;
   r.realtime_factor = r.wall_time_s > 0 ? r.duration_s / r.wall_time_s : 0;

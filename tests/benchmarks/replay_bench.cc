@@ -6,6 +6,8 @@
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
+#include <chrono>
 #include <string>
 
 #include "pathwarp/planner/plan.h"
@@ -14,6 +16,7 @@
 #include "pathwarp/sim/mujoco_model.h"
 #include "pathwarp/sim/replay.h"
 #include "pathwarp/tools/plan_chain.h"
+#include "pathwarp/tools/validation.h"
 
 namespace pathwarp {
 namespace {
@@ -79,6 +82,73 @@ void BM_BareSteps(benchmark::State& state) {
       benchmark::Counter(10000 * m->opt.timestep * state.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_BareSteps)->Unit(benchmark::kMillisecond);
+
+// the docking replay (tracking, 2 ms, no open-loop comparison) with its
+// profile: the share of the stepping loop in mj_step1 (collision), mj_step2
+// (constraint solver, integration), the commands and the monitors, and
+// MuJoCo's own collision and constraint timers, solver iterations and
+// contacts per step
+double SteadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void BM_ReplayProfile(benchmark::State& state) {
+  const Docking& d = GetDocking();
+  ReplayOptions options;
+  options.controller = "tracking";
+  options.timestep = 0.002;
+  options.compare_open_loop = false;
+  options.profile = true;
+  mjcb_time = SteadySeconds;
+  ReplayReport report;
+  for (auto _ : state) report = Replay(d.scenario, d.plan, options);
+  mjcb_time = nullptr;
+  const ReplayProfile& p = *report.profile;
+  const double loop = p.loop_s > 0 ? p.loop_s : 1;
+  state.counters["realtime_factor"] = report.realtime_factor;
+  state.counters["steps"] = p.steps;
+  state.counters["us_per_step"] = 1e6 * p.loop_s / std::max(1, p.steps);
+  state.counters["step1_pct"] = 100 * p.step1_s / loop;
+  state.counters["step2_pct"] = 100 * p.step2_s / loop;
+  state.counters["commands_pct"] = 100 * p.commands_s / loop;
+  state.counters["monitors_pct"] = 100 * p.monitors_s / loop;
+  state.counters["collision_pct"] = 100 * p.mujoco_collision_s / loop;
+  state.counters["constraint_pct"] = 100 * p.mujoco_constraint_s / loop;
+  state.counters["solver_iter_per_step"] =
+      static_cast<double>(p.solver_iterations) / std::max(1, p.steps);
+  state.counters["contacts_per_step"] = static_cast<double>(p.contacts) / std::max(1, p.steps);
+}
+BENCHMARK(BM_ReplayProfile)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// validation of the docking plan under its scenario's perturbations:
+// state.range(0) samples with state.range(1) threads. Counters: wall time
+// per sample and the projection to 1000 samples (the goal: within
+// 2 minutes on 2 cores)
+void BM_ValidationDocking(benchmark::State& state) {
+  const Docking& d = GetDocking();
+  ValidationOptions options;
+  options.samples = static_cast<int>(state.range(0));
+  options.jobs = static_cast<int>(state.range(1));
+  options.seed = 1;
+  double success = 0;
+  for (auto _ : state) {
+    const ValidationRun run = RunValidation(d.scenario, d.plan, "plan.json", options);
+    success = Summarize(run).success_probability;
+  }
+  state.counters["success_probability"] = success;
+  state.counters["s_per_sample"] =
+      benchmark::Counter(static_cast<double>(options.samples * state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["projected_1000_s"] =
+      benchmark::Counter(1000.0 * state.iterations() / static_cast<double>(options.samples),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ValidationDocking)
+    ->Args({20, 1})
+    ->Args({20, 2})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace pathwarp

@@ -55,6 +55,9 @@ struct ReplayOptions {
   bool compare_open_loop = true;
   // frames per second of the recording (when one is passed to Replay)
   double record_fps = 30;
+  // fill ReplayReport::profile (benchmarks): where the stepping loop's wall
+  // time goes. MuJoCo's own timers need mjcb_time set by the caller.
+  bool profile = false;
 
   // For tests: called with the time since the plan started (s; negative in
   // the first settle) and the wheel commands (WheelCommandMap order) just
@@ -153,6 +156,21 @@ struct OpenLoopFigures {
   SlipFigures slip;
 };
 
+// Where one replay's stepping loop spends its time (ReplayOptions::profile).
+// The mujoco_* timers are MuJoCo's (mjData::timer, s), filled only when the
+// caller has set mjcb_time; the others are measured by the replay.
+struct ReplayProfile {
+  int steps = 0;
+  double loop_s = 0;      // the whole stepping loop (= ReplayReport::wall_time_s)
+  double step1_s = 0;     // mj_step1: positions, collision, velocities
+  double step2_s = 0;     // mj_step2: actuation, constraint solver, integration
+  double commands_s = 0;  // feedback, wheel commands, actuator errors
+  double monitors_s = 0;  // every monitor's Measure and the stability test
+  double mujoco_collision_s = 0, mujoco_constraint_s = 0;  // mjTIMER_POS_COLLISION, _CONSTRAINT
+  long long solver_iterations = 0;                         // summed over the steps
+  long long contacts = 0;                                  // summed over the steps
+};
+
 struct ReplayReport {
   std::string controller;
   double duration_s = 0;       // simulated, settles included
@@ -172,6 +190,7 @@ struct ReplayReport {
   std::vector<ReplayCheck> checks;
   std::string warnings;  // DescribeWarnings and other instabilities; "" when none
   std::optional<OpenLoopFigures> open_loop;
+  std::optional<ReplayProfile> profile;  // with ReplayOptions::profile
 
   // "feasible" or "infeasible: <failed check names>"
   std::string Verdict() const;
