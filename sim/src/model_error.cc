@@ -48,4 +48,31 @@ bool ModelError::IsValid(int num_bodies, std::string* error) const {
   return true;
 }
 
+Scenario SimulatedScenario(const Scenario& nominal, const ModelError& e) {
+  Scenario p = nominal;
+  if (e.friction) p.simulation.friction = *e.friction;
+  for (size_t k = 0; k < e.hitch_offset_error.size() && k < p.vehicle.trailers.size(); ++k) {
+    p.vehicle.trailers[k].hitch_offset += e.hitch_offset_error[k];
+  }
+  if (!e.wheel_radius_error.empty()) {
+    p.vehicle.tractor.wheel_radius *= 1 + e.wheel_radius_error[0];
+    for (size_t k = 0; k < p.vehicle.trailers.size() && k + 1 < e.wheel_radius_error.size(); ++k) {
+      // a trailer without its own radius has the (nominal) tractor's
+      double& r = p.vehicle.trailers[k].wheel_radius;
+      if (!(r > 0)) r = nominal.vehicle.tractor.wheel_radius;
+      r *= 1 + e.wheel_radius_error[k + 1];
+    }
+  }
+  return p;
+}
+
+Eigen::VectorXd SimulatedStart(const Scenario& nominal, const std::vector<int>& heading_index,
+                               const ModelError& e) {
+  Eigen::VectorXd start = nominal.start;
+  start[0] += e.start_error[0];
+  start[1] += e.start_error[1];
+  for (int i : heading_index) start[i] += e.start_error[2];
+  return start;
+}
+
 }  // namespace pathwarp

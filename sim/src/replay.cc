@@ -240,23 +240,11 @@ void MakeSetup(const Scenario& scenario, const Plan& plan, const ReplayOptions& 
 
 // the simulated model for a model error
 SimModel PerturbedModel(const Setup& s, const ModelError& e) {
-  Scenario p = s.scenario;
-  if (e.friction) p.simulation.friction = *e.friction;
-  for (size_t k = 0; k < e.hitch_offset_error.size(); ++k) {
-    p.vehicle.trailers[k].hitch_offset += e.hitch_offset_error[k];
-  }
-  if (!e.wheel_radius_error.empty()) {
-    p.vehicle.tractor.wheel_radius *= 1 + e.wheel_radius_error[0];
-    for (size_t k = 0; k < p.vehicle.trailers.size(); ++k) {
-      p.vehicle.trailers[k].wheel_radius *= 1 + e.wheel_radius_error[k + 1];
-    }
-  }
-  Eigen::VectorXd start = s.scenario.start;
   const TractorTrailerModel& model = s.map->model();
-  start[0] += e.start_error[0];
-  start[1] += e.start_error[1];
-  for (int b = 0; b < model.num_bodies(); ++b) start[model.heading_index(b)] += e.start_error[2];
-  return BuildSimModel(p, start, *s.map, e.mass_scale, e.inertia_scale);
+  std::vector<int> headings;
+  for (int b = 0; b < model.num_bodies(); ++b) headings.push_back(model.heading_index(b));
+  return BuildSimModel(SimulatedScenario(s.scenario, e), SimulatedStart(s.scenario, headings, e),
+                       *s.map, e.mass_scale, e.inertia_scale);
 }
 
 // the actuators as the model error has them: steering calibration and a

@@ -1,6 +1,6 @@
 // pathwarp replay PLAN.json [-o DIR] [--controller tracking|open-loop] [--timestep S]
 //                 [--scenario FILE] [--video FILE.mp4] [--camera top|chase] [--size WxH] [--fps N]
-//                 [--snapshot S ...]
+//                 [--snapshot S ...] [--sample SEED]
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -19,11 +19,13 @@
 #include "pathwarp/tools/scenario_loader.h"
 #ifdef PATHWARP_HAVE_SIM
 #include "pathwarp/sim/mjcf_builder.h"
+#include "pathwarp/sim/model_error.h"
 #include "pathwarp/sim/mujoco_model.h"
 #include "pathwarp/sim/recording.h"
 #include "pathwarp/sim/replay.h"
 #include "pathwarp/sim/replay_video.h"
 #include "pathwarp/tools/report_io.h"
+#include "pathwarp/tools/validation.h"
 #endif
 
 namespace pathwarp::cli {
@@ -41,6 +43,9 @@ struct ReplayCliOptions {
   std::string size = "640x480";
   int fps = 30;
   std::vector<double> snapshots;  // s: PNG stills beside the video
+  // a validation sample's seed (validation.json results[].seed): replay the
+  // vehicle with that sample's model error
+  std::optional<uint64_t> sample;
 };
 
 std::string Format(double value, const char* format = "%.3g") {
@@ -120,8 +125,17 @@ int RunReplay(const ReplayCliOptions& options) {
   replay.record_fps = options.fps;
   ReplayRecording recording;
   ReplayReport report;
+  // a validation sample: its model error drawn from the scenario's validation block
+  std::optional<ModelError> error;
+  std::vector<int> headings;
+  for (int b = 0; b <= scenario.vehicle.num_trailers(); ++b) headings.push_back(3 + b);
+  if (options.sample) {
+    error =
+        SampleModelError(scenario.validation, 1 + scenario.vehicle.num_trailers(), *options.sample);
+  }
   try {
-    report = Replay(scenario, plan, replay, video ? &recording : nullptr);
+    report = Replayer(scenario, plan, replay)
+                 .Run(error ? &*error : nullptr, video ? &recording : nullptr);
   } catch (const std::invalid_argument& e) {
     throw InputError(options.plan, "", e.what());
   }
@@ -131,12 +145,18 @@ int RunReplay(const ReplayCliOptions& options) {
   if (!options.output_dir.empty()) dir = options.output_dir;
   const std::string path = (dir / "report.json").string();
   WriteReportJson(report, options.plan, path, scenario_file);
+  if (options.sample) std::cout << "validation sample " << *options.sample << ":\n";
   PrintSummary(scenario, report, path);
 
   if (video) {
     Scenario model_scenario = scenario;
     if (options.timestep) model_scenario.simulation.timestep = *options.timestep;
-    const MjModelPtr model = LoadModelFromString(BuildMjcf(model_scenario), {}, nullptr);
+    // the vehicle as simulated (a sample's hitch offsets and wheel radii)
+    const MjModelPtr model =
+        error ? LoadModelFromString(BuildMjcf(SimulatedScenario(model_scenario, *error),
+                                              SimulatedStart(model_scenario, headings, *error)),
+                                    {}, nullptr)
+              : LoadModelFromString(BuildMjcf(model_scenario), {}, nullptr);
     try {
       RenderReplayVideo(model.get(), recording, render, options.video);
     } catch (const std::invalid_argument& e) {
@@ -190,6 +210,18 @@ Command AddReplayCommand(CLI::App& app) {
   sub->add_option("--snapshot", options->snapshots,
                   "PNG still at this replay time in s, beside the video (repeatable); the final "
                   "frame is always written as <video>_final.png");
+  sub->add_option("--sample", options->sample,
+                  "Replay one validation sample: its seed from validation.json (results[].seed, "
+                  "worst[].seed), with the scenario's validation.perturbations")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            if (text.empty() || text.size() > 20 ||
+                text.find_first_not_of("0123456789") != std::string::npos) {
+              return "expected an integer >= 0, got " + text;
+            }
+            return "";
+          },
+          "SEED"));
   return {sub, [options] { return RunReplay(*options); }};
 }
 

@@ -171,7 +171,16 @@ Command AddValidateCommand(CLI::App& app) {
   sub->add_option("--samples", options->samples,
                   "Number of samples (default: the scenario's validation.samples, 100)")
       ->check(CLI::Range(1, 100000000));
-  sub->add_option("--seed", options->seed, "Base seed (default: the scenario's validation.seed)");
+  sub->add_option("--seed", options->seed, "Base seed (default: the scenario's validation.seed)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            if (text.empty() || text.size() > 20 ||
+                text.find_first_not_of("0123456789") != std::string::npos) {
+              return "expected an integer >= 0, got " + text;
+            }
+            return "";
+          },
+          "SEED"));
   sub->add_option("-j,--jobs", options->jobs, "Threads (default 1); results do not depend on it")
       ->check(CLI::Range(1, 1024));
   sub->add_option("-o,--output", options->output_dir, "Output folder (default: beside the plan)");

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/scenario.h"
+
 namespace pathwarp {
 
 struct ModelError {
@@ -40,6 +42,17 @@ struct ModelError {
   // false and, when `error` is not null, a message naming the first bad field.
   bool IsValid(int num_bodies, std::string* error = nullptr) const;
 };
+
+// The scenario the simulated vehicle is built from: `nominal` with the
+// friction, hitch offsets and wheel radii of `e` (masses, inertias and the
+// actuators are changed on the compiled model by the replay).
+Scenario SimulatedScenario(const Scenario& nominal, const ModelError& e);
+
+// The simulated start state (scenario units): the nominal start with the
+// start error, every body turned by the heading error. `heading_index` lists
+// the state index of each body's heading (tractor first).
+Eigen::VectorXd SimulatedStart(const Scenario& nominal, const std::vector<int>& heading_index,
+                               const ModelError& e);
 
 }  // namespace pathwarp
 
