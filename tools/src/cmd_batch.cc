@@ -1,4 +1,4 @@
-// pathwarp batch PATH... [-j N] [-o DIR] [--baseline FILE] [--update-baseline]
+// pathwarp batch PATH... [-j N] [-o DIR] [--baseline FILE] [--update-baseline] [--shard I/N]
 #include <unistd.h>
 
 #include <cstdio>
@@ -6,12 +6,15 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "commands.h"
 #include "pathwarp/tools/atomic_file.h"
 #include "pathwarp/tools/batch.h"
+#include "pathwarp/tools/batch_shards.h"
 #include "pathwarp/tools/input_error.h"
 #ifdef PATHWARP_HAVE_SIM
 #include <mujoco/mujoco.h>
@@ -26,6 +29,7 @@ struct BatchCliOptions {
   std::string output_dir = "out/batch";
   std::string baseline;
   bool update_baseline = false;
+  std::string shard;  // "I/N": only that block of the scenario files
   // testing: multiplies the LQR's allowed state errors (weakens the gains)
   double lqr_tolerance_scale = 1;
 };
@@ -78,7 +82,23 @@ int RunBatchCommand(const BatchCliOptions& options) {
     std::cerr << "pathwarp batch: --update-baseline needs --baseline FILE\n";
     return kExitBadInput;
   }
-  const std::vector<std::string> files = CollectScenarioFiles(options.paths);
+  std::vector<std::string> files = CollectScenarioFiles(options.paths);
+  // a shard: its block of the files; the baseline is compared after the merge
+  std::optional<Shard> shard;
+  const int all_files = static_cast<int>(files.size());
+  if (!options.shard.empty()) {
+    try {
+      shard = ParseShard(options.shard);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("--shard", "", e.what());
+    }
+    if (!options.baseline.empty()) {
+      std::cerr << "pathwarp batch: --shard does not take --baseline (compare the merged run)\n";
+      return kExitBadInput;
+    }
+    files = std::vector<std::string>(files.begin() + shard->begin(all_files),
+                                     files.begin() + shard->end(all_files));
+  }
   // read the baseline before the long run, so a bad file fails at once
   Baseline baseline;
   bool have_baseline = false;
@@ -112,7 +132,8 @@ int RunBatchCommand(const BatchCliOptions& options) {
     if (!row.error.empty()) std::cout << "error: " << row.scenario << ": " << row.error << "\n";
   }
   const std::filesystem::path dir(options.output_dir);
-  WriteFileAtomically((dir / "summary.json").string(), BatchSummaryJson(rows));
+  WriteFileAtomically((dir / "summary.json").string(),
+                      shard ? ShardSummaryJson(rows, *shard, all_files) : BatchSummaryJson(rows));
   WriteFileAtomically((dir / "summary.csv").string(), BatchSummaryCsv(rows));
   std::cout << "wrote " << (dir / "summary.json").string() << " and "
             << (dir / "summary.csv").string() << "\n";
@@ -165,6 +186,9 @@ Command AddBatchCommand(CLI::App& app) {
                   "For tests: multiply the LQR's allowed state errors, weakening its gains")
       ->check(CLI::PositiveNumber)
       ->group("");
+  sub->add_option("--shard", options->shard,
+                  "Run only block I of N of the scenario files (1-based); combine the folders "
+                  "with pathwarp merge");
   return {sub, [options] { return RunBatchCommand(*options); }};
 }
 

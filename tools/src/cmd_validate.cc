@@ -16,6 +16,8 @@
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/tools/atomic_file.h"
+#include "pathwarp/tools/batch.h"
+#include "pathwarp/tools/batch_shards.h"
 #include "pathwarp/tools/input_error.h"
 #include "pathwarp/tools/plan_io.h"
 #include "pathwarp/tools/scenario_loader.h"
@@ -128,7 +130,39 @@ int RunValidate(const ValidateCliOptions& options) {
   return Summarize(run).passed ? kExitSuccess : kExitInfeasible;
 }
 
+// batch shards: DIR/summary.json of pathwarp batch --shard
+int RunBatchMerge(const MergeCliOptions& options) {
+  std::vector<BatchSummary> shards;
+  std::vector<std::string> paths;
+  for (const std::string& d : options.dirs) {
+    const std::string path = (fs::path(d) / "summary.json").string();
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) throw InputError(path, "", "no such file");
+    shards.push_back(ReadBatchSummaryJson(path));
+    paths.push_back(path);
+  }
+  const std::vector<BatchRow> rows = MergeBatchSummaries(shards, paths);
+  const fs::path dir = options.output_dir.empty()
+                           ? fs::path(options.dirs[0]).parent_path() / "merged"
+                           : fs::path(options.output_dir);
+  WriteFileAtomically((dir / "summary.json").string(), BatchSummaryJson(rows));
+  WriteFileAtomically((dir / "summary.csv").string(), BatchSummaryCsv(rows));
+  std::cout << BatchSummaryTable(rows) << "wrote " << (dir / "summary.json").string() << "\n";
+  bool passed = true;
+  for (const BatchRow& r : rows) passed = passed && r.Passed();
+  return passed ? kExitSuccess : kExitInfeasible;
+}
+
 int RunMerge(const MergeCliOptions& options) {
+  {
+    // the first folder decides: validation or batch shards
+    std::error_code ec;
+    const fs::path first(options.dirs[0]);
+    if (!fs::is_regular_file(first / "validation.json", ec) &&
+        fs::is_regular_file(first / "summary.json", ec)) {
+      return RunBatchMerge(options);
+    }
+  }
   std::vector<ValidationRun> shards;
   std::vector<std::string> paths;
   for (const std::string& d : options.dirs) {
@@ -204,8 +238,9 @@ Command AddMergeCommand(CLI::App& app) {
   auto options = std::make_shared<MergeCliOptions>();
   CLI::App* sub = app.add_subcommand(
       "merge",
-      "Combine the folders of pathwarp validate --shard runs into the validation.json a single "
-      "run gives (exit 2 below validation.min_success)");
+      "Combine the folders of pathwarp validate --shard (or batch --shard) runs into the "
+      "validation.json (summary.json) a single run gives (exit 2 below validation.min_success, "
+      "or when a scenario failed)");
   sub->add_option("dirs", options->dirs, "Shard output folders")->required();
   sub->add_option("-o,--output", options->output_dir,
                   "Output folder (default: 'merged' beside the first folder)");

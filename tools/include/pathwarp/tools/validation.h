@@ -24,23 +24,11 @@
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/sim/model_error.h"
 #include "pathwarp/sim/replay.h"
+#include "pathwarp/tools/shard.h"
 
 namespace pathwarp {
 
 inline constexpr const char* kValidationFormat = "pathwarp-validation/1";
-
-// A deterministic split of `samples` indices into `count` contiguous blocks:
-// shard `index` (0-based) holds [begin, end).
-struct Shard {
-  int index = 0;
-  int count = 1;
-  int begin(int samples) const;
-  int end(int samples) const;
-};
-
-// Parses "I/N" (1-based I in 1..N, as Slurm array tasks count): returns the
-// 0-based shard; throws std::invalid_argument with a message otherwise.
-Shard ParseShard(const std::string& text);
 
 // The perturbation of one sample: every distribution of `v` drawn in a fixed
 // order from Random(sample_seed); normals clipped to the valid range.
