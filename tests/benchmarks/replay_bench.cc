@@ -140,7 +140,7 @@ void BM_ValidationDocking(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(options.samples * state.iterations()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["projected_1000_s"] =
-      benchmark::Counter(1000.0 * state.iterations() / static_cast<double>(options.samples),
+      benchmark::Counter(static_cast<double>(options.samples) * state.iterations() / 1000.0,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ValidationDocking)
