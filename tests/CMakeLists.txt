@@ -43,6 +43,14 @@ if(PATHWARP_BUILD_SIM)
     "regression: tt-dock-collision: tracking_error_m: baseline [0-9.e-]+ m, now [0-9.e-]+ m")
 endif()
 
+# a real single-node Slurm on localhost (slurm-wlm, munge; needs root): a
+# 4-shard validation through tools/slurm/ equals the single-machine run
+if(PATHWARP_BUILD_SIM)
+  add_test(NAME slurm_validation
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(slurm_validation PROPERTIES LABELS slurm TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
+
 if(PATHWARP_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

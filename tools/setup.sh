@@ -13,6 +13,7 @@ packages=(
   libmujoco-dev libmujoco-samples libqhull-dev libosmesa6-dev
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev libpng-dev
   libassimp-dev
+  slurm-wlm munge
 )
 
 # callers may ask for more (tools/bench.sh: the OMPL comparison's packages)
