@@ -14,6 +14,7 @@ packages=(
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev libpng-dev
   libassimp-dev
   libompl-dev  # issue 10: Reeds-Shepp distances checked against OMPL's (tests/ompl)
+  slurm-wlm munge
 )
 
 # callers may ask for more (tools/bench.sh: the OMPL comparison's packages)

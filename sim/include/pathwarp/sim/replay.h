@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/sim/mjcf_builder.h"
+#include "pathwarp/sim/model_error.h"
 #include "pathwarp/sim/recording.h"
 #include "pathwarp/sim/tracking_controller.h"
 #include "pathwarp/sim/wheel_commands.h"
@@ -53,6 +55,9 @@ struct ReplayOptions {
   bool compare_open_loop = true;
   // frames per second of the recording (when one is passed to Replay)
   double record_fps = 30;
+  // fill ReplayReport::profile (benchmarks): where the stepping loop's wall
+  // time goes. MuJoCo's own timers need mjcb_time set by the caller.
+  bool profile = false;
 
   // For tests: called with the time since the plan started (s; negative in
   // the first settle) and the wheel commands (WheelCommandMap order) just
@@ -143,11 +148,35 @@ struct LimitFigures {
   std::string worst_steer_joint;  // joint of the largest commanded angle
 };
 
+// Distance from the simulated body outlines (the scenario's body rectangles
+// at the simulated poses) to the obstacle polygons, smallest over the run.
+struct ClearanceFigures {
+  std::optional<double> min_m;  // 0 when a body overlaps an obstacle; unset without obstacles
+  std::string body;             // "tractor", "trailer1", ...: the closest body
+  int obstacle = -1;            // index into the scenario's obstacles
+  double time_s = 0;            // since the plan started
+};
+
 // The open-loop figures reported next to a tracking replay.
 struct OpenLoopFigures {
   bool feasible = false;
   TrackingFigures tracking;
   SlipFigures slip;
+};
+
+// Where one replay's stepping loop spends its time (ReplayOptions::profile).
+// The mujoco_* timers are MuJoCo's (mjData::timer, s), filled only when the
+// caller has set mjcb_time; the others are measured by the replay.
+struct ReplayProfile {
+  int steps = 0;
+  double loop_s = 0;      // the whole stepping loop (= ReplayReport::wall_time_s)
+  double step1_s = 0;     // mj_step1: positions, collision, velocities
+  double step2_s = 0;     // mj_step2: actuation, constraint solver, integration
+  double commands_s = 0;  // feedback, wheel commands, actuator errors
+  double monitors_s = 0;  // every monitor's Measure and the stability test
+  double mujoco_collision_s = 0, mujoco_constraint_s = 0;  // mjTIMER_POS_COLLISION, _CONSTRAINT
+  long long solver_iterations = 0;                         // summed over the steps
+  long long contacts = 0;                                  // summed over the steps
 };
 
 struct ReplayReport {
@@ -165,9 +194,11 @@ struct ReplayReport {
   SlipFigures slip;
   CollisionFigures collisions;
   LimitFigures limits;
+  ClearanceFigures clearance;
   std::vector<ReplayCheck> checks;
   std::string warnings;  // DescribeWarnings and other instabilities; "" when none
   std::optional<OpenLoopFigures> open_loop;
+  std::optional<ReplayProfile> profile;  // with ReplayOptions::profile
 
   // "feasible" or "infeasible: <failed check names>"
   std::string Verdict() const;
@@ -183,6 +214,33 @@ struct ReplayReport {
 // vehicle; std::runtime_error when MuJoCo cannot load the model.
 ReplayReport Replay(const Scenario& scenario, const Plan& plan, const ReplayOptions& options = {},
                     ReplayRecording* recording = nullptr);
+
+namespace internal {
+struct ReplaySetup;  // replay.cc
+}  // namespace internal
+
+// The same prepared once for many replays of one plan (validation): the
+// nominal model, the reference, its wheel commands and the controller's
+// gains are built by the constructor (which throws like Replay); Run may
+// then be called concurrently from several threads.
+class Replayer {
+ public:
+  Replayer(const Scenario& scenario, const Plan& plan, const ReplayOptions& options = {});
+  ~Replayer();
+  Replayer(const Replayer&) = delete;
+  Replayer& operator=(const Replayer&) = delete;
+
+  // One replay as Replay does it, of the nominal model when `error` is null,
+  // otherwise of a model built with `error` (model_error.h; throws
+  // std::invalid_argument when it is not valid for the vehicle).
+  ReplayReport Run(const ModelError* error = nullptr, ReplayRecording* recording = nullptr) const;
+
+  // the controller used ("tracking" or "open-loop")
+  const std::string& controller() const;
+
+ private:
+  std::unique_ptr<internal::ReplaySetup> setup_;
+};
 
 }  // namespace pathwarp
 
