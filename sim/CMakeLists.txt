@@ -24,3 +24,13 @@ if(PATHWARP_SIM_SOURCES)
     PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG assimp::assimp)
   pathwarp_warnings(pathwarp_sim)
 endif()
+
+# install: the static library, its headers and its own export set (the
+# package config finds MuJoCo, OSMesa, FFmpeg, libpng and assimp for it)
+if(PATHWARP_SIM_SOURCES)
+  install(TARGETS pathwarp_sim EXPORT pathwarpSimTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT pathwarpSimTargets NAMESPACE pathwarp::
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pathwarp)
+endif()

@@ -47,7 +47,48 @@ if(PATHWARP_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
+# the Python module's tests: pytest through CTest (label python)
+if(TARGET pathwarp_python)
+  set(PATHWARP_PYTHON_TEST_ENV
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    "PATHWARP_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "PATHWARP_BIN=${PROJECT_BINARY_DIR}/bin/pathwarp"
+    "MPLBACKEND=Agg")
+  file(GLOB PATHWARP_PYTHON_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/tests/test_*.py)
+  foreach(test ${PATHWARP_PYTHON_TESTS})
+    get_filename_component(name ${test} NAME_WE)
+    add_test(NAME python_${name}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${test}
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python_${name} PROPERTIES LABELS python TIMEOUT 600
+      ENVIRONMENT "${PATHWARP_PYTHON_TEST_ENV}")
+  endforeach()
+  # the thread-pool measurement wants the cores free of our own tests
+  if(TEST python_test_gil)
+    set_tests_properties(python_test_gil PROPERTIES RUN_SERIAL TRUE)
+  endif()
+endif()
+
+# the batch's HTML report in headless chromium (tests/report/; needs the
+# Debian packages chromium and python3-pil, which tools/setup.sh installs)
+if(PATHWARP_BUILD_SIM)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME report_in_browser
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_browser_test.py
+            $<TARGET_FILE:pathwarp> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(report_in_browser PROPERTIES LABELS report TIMEOUT 600)
+endif()
+
 # find_package(pathwarp) from an installed tree, as a user's project does
+# (the Python module too, when built: python/CMakeLists.txt)
+set(PATHWARP_INSTALL_TEST_PYTHON "")
+if(TARGET pathwarp_python)
+  set(PATHWARP_INSTALL_TEST_PYTHON ${Python3_EXECUTABLE} ${PATHWARP_PYTHON_INSTALL_DIR})
+endif()
 add_test(NAME install_find_package
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${PATHWARP_INSTALL_TEST_PYTHON})
 set_tests_properties(install_find_package PROPERTIES LABELS install TIMEOUT 300)

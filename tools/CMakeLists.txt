@@ -21,6 +21,13 @@ if(PATHWARP_BUILD_SIM)
   target_compile_definitions(pathwarp_tools PUBLIC PATHWARP_HAVE_SIM=1)
 endif()
 pathwarp_warnings(pathwarp_tools)
+# install: the static library, its headers and its own export set (the
+# package config finds yaml-cpp, nlohmann_json and cairo for it)
+install(TARGETS pathwarp_tools EXPORT pathwarpToolsTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT pathwarpToolsTargets NAMESPACE pathwarp::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pathwarp)
 
 # the command-line tool: main.cc dispatches to cmd_*.cc
 file(GLOB PATHWARP_CLI_SOURCES CONFIGURE_DEPENDS

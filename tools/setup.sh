@@ -13,6 +13,8 @@ packages=(
   libmujoco-dev libmujoco-samples libqhull-dev libosmesa6-dev
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev libpng-dev
   libassimp-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-yaml python3-matplotlib  # Python module (python/)
+  chromium python3-pil  # the HTML report's test in a headless browser (tests/report/)
 )
 
 # callers may ask for more (tools/bench.sh: the OMPL comparison's packages)

@@ -432,6 +432,10 @@ ReplayReport Run(const Setup& s, const ReplayOptions& options, const std::string
         sf.max_longitudinal_mps = std::max(sf.max_longitudinal_mps, std::abs(slip.longitudinal));
         sf.max_slip_mps[wheel] =
             std::max({sf.max_slip_mps[wheel], std::abs(slip.lateral), std::abs(slip.longitudinal)});
+        if (record && !recording->frames.empty()) {
+          RecordedFrame& f = recording->frames.back();
+          f.slip_mps = std::max({f.slip_mps, std::abs(slip.lateral), std::abs(slip.longitudinal)});
+        }
       } else if (ground && (other_role >= 0 || other_role == kVehicle)) {
         ground_contact = true;
         if (!ground_geom_seen[other]) {

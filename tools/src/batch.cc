@@ -25,6 +25,7 @@
 #include "pathwarp/tools/input_error.h"
 #include "pathwarp/tools/plan_chain.h"
 #include "pathwarp/tools/scenario_loader.h"
+#include "pathwarp/tools/scenario_outputs.h"
 
 namespace pathwarp {
 namespace {
@@ -90,6 +91,16 @@ void FillPlanFigures(const Plan& plan, BatchRow* row) {
   row->max_violation = s.max_violation;
 }
 
+// writes a scenario's output files; a failure becomes the row's error
+template <typename Write>
+void WriteOutputs(BatchRow* row, Write write) {
+  try {
+    write();
+  } catch (const std::exception& e) {
+    if (row->error.empty()) row->error = std::string("output: ") + e.what();
+  }
+}
+
 // plans (and replays) task i into *row; never throws
 // (a task is queued only after its source has finished, through the queue's
 // mutex, so the source's plan is complete and no longer written)
@@ -101,9 +112,17 @@ void RunTask(const std::vector<std::string>& files, std::vector<Task>& tasks, in
     const Task* source = task.depends_on >= 0 ? &tasks[task.depends_on] : nullptr;
     Plan plan = PlanTask(files[i], task, source, source ? files[task.depends_on] : "");
     FillPlanFigures(plan, row);
+    const std::string out =
+        options.output_dir.empty() ? "" : (fs::path(options.output_dir) / row->scenario).string();
+    if (!out.empty()) WriteOutputs(row, [&] { WritePlanOutputs(task.scenario, plan, out); });
 #ifdef PATHWARP_HAVE_SIM
     try {
-      const ReplayReport report = Replay(task.scenario, plan, options.replay);
+      ReplayRecording recording;
+      const ReplayReport report =
+          Replay(task.scenario, plan, options.replay, out.empty() ? nullptr : &recording);
+      if (!out.empty()) {
+        WriteOutputs(row, [&] { WriteReplayOutputs(task.scenario, report, recording, out); });
+      }
       row->replayed = true;
       row->tracking_error_m = report.tracking.max_position_error_m;
       row->final_error_m = report.tracking.final_position_error_m;

@@ -1,4 +1,4 @@
-// pathwarp batch PATH... [-j N] [-o DIR] [--baseline FILE] [--update-baseline]
+// pathwarp batch PATH... [-j N] [-o DIR] [--baseline FILE] [--update-baseline] [--no-report]
 #include <unistd.h>
 
 #include <cstdio>
@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "pathwarp/tools/atomic_file.h"
 #include "pathwarp/tools/batch.h"
+#include "pathwarp/tools/html_report.h"
 #include "pathwarp/tools/input_error.h"
 #ifdef PATHWARP_HAVE_SIM
 #include <mujoco/mujoco.h>
@@ -26,6 +27,7 @@ struct BatchCliOptions {
   std::string output_dir = "out/batch";
   std::string baseline;
   bool update_baseline = false;
+  bool report = true;  // per-scenario folders and DIR/report.html
   // testing: multiplies the LQR's allowed state errors (weakens the gains)
   double lqr_tolerance_scale = 1;
 };
@@ -94,6 +96,7 @@ int RunBatchCommand(const BatchCliOptions& options) {
 
   BatchOptions batch;
   batch.jobs = options.jobs;
+  if (options.report) batch.output_dir = options.output_dir;
 #ifdef PATHWARP_HAVE_SIM
   mju_user_warning = WarningToStderr;
   batch.replay.weights.position *= options.lqr_tolerance_scale;
@@ -116,6 +119,16 @@ int RunBatchCommand(const BatchCliOptions& options) {
   WriteFileAtomically((dir / "summary.csv").string(), BatchSummaryCsv(rows));
   std::cout << "wrote " << (dir / "summary.json").string() << " and "
             << (dir / "summary.csv").string() << "\n";
+  if (options.report) {
+    // the report compares with the baseline this run was compared with
+    std::error_code ec;
+    if (have_baseline) {
+      WriteFileAtomically((dir / "baseline.json").string(), BaselineToJson(baseline));
+    } else {
+      std::filesystem::remove(dir / "baseline.json", ec);
+    }
+    std::cout << "wrote " << WriteBatchReport(dir.string()) << "\n";
+  }
 
   bool all_passed = true;
   for (const BatchRow& row : rows) all_passed = all_passed && row.Passed();
@@ -151,7 +164,8 @@ Command AddBatchCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "batch",
       "Plan and replay many scenarios; print a summary, write DIR/summary.json and "
-      "DIR/summary.csv; compare with a baseline (exit 2 on a failure or regression)");
+      "DIR/summary.csv and DIR/report.html; compare with a baseline (exit 2 on a failure or "
+      "regression)");
   sub->add_option("paths", options->paths, "Scenario files or folders of *.yaml")->required();
   sub->add_option("-j,--jobs", options->jobs, "Worker threads (default: the hardware concurrency)")
       ->check(CLI::PositiveNumber);
@@ -161,6 +175,9 @@ Command AddBatchCommand(CLI::App& app) {
                   "is 2 only for regressions against it");
   sub->add_flag("--update-baseline", options->update_baseline,
                 "Rewrite the --baseline file with this run's metrics (keeps its tolerances)");
+  sub->add_flag("!--no-report", options->report,
+                "Skip the per-scenario folders (plan, figures, report.json, series.csv, replay "
+                "still) and DIR/report.html");
   sub->add_option("--testing-lqr-tolerance-scale", options->lqr_tolerance_scale,
                   "For tests: multiply the LQR's allowed state errors, weakening its gains")
       ->check(CLI::PositiveNumber)

@@ -35,6 +35,9 @@ Command AddReplayCommand(CLI::App& app);
 // pathwarp batch PATH... [-j N] [-o DIR] [--baseline FILE] [--update-baseline]
 Command AddBatchCommand(CLI::App& app);
 
+// pathwarp report DIR
+Command AddReportCommand(CLI::App& app);
+
 }  // namespace pathwarp::cli
 
 #endif  // PATHWARP_TOOLS_SRC_COMMANDS_H_

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
       cli::AddModelCommand(app),
       cli::AddReplayCommand(app),
       cli::AddBatchCommand(app),
+      cli::AddReportCommand(app),
   };
 
   try {

@@ -83,7 +83,8 @@ struct Map {
 
 class Loader {
  public:
-  explicit Loader(std::string path) : path_(std::move(path)) {
+  explicit Loader(std::string path, const std::string* text = nullptr)
+      : path_(std::move(path)), text_(text) {
     dir_ = fs::path(path_).parent_path();
   }
 
@@ -131,6 +132,7 @@ class Loader {
   [[noreturn]] void FailValidation(const std::string& problem) const;
 
   std::string path_;
+  const std::string* text_ = nullptr;  // the file's text, when given instead of the file
   fs::path dir_;
   std::map<std::string, int> lines_;              // key -> line, for ValidateScenario's messages
   YAML::Node from_plan_node_;                     // where initial_guess.from_plan was given
@@ -589,7 +591,7 @@ void Loader::FailValidation(const std::string& problem) const {
 }
 
 Scenario Loader::Load() {
-  const std::string text = ReadTextFile(path_);
+  const std::string text = text_ != nullptr ? *text_ : ReadTextFile(path_);
 
   // parse
   YAML::Node root;
@@ -664,6 +666,15 @@ Scenario LoadScenario(const std::string& path) {
     return loader.Load();
   } catch (const YAML::Exception& e) {
     // a safety net: yaml-cpp errors not caught above
+    throw InputError(path, "", "malformed YAML: " + e.msg, e.mark.line >= 0 ? e.mark.line + 1 : 0);
+  }
+}
+
+Scenario LoadScenarioFromText(const std::string& text, const std::string& path) {
+  Loader loader(path, &text);
+  try {
+    return loader.Load();
+  } catch (const YAML::Exception& e) {
     throw InputError(path, "", "malformed YAML: " + e.msg, e.mark.line >= 0 ? e.mark.line + 1 : 0);
   }
 }

@@ -15,6 +15,9 @@ struct RecordedFrame {
   std::vector<double> qpos;            // mjModel::nq values
   double position_error_m = 0;         // tractor rear-axle tracking error at this time
   std::vector<Eigen::Vector2d> axles;  // world (x, y) of every body's axle midpoint, tractor first
+  // largest lateral or longitudinal slip of any wheel on the ground from this
+  // frame's time to the next frame's (m/s; 0 without ground contact)
+  double slip_mps = 0;
 };
 
 struct ReplayRecording {

@@ -60,6 +60,10 @@ struct BatchOptions {
     return o;
   }();
 #endif
+  // when not empty, each scenario's files (scenario_outputs.h: plan, figures,
+  // report.json, series.csv, replay still) go to output_dir/<scenario name>/;
+  // a file that cannot be written becomes the row's error
+  std::string output_dir;
   // called after each scenario finished (`done` of `total`), from one thread
   // at a time (any worker)
   std::function<void(const BatchRow& row, int done, int total)> on_done;

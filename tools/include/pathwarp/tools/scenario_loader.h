@@ -51,6 +51,12 @@ namespace pathwarp {
 // including a missing or unreadable file and malformed YAML.
 Scenario LoadScenario(const std::string& path);
 
+// As LoadScenario, for scenario text already in memory (YAML, or JSON, which
+// is YAML too): `path` names it in messages, its folder resolves relative
+// paths (meshes, initial_guess.from and .from_plan) and its stem is the
+// default name. The file at `path` need not exist.
+Scenario LoadScenarioFromText(const std::string& text, const std::string& path);
+
 }  // namespace pathwarp
 
 #endif  // PATHWARP_TOOLS_SCENARIO_LOADER_H_

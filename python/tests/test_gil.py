@@ -1,0 +1,148 @@
+"""plan(), replay() and render() release the GIL, shown by wall time against CPU time.
+
+Two measurements:
+  - Another thread's CPU time during the calls (load-independent): while one thread is
+    inside plan(), a second thread spins in pure Python and reads its own CPU clock. If
+    the call held the GIL, the spinning thread could not run at all during the call (up
+    to a few switch intervals at its edges), however many cores are free; if the call
+    releases it, the spinning thread gets CPU time during the call even on one busy core,
+    because the OS shares the core between the two threads. The same measurement on a
+    C call that holds the GIL (sorting a list) shows the detector sees a held GIL.
+  - A thread pool (the issue's case): two threads run plans, and the process's CPU time
+    exceeds the wall time. This needs a second core free for a moment; a known
+    GIL-free workload (hashlib) measured alongside tells whether the machine had one.
+"""
+import bisect
+import concurrent.futures
+import hashlib
+import os
+import random
+import sys
+import threading
+import time
+
+import pytest
+
+import pathwarp
+from conftest import CAR, DOCK
+
+# a short switch interval keeps the GIL-held edges of a call (where the spinning thread
+# may legitimately run) far below the call's length
+SWITCH_INTERVAL_S = 0.0005
+
+
+@pytest.fixture(autouse=True)
+def short_switch_interval():
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(SWITCH_INTERVAL_S)
+    yield
+    sys.setswitchinterval(old)
+
+
+def spinner_cpu_share(call, repeats):
+    """Runs `call` `repeats` times on a worker thread while this thread spins in Python.
+    Returns (this thread's CPU time inside the middle 80 % of the calls) / (their wall
+    time), and the calls' mean wall time."""
+    calls = []
+    done = threading.Event()
+
+    def worker():
+        try:
+            for _ in range(repeats):
+                start = time.perf_counter()
+                call()
+                calls.append((start, time.perf_counter()))
+        finally:
+            done.set()
+
+    samples = []  # (wall, this thread's CPU time)
+    thread = threading.Thread(target=worker)
+    thread.start()
+    while not done.is_set():
+        samples.append((time.perf_counter(), time.thread_time()))
+        for _ in range(500):  # spin some 10 us between samples
+            pass
+    thread.join()
+
+    walls = [w for w, _ in samples]
+    cpu = wall = 0.0
+    for start, end in calls:
+        lo, hi = start + 0.1 * (end - start), end - 0.1 * (end - start)
+        wall += hi - lo
+        first, last = bisect.bisect_left(walls, lo), bisect.bisect_right(walls, hi) - 1
+        if last > first:
+            cpu += samples[last][1] - samples[first][1]
+    mean = sum(end - start for start, end in calls) / len(calls)
+    return cpu / wall, mean
+
+
+def test_python_runs_while_a_plan_runs():
+    scenario = pathwarp.Scenario.load(DOCK)
+    share, mean = spinner_cpu_share(lambda: pathwarp.plan(scenario), 10)
+    # held: 0 up to the edges (a few switch intervals per call); released: the spinner's
+    # share of a core, which the OS gives it even on a loaded machine
+    assert share > 0.1, (f"another thread got {share:.1%} of the wall time of plan() "
+                         f"calls ({1e3 * mean:.0f} ms each) as CPU time")
+
+
+def test_python_runs_while_a_replay_runs():
+    plan = pathwarp.plan(pathwarp.Scenario.load(CAR))
+    share, mean = spinner_cpu_share(lambda: pathwarp.replay(plan, open_loop=False), 3)
+    assert share > 0.1, (f"another thread got {share:.1%} of the wall time of replay() "
+                         f"calls ({1e3 * mean:.0f} ms each) as CPU time")
+
+
+def test_python_runs_while_a_render_runs(tmp_path):
+    plan = pathwarp.plan(pathwarp.Scenario.load(CAR))
+    video = str(tmp_path / "car.mp4")
+    share, mean = spinner_cpu_share(
+        lambda: pathwarp.render(plan, video=video, size=(160, 120), fps=10), 2)
+    assert share > 0.1, (f"another thread got {share:.1%} of the wall time of render() "
+                         f"calls ({1e3 * mean:.0f} ms each) as CPU time")
+
+
+def test_the_detector_sees_a_held_gil():
+    # sorting a list in C holds the GIL throughout: the spinner gets (almost) nothing
+    data = [random.random() for _ in range(400_000)]
+    share, mean = spinner_cpu_share(lambda: sorted(data), 10)
+    assert mean > 0.02, f"the sort takes {1e3 * mean:.1f} ms, too short to tell"
+    assert share < 0.05, f"the spinner got {share:.1%} of a GIL-holding call's wall time"
+
+
+def cpu_over_wall(job, count, workers=2):
+    wall0, cpu0 = time.perf_counter(), time.process_time()
+    with concurrent.futures.ThreadPoolExecutor(workers) as pool:
+        results = list(pool.map(lambda _: job(), range(count)))
+    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
+    return cpu / wall, results
+
+
+def hash_job(data=os.urandom(1 << 24)):
+    # hashlib releases the GIL for large buffers: the control for a free second core
+    hashlib.sha256(data).digest()
+
+
+def test_a_thread_pool_runs_plans_in_parallel():
+    assert (os.cpu_count() or 1) >= 2, "this test needs two cores"
+    scenario = pathwarp.Scenario.load(DOCK)  # some 50 ms a plan
+    best = control = 0.0
+    for _ in range(8):
+        ratio, plans = cpu_over_wall(lambda: pathwarp.plan(scenario), 16)
+        assert all(p.converged for p in plans)
+        best = max(best, ratio)
+        if best > 1.3:
+            break
+        control = max(control, cpu_over_wall(hash_job, 8)[0])
+    if best <= 1.3 and control <= 1.3:
+        # no second core was free for a moment in any attempt: the machine cannot show
+        # it now (the tests above still show the GIL released)
+        pytest.skip(f"machine busy: 2 threads of GIL-free hashing reached CPU/wall "
+                    f"{control:.2f} only; plans {best:.2f}")
+    assert best > 1.3, (f"2 threads planning: CPU time / wall time = {best:.2f}, while "
+                        f"GIL-free hashing reached {control:.2f}")
+
+
+def test_the_pool_measurement_sees_a_held_gil():
+    # pure Python holds the GIL: the same measurement stays near 1
+    ratio, _ = cpu_over_wall(lambda: sum(i * i for i in range(1_000_000)), 4)
+    assert ratio < 1.15, f"CPU time / wall time = {ratio:.2f} for GIL-bound work"

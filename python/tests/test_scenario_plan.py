@@ -1,0 +1,136 @@
+"""Scenario.load / from_dict, plan(), Plan.save/load, and ValueError messages against the CLI."""
+import copy
+import json
+import os
+
+import numpy as np
+import pytest
+
+import pathwarp
+from conftest import CAR, DOCK, run_cli
+
+
+def test_load_reads_the_file():
+    s = pathwarp.Scenario.load(CAR)
+    assert s.name == "car-parallel-park"
+    assert s.units == "m"
+    assert s.state_names == ["x", "y", "steering", "heading"]
+    assert s.input_names == ["speed", "steering_rate"]
+    assert s.num_trailers == 0
+    np.testing.assert_allclose(s.goal, [0, 2.2, 0, 0])
+    d = pathwarp.Scenario.load(DOCK)
+    assert d.num_trailers == 1
+    assert d.state_names[-1] == "trailer1_heading"
+    assert d.start.shape == (5,)
+
+
+def test_plan_has_numpy_arrays_and_the_solver_summary():
+    s = pathwarp.Scenario.load(CAR)
+    p = pathwarp.plan(s)
+    assert p.status == "converged" and p.converged
+    assert p.iterations >= 1
+    n, m, k = len(s.state_names), len(s.input_names), s.harmonics
+    assert isinstance(p.t, np.ndarray) and p.t.dtype == np.float64
+    assert p.t.shape == (s.path_points,)
+    assert p.states.shape == (s.path_points, n)
+    assert p.inputs.shape == (s.path_points, m)
+    assert p.coefficients.shape == (m, 2 * k + 1)
+    assert p.t[0] == 0 and p.t[-1] == 1
+    np.testing.assert_allclose(p.states[0], s.start, atol=1e-9)
+    assert np.max(np.abs(p.states[-1] - s.goal)) <= 0.01
+    assert p.end_point_error <= 0.01
+    assert [h["iteration"] for h in p.history] == list(range(p.iterations + 1))
+    assert p.history[-1]["end_point_error"] == pytest.approx(p.end_point_error)
+    assert p.scenario == "car-parallel-park"
+    assert os.path.samefile(p.scenario_file, CAR)
+
+
+def test_plan_equals_the_command_line_plan(tmp_path):
+    code, _, err = run_cli("plan", CAR, "-o", str(tmp_path))
+    assert code == 0, err
+    cli = pathwarp.Plan.load(str(tmp_path / "plan.json"))
+    p = pathwarp.plan(pathwarp.Scenario.load(CAR))
+    np.testing.assert_array_equal(p.coefficients, cli.coefficients)
+    np.testing.assert_array_equal(p.states, cli.states)
+    assert p.iterations == cli.iterations
+
+
+def test_save_and_load_round_trip(tmp_path):
+    p = pathwarp.plan(pathwarp.Scenario.load(CAR))
+    path = tmp_path / "sub" / "plan.json"
+    p.save(str(path))
+    q = pathwarp.Plan.load(str(path))
+    for name in ("t", "states", "inputs", "coefficients"):
+        np.testing.assert_array_equal(getattr(p, name), getattr(q, name))
+    assert (q.status, q.iterations, q.state_names) == (p.status, p.iterations, p.state_names)
+    assert json.loads(path.read_text())["format"] == "pathwarp-plan/1"
+    p.save_csv(str(tmp_path / "plan.csv"))
+    header = (tmp_path / "plan.csv").read_text().splitlines()[0]
+    assert header == "t,x,y,steering,heading,speed,steering_rate"
+
+
+def test_from_dict_equals_the_file(car_dict):
+    a = pathwarp.plan(pathwarp.Scenario.load(CAR))
+    s = pathwarp.Scenario.from_dict(car_dict)
+    assert s.name == "car-parallel-park"
+    b = pathwarp.plan(s)
+    np.testing.assert_array_equal(a.coefficients, b.coefficients)
+
+
+def test_from_dict_accepts_numpy_numbers(car_dict):
+    d = copy.deepcopy(car_dict)
+    d["goal"]["y"] = np.float64(2.0)
+    d["planner"]["harmonics"] = np.int64(8)
+    s = pathwarp.Scenario.from_dict(d)
+    assert s.harmonics == 8
+    assert s.goal[1] == 2.0
+
+
+def write_bad_scenario(tmp_path, car_dict):
+    d = copy.deepcopy(car_dict)
+    d["vehicle"]["tractor"]["wheelbase"] = -3
+    path = tmp_path / "bad.yaml"
+    import yaml
+    path.write_text(yaml.safe_dump(d, sort_keys=False))
+    return path, d
+
+
+def test_bad_file_raises_the_command_line_message(tmp_path, car_dict):
+    path, _ = write_bad_scenario(tmp_path, car_dict)
+    code, _, err = run_cli("plan", str(path), "-o", str(tmp_path / "out"))
+    assert code == 1
+    cli_line = err.strip()
+    assert "\n" not in cli_line and "vehicle.tractor.wheelbase" in cli_line
+    with pytest.raises(ValueError) as e:
+        pathwarp.Scenario.load(str(path))
+    assert str(e.value) == cli_line
+
+
+def test_bad_dict_names_the_key(tmp_path, car_dict):
+    _, d = write_bad_scenario(tmp_path, car_dict)
+    with pytest.raises(ValueError, match=r"^<dict>: vehicle\.tractor\.wheelbase: expected a "
+                                         r"positive number, got -3$"):
+        pathwarp.Scenario.from_dict(d)
+    d = copy.deepcopy(car_dict)
+    d["planner"]["harmonix"] = 3
+    with pytest.raises(ValueError, match=r"^my.yaml: planner.*harmonix"):
+        pathwarp.Scenario.from_dict(d, path="my.yaml")
+    d = copy.deepcopy(car_dict)
+    d["goal"]["x"] = float("nan")
+    with pytest.raises(ValueError, match="finite"):
+        pathwarp.Scenario.from_dict(d)
+    with pytest.raises(ValueError, match="mapping"):
+        pathwarp.Scenario.from_dict([1, 2])
+
+
+def test_missing_and_bad_plan_files(tmp_path):
+    missing = str(tmp_path / "none.json")
+    code, _, err = run_cli("replay", missing)
+    assert code == 1
+    with pytest.raises(ValueError) as e:
+        pathwarp.Plan.load(missing)
+    assert str(e.value) == err.strip()
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "pathwarp-plan/9"}')
+    with pytest.raises(ValueError, match=r"bad\.json: format"):
+        pathwarp.Plan.load(str(bad))
