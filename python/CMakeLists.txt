@@ -16,6 +16,17 @@ set_target_properties(pathwarp_python PROPERTIES OUTPUT_NAME _core
 target_link_libraries(pathwarp_python PRIVATE pathwarp::tools nlohmann_json::nlohmann_json)
 target_compile_options(pathwarp_python PRIVATE -Wall -Wextra)
 
+# what the module was built for, for a clear message (and numpy's folder) when
+# another interpreter imports it (e.g. a pyenv python3 without numpy)
+execute_process(COMMAND ${Python3_EXECUTABLE} -c
+  "import numpy, os; print(os.path.dirname(os.path.dirname(numpy.__file__)), end='')"
+  OUTPUT_VARIABLE PATHWARP_NUMPY_DIR RESULT_VARIABLE numpy_missing ERROR_QUIET)
+if(numpy_missing)
+  message(FATAL_ERROR "the Python module needs numpy for ${Python3_EXECUTABLE} "
+    "(Debian: python3-numpy; tools/setup.sh installs it)")
+endif()
+configure_file(pathwarp/_build.py.in ${PATHWARP_PYTHON_DIR}/_build.py @ONLY)
+
 # the pure-Python part, copied beside the extension
 set(PATHWARP_PYTHON_SOURCES pathwarp/__init__.py)
 foreach(f ${PATHWARP_PYTHON_SOURCES})
@@ -31,6 +42,7 @@ set(PATHWARP_PYTHON_INSTALL_DIR
   "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
   CACHE STRING "Where `cmake --install` puts the Python package (relative: to the prefix)")
 install(TARGETS pathwarp_python LIBRARY DESTINATION ${PATHWARP_PYTHON_INSTALL_DIR}/pathwarp)
-install(FILES ${PATHWARP_PYTHON_SOURCES} DESTINATION ${PATHWARP_PYTHON_INSTALL_DIR}/pathwarp)
+install(FILES ${PATHWARP_PYTHON_SOURCES} ${PATHWARP_PYTHON_DIR}/_build.py
+  DESTINATION ${PATHWARP_PYTHON_INSTALL_DIR}/pathwarp)
 
 # its tests (pytest, CTest label python): tests/CMakeLists.txt

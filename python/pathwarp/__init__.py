@@ -13,9 +13,36 @@ so threads run them in parallel. Units and fields: docs/interfaces.md.
 
 import json as _json
 import os as _os
+import sys as _sys
 import tempfile as _tempfile
 
-from . import _core
+from . import _build
+
+
+def _check_interpreter():
+    """A clear ImportError when this interpreter cannot load the module; numpy from the
+    build's interpreter (e.g. Debian's python3-numpy) when this one, of the same version
+    (e.g. a pyenv python3), has none."""
+    if _sys.version_info[:2] != _build.PYTHON_VERSION:
+        raise ImportError(
+            f"pathwarp was built for Python {'.'.join(map(str, _build.PYTHON_VERSION))} "
+            f"({_build.PYTHON}); this is {_sys.version.split()[0]} ({_sys.executable}): run it "
+            f"with {_build.PYTHON} or configure with -DPython3_EXECUTABLE={_sys.executable}")
+    try:
+        import numpy  # noqa: F401
+    except ImportError:
+        if _build.NUMPY_DIR and _os.path.isdir(_build.NUMPY_DIR):
+            _sys.path.append(_build.NUMPY_DIR)  # last: this interpreter's packages win
+        try:
+            import numpy  # noqa: F401,F811
+        except ImportError:
+            raise ImportError(f"pathwarp needs numpy (Debian: python3-numpy, for "
+                              f"{_build.PYTHON})") from None
+
+
+_check_interpreter()
+
+from . import _core  # noqa: E402
 
 Scenario = _core.Scenario
 Plan = _core.Plan

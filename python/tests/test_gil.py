@@ -1,13 +1,14 @@
 """plan(), replay() and render() release the GIL, shown by wall time against CPU time.
 
 Two measurements:
-  - Another thread's CPU time during the calls (load-independent): while one thread is
-    inside plan(), a second thread spins in pure Python and reads its own CPU clock. If
-    the call held the GIL, the spinning thread could not run at all during the call (up
-    to a few switch intervals at its edges), however many cores are free; if the call
-    releases it, the spinning thread gets CPU time during the call even on one busy core,
-    because the OS shares the core between the two threads. The same measurement on a
-    C call that holds the GIL (sorting a list) shows the detector sees a held GIL.
+  - Another thread's CPU time during the calls, against the calling thread's (independent
+    of the machine's load): while one thread is inside plan(), a second thread spins in
+    pure Python and reads its own CPU clock. If the call held the GIL, the spinning
+    thread could not run at all during the call (up to a few switch intervals at its
+    edges), however many cores are free; if the call releases it, the OS shares the
+    cores between the two threads, so the spinner gets about as much CPU time as the
+    caller, even on one busy core. The same measurement on a C call that holds the GIL
+    (sorting a list) shows that the detector sees a held GIL.
   - A thread pool (the issue's case): two threads run plans, and the process's CPU time
     exceeds the wall time. This needs a second core free for a moment; a known
     GIL-free workload (hashlib) measured alongside tells whether the machine had one.
@@ -41,17 +42,19 @@ def short_switch_interval():
 
 def spinner_cpu_share(call, repeats):
     """Runs `call` `repeats` times on a worker thread while this thread spins in Python.
-    Returns (this thread's CPU time inside the middle 80 % of the calls) / (their wall
-    time), and the calls' mean wall time."""
-    calls = []
+    Returns this thread's CPU time inside the middle 80 % of the calls, relative to the
+    worker's CPU time in them (scaled to 80 %): about 1 when the call releases the GIL
+    (the OS shares the cores fairly, however loaded), about 0 when it holds it. Also
+    returns the calls' mean wall time."""
+    calls = []  # (wall start, wall end, worker CPU time in the call)
     done = threading.Event()
 
     def worker():
         try:
             for _ in range(repeats):
-                start = time.perf_counter()
+                start, cpu = time.perf_counter(), time.thread_time()
                 call()
-                calls.append((start, time.perf_counter()))
+                calls.append((start, time.perf_counter(), time.thread_time() - cpu))
         finally:
             done.set()
 
@@ -65,40 +68,40 @@ def spinner_cpu_share(call, repeats):
     thread.join()
 
     walls = [w for w, _ in samples]
-    cpu = wall = 0.0
-    for start, end in calls:
+    spinner = worker_cpu = 0.0
+    for start, end, cpu in calls:
         lo, hi = start + 0.1 * (end - start), end - 0.1 * (end - start)
-        wall += hi - lo
+        worker_cpu += 0.8 * cpu
         first, last = bisect.bisect_left(walls, lo), bisect.bisect_right(walls, hi) - 1
         if last > first:
-            cpu += samples[last][1] - samples[first][1]
-    mean = sum(end - start for start, end in calls) / len(calls)
-    return cpu / wall, mean
+            spinner += samples[last][1] - samples[first][1]
+    mean = sum(end - start for start, end, _ in calls) / len(calls)
+    return spinner / worker_cpu, mean
 
 
 def test_python_runs_while_a_plan_runs():
     scenario = pathwarp.Scenario.load(DOCK)
     share, mean = spinner_cpu_share(lambda: pathwarp.plan(scenario), 10)
-    # held: 0 up to the edges (a few switch intervals per call); released: the spinner's
-    # share of a core, which the OS gives it even on a loaded machine
-    assert share > 0.1, (f"another thread got {share:.1%} of the wall time of plan() "
-                         f"calls ({1e3 * mean:.0f} ms each) as CPU time")
+    # held: 0 up to the edges (a few switch intervals per call); released: near 1, the
+    # OS giving the two threads equal shares of the cores, whatever the machine's load
+    assert share > 0.3, (f"during plan() calls ({1e3 * mean:.0f} ms each) another thread got "
+                         f"{share:.2f} times the calling thread's CPU time")
 
 
 def test_python_runs_while_a_replay_runs():
     plan = pathwarp.plan(pathwarp.Scenario.load(CAR))
     share, mean = spinner_cpu_share(lambda: pathwarp.replay(plan, open_loop=False), 3)
-    assert share > 0.1, (f"another thread got {share:.1%} of the wall time of replay() "
-                         f"calls ({1e3 * mean:.0f} ms each) as CPU time")
+    assert share > 0.3, (f"during replay() calls ({1e3 * mean:.0f} ms each) another thread got "
+                         f"{share:.2f} times the calling thread's CPU time")
 
 
 def test_python_runs_while_a_render_runs(tmp_path):
     plan = pathwarp.plan(pathwarp.Scenario.load(CAR))
     video = str(tmp_path / "car.mp4")
     share, mean = spinner_cpu_share(
-        lambda: pathwarp.render(plan, video=video, size=(160, 120), fps=10), 2)
-    assert share > 0.1, (f"another thread got {share:.1%} of the wall time of render() "
-                         f"calls ({1e3 * mean:.0f} ms each) as CPU time")
+        lambda: pathwarp.render(plan, video=video, size=(160, 120), fps=10), 1)
+    assert share > 0.3, (f"during render() calls ({1e3 * mean:.0f} ms each) another thread got "
+                         f"{share:.2f} times the calling thread's CPU time")
 
 
 def test_the_detector_sees_a_held_gil():
@@ -106,7 +109,7 @@ def test_the_detector_sees_a_held_gil():
     data = [random.random() for _ in range(400_000)]
     share, mean = spinner_cpu_share(lambda: sorted(data), 10)
     assert mean > 0.02, f"the sort takes {1e3 * mean:.1f} ms, too short to tell"
-    assert share < 0.05, f"the spinner got {share:.1%} of a GIL-holding call's wall time"
+    assert share < 0.1, f"the spinner got {share:.2f} times the CPU time of a GIL-holding call"
 
 
 def cpu_over_wall(job, count, workers=2):

@@ -2,12 +2,14 @@
 import copy
 import json
 import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 import pathwarp
-from conftest import CAR, DOCK, run_cli
+from conftest import CAR, DOCK, PATHWARP_BIN, run_cli
 
 
 def test_load_reads_the_file():
@@ -134,3 +136,16 @@ def test_missing_and_bad_plan_files(tmp_path):
     bad.write_text('{"format": "pathwarp-plan/9"}')
     with pytest.raises(ValueError, match=r"bad\.json: format"):
         pathwarp.Plan.load(str(bad))
+
+
+def test_imports_with_the_readme_line_alone(tmp_path):
+    # README: export PYTHONPATH=$PWD/build/python; nothing else in the environment
+    build = os.path.dirname(os.path.dirname(os.path.abspath(PATHWARP_BIN)))
+    env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"),
+           "PYTHONPATH": os.path.join(build, "python")}
+    code = ("import pathwarp, numpy; p = pathwarp.plan(pathwarp.Scenario.load(%r)); "
+            "assert isinstance(p.states, numpy.ndarray); print(p.status)" % CAR)
+    out = subprocess.run([sys.executable, "-c", code], env=env, cwd=tmp_path,
+                         capture_output=True, text=True, check=False)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "converged"
