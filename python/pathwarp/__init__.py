@@ -228,3 +228,14 @@ def _load_plan(path):
 
 
 Plan.load = staticmethod(_load_plan)
+
+
+def _plan_json_key(key, default):
+    def get(p):
+        return _json.loads(p.to_json()).get(key, default)
+    get.__doc__ = f"plan.json's {key!r} (as a dict or list; {default!r} when absent)"
+    return property(get)
+
+
+Plan.search = _plan_json_key("search", None)  # what the global search did
+Plan.seeds = _plan_json_key("seeds", [])      # the seeds tried, in rank order

@@ -79,6 +79,15 @@ Plan PlanWithoutGil(const Scenario& s) {
   } catch (const std::invalid_argument& e) {
     throw InputError(s.source_path, "", e.what());
   }
+  // name the given seed after where it came from, as the command line does
+  const InitialGuess& g = s.planner.initial_guess;
+  const std::string given = !g.from_scenario.empty() ? "from:" + g.from_scenario
+                            : !g.from_plan.empty()   ? "from_plan:" + g.from_plan
+                                                     : "given";
+  if (plan.seed == "given") plan.seed = given;
+  for (SeedAttempt& a : plan.attempts) {
+    if (a.seed == "given") a.seed = given;
+  }
   std::error_code ec;
   if (!s.source_path.empty() && std::filesystem::is_regular_file(s.source_path, ec)) {
     plan.scenario_file = std::filesystem::absolute(s.source_path).lexically_normal().string();
@@ -141,6 +150,7 @@ py::list History(const Plan& p) {
     d["residual_norm"] = r.residual_norm;
     d["step"] = r.step;
     d["damped"] = r.damped;
+    d["max_hard_violation"] = r.max_hard_violation;
     out.append(d);
   }
   return out;
@@ -238,6 +248,7 @@ PYBIND11_MODULE(_core, m) {
                              [](const Plan& p) { return p.summary.end_point_error; })
       .def_property_readonly("max_violation", [](const Plan& p) { return p.summary.max_violation; })
       .def_property_readonly("history", &History, "One dict per iteration (0: initial guess)")
+      .def_readonly("seed", &Plan::seed, "The seed the refinement started from (plan.json seed)")
       .def("__repr__", [](const Plan& p) {
         return "<pathwarp.Plan '" + p.scenario + "': " + SolverStatusName(p.summary.status) +
                " after " + std::to_string(p.summary.iterations) + " iterations>";

@@ -55,6 +55,10 @@ def test_plan_equals_the_command_line_plan(tmp_path):
     np.testing.assert_array_equal(p.coefficients, cli.coefficients)
     np.testing.assert_array_equal(p.states, cli.states)
     assert p.iterations == cli.iterations
+    plan_json = json.loads((tmp_path / "plan.json").read_text())
+    assert p.seed == plan_json.get("seed", "")
+    assert p.search == plan_json.get("search")
+    assert [s["seed"] for s in p.seeds] == [s["seed"] for s in plan_json.get("seeds", [])]
 
 
 def test_save_and_load_round_trip(tmp_path):
