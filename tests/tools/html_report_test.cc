@@ -188,9 +188,16 @@ TEST(CmdReportTest, WritesTheFileOrNamesTheProblemInOneLine) {
   const std::string bin = std::string(PATHWARP_BINARY_DIR) + "/bin/pathwarp report ";
   const std::string err = (tmp.path() / "err.txt").string();
   const std::string missing = (tmp.path() / "none").string();
-  int status = std::system((bin + missing + " > /dev/null 2> " + err).c_str());
+  const std::string out = (tmp.path() / "out.txt").string();
+  int status = std::system((bin + missing + " > " + out + " 2> " + err).c_str());
   EXPECT_EQ(WEXITSTATUS(status), 1);
   EXPECT_EQ(ReadAll(err), missing + ": no such folder\n");
+  EXPECT_EQ(ReadAll(out), "");  // nothing claimed written
+  tmp.Write("bad/summary.json", R"({"format": "x"})");
+  status = std::system((bin + (tmp.path() / "bad").string() + " > " + out + " 2> " + err).c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_EQ(ReadAll(out), "");
+  EXPECT_NE(ReadAll(err).find("summary.json: format: expected"), std::string::npos) << ReadAll(err);
   tmp.Write("out/summary.json", BatchSummaryJson(Rows()));
   status = std::system((bin + (tmp.path() / "out").string() + " > /dev/null 2> " + err).c_str());
   EXPECT_EQ(WEXITSTATUS(status), 0) << ReadAll(err);

@@ -127,7 +127,8 @@ int RunBatchCommand(const BatchCliOptions& options) {
     } else {
       std::filesystem::remove(dir / "baseline.json", ec);
     }
-    std::cout << "wrote " << WriteBatchReport(dir.string()) << "\n";
+    const std::string report = WriteBatchReport(dir.string());  // before any output
+    std::cout << "wrote " << report << "\n";
   }
 
   bool all_passed = true;

@@ -16,7 +16,8 @@ Command AddReportCommand(CLI::App& app) {
       "(validation.json): a summary table, figures, plots; self-contained");
   sub->add_option("dir", *dir, "Output folder of pathwarp batch or pathwarp validate")->required();
   return {sub, [dir] {
-            std::cout << "wrote " << WriteBatchReport(*dir) << "\n";
+            const std::string path = WriteBatchReport(*dir);  // before any output
+            std::cout << "wrote " << path << "\n";
             return kExitSuccess;
           }};
 }
