@@ -15,6 +15,8 @@ packages=(
   libassimp-dev
   libompl-dev  # issue 10: Reeds-Shepp distances checked against OMPL's (tests/ompl)
   slurm-wlm munge
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-yaml python3-matplotlib  # Python module (python/)
+  chromium python3-pil  # the HTML report's test in a headless browser (tests/report/)
 )
 
 # callers may ask for more (tools/bench.sh: the OMPL comparison's packages)

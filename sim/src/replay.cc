@@ -340,7 +340,8 @@ ReplayReport Run(const Setup& s, const SimModel& sim, const std::string& control
   std::unique_ptr<FrameRecorder> recorder;
   if (recording && options.record_fps > 0) {
     recorder =
-        std::make_unique<FrameRecorder>(context, options.record_fps, &tracking_monitor, recording);
+        std::make_unique<FrameRecorder>(context, options.record_fps, &tracking_monitor, &slip,
+                                        recording);
     monitors.push_back(recorder.get());
   } else if (recording) {
     recording->fps = options.record_fps;

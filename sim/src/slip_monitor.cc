@@ -21,6 +21,7 @@ void SlipMonitor::Measure(const ReplayStep& step) {
   const mjData* d = step.d;
   const ReplayIds& ids = *c_.ids;
   std::fill(on_ground_.begin(), on_ground_.end(), 0);
+  step_max_ = 0;
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& con = d->contact[c];
     const int role1 = ids.geom_role[con.geom1], role2 = ids.geom_role[con.geom2];
@@ -39,6 +40,7 @@ void SlipMonitor::Measure(const ReplayStep& step) {
     f_.max_longitudinal_mps = std::max(f_.max_longitudinal_mps, std::abs(slip.longitudinal));
     f_.max_slip_mps[wheel] =
         std::max({f_.max_slip_mps[wheel], std::abs(slip.lateral), std::abs(slip.longitudinal)});
+    step_max_ = std::max({step_max_, std::abs(slip.lateral), std::abs(slip.longitudinal)});
   }
   for (size_t i = 0; i < on_ground_.size(); ++i) {
     if (!on_ground_[i]) f_.off_ground_s[i] += c_.dt;

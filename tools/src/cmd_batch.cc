@@ -1,4 +1,5 @@
 // pathwarp batch PATH... [-j N] [-o DIR] [--baseline FILE] [--update-baseline] [--shard I/N]
+//                [--no-report]
 #include <unistd.h>
 
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include "pathwarp/tools/atomic_file.h"
 #include "pathwarp/tools/batch.h"
 #include "pathwarp/tools/batch_shards.h"
+#include "pathwarp/tools/html_report.h"
 #include "pathwarp/tools/input_error.h"
 #ifdef PATHWARP_HAVE_SIM
 #include <mujoco/mujoco.h>
@@ -30,6 +32,7 @@ struct BatchCliOptions {
   std::string baseline;
   bool update_baseline = false;
   std::string shard;  // "I/N": only that block of the scenario files
+  bool report = true;  // per-scenario folders and DIR/report.html
 };
 
 #ifdef PATHWARP_HAVE_SIM
@@ -112,6 +115,7 @@ int RunBatchCommand(const BatchCliOptions& options) {
 
   BatchOptions batch;
   batch.jobs = options.jobs;
+  if (options.report) batch.output_dir = options.output_dir;
 #ifdef PATHWARP_HAVE_SIM
   mju_user_warning = WarningToStderr;
 #endif
@@ -132,6 +136,17 @@ int RunBatchCommand(const BatchCliOptions& options) {
   WriteFileAtomically((dir / "summary.csv").string(), BatchSummaryCsv(rows));
   std::cout << "wrote " << (dir / "summary.json").string() << " and "
             << (dir / "summary.csv").string() << "\n";
+  if (options.report) {
+    // the report compares with the baseline this run was compared with
+    std::error_code ec;
+    if (have_baseline) {
+      WriteFileAtomically((dir / "baseline.json").string(), BaselineToJson(baseline));
+    } else {
+      std::filesystem::remove(dir / "baseline.json", ec);
+    }
+    const std::string report = WriteBatchReport(dir.string());  // before any output
+    std::cout << "wrote " << report << "\n";
+  }
 
   bool all_passed = true;
   for (const BatchRow& row : rows) all_passed = all_passed && row.Passed();
@@ -167,7 +182,8 @@ Command AddBatchCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "batch",
       "Plan and replay many scenarios; print a summary, write DIR/summary.json and "
-      "DIR/summary.csv; compare with a baseline (exit 2 on a failure or regression)");
+      "DIR/summary.csv and DIR/report.html; compare with a baseline (exit 2 on a failure or "
+      "regression)");
   sub->add_option("paths", options->paths, "Scenario files or folders of *.yaml")->required();
   sub->add_option("-j,--jobs", options->jobs, "Worker threads (default: the hardware concurrency)")
       ->check(CLI::PositiveNumber);
@@ -180,6 +196,9 @@ Command AddBatchCommand(CLI::App& app) {
   sub->add_option("--shard", options->shard,
                   "Run only block I of N of the scenario files (1-based); combine the folders "
                   "with pathwarp merge");
+  sub->add_flag("!--no-report", options->report,
+                "Skip the per-scenario folders (plan, figures, report.json, series.csv, replay "
+                "still) and DIR/report.html");
   return {sub, [options] { return RunBatchCommand(*options); }};
 }
 

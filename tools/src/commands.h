@@ -40,6 +40,8 @@ Command AddValidateCommand(CLI::App& app);
 
 // pathwarp merge DIR... [-o DIR]
 Command AddMergeCommand(CLI::App& app);
+// pathwarp report DIR
+Command AddReportCommand(CLI::App& app);
 
 }  // namespace pathwarp::cli
 

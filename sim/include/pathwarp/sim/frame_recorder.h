@@ -6,16 +6,18 @@
 
 #include "pathwarp/sim/recording.h"
 #include "pathwarp/sim/replay_monitor.h"
+#include "pathwarp/sim/slip_monitor.h"
 #include "pathwarp/sim/tracking_monitor.h"
 
 namespace pathwarp {
 
 class FrameRecorder : public ReplayMonitor {
  public:
-  // clears recording's frames and sets its fps; `tracking` measures before
-  // this recorder in every step
+  // clears recording's frames and sets its fps; `tracking` and `slip`
+  // measure before this recorder in every step (each frame keeps the largest
+  // wheel slip from its time to the next frame's)
   FrameRecorder(const ReplayContext& context, double fps, const TrackingMonitor* tracking,
-                ReplayRecording* recording);
+                const SlipMonitor* slip, ReplayRecording* recording);
 
   void Measure(const ReplayStep& step) override;
   void Report(const ReplayStep&, ReplayReport*) override {}
@@ -24,6 +26,7 @@ class FrameRecorder : public ReplayMonitor {
   ReplayContext c_;
   double fps_;
   const TrackingMonitor* tracking_;
+  const SlipMonitor* slip_;
   ReplayRecording* recording_;
   double next_frame_ = 0;
 };

@@ -18,9 +18,13 @@ class SlipMonitor : public ReplayMonitor {
   SlipMonitor(const ReplayContext& context, double max_slip);
 
   void Measure(const ReplayStep& step) override;
+  // the largest lateral or longitudinal slip of any wheel on the ground in
+  // the last step measured (m/s; 0 without ground contact)
+  double step_max_slip() const { return step_max_; }
   void Report(const ReplayStep& final_state, ReplayReport* report) override;
 
  private:
+  double step_max_ = 0;
   ReplayContext c_;
   double max_slip_;
   SlipFigures f_;
