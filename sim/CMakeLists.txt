@@ -21,6 +21,7 @@ if(PATHWARP_SIM_SOURCES)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(pathwarp_sim PUBLIC pathwarp::planner mujoco::mujoco
+    pathwarp_output
     PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG assimp::assimp)
   pathwarp_warnings(pathwarp_sim)
 endif()

@@ -6,6 +6,12 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
+# output files: OutputError, interruption without half-written files (SIGINT/SIGTERM); used by sim too
+add_library(pathwarp_output STATIC ${CMAKE_CURRENT_SOURCE_DIR}/output/output_file.cc)
+target_include_directories(pathwarp_output PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/output/include>)
+pathwarp_warnings(pathwarp_output)
+
 file(GLOB PATHWARP_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 list(FILTER PATHWARP_TOOLS_SOURCES EXCLUDE REGEX ".*/(main|cmd_[a-z_]+)\\.cc$")
 add_library(pathwarp_tools ${PATHWARP_TOOLS_SOURCES})
@@ -14,7 +20,7 @@ set_target_properties(pathwarp_tools PROPERTIES EXPORT_NAME tools OUTPUT_NAME pa
 target_include_directories(pathwarp_tools PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(pathwarp_tools PUBLIC pathwarp::planner
+target_link_libraries(pathwarp_tools PUBLIC pathwarp::planner pathwarp_output
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 if(PATHWARP_BUILD_SIM)
   target_link_libraries(pathwarp_tools PUBLIC pathwarp::sim)
@@ -26,8 +32,36 @@ pathwarp_warnings(pathwarp_tools)
 file(GLOB PATHWARP_CLI_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cc ${CMAKE_CURRENT_SOURCE_DIR}/src/cmd_*.cc)
 if(PATHWARP_CLI_SOURCES)
-  add_executable(pathwarp ${PATHWARP_CLI_SOURCES})
-  target_link_libraries(pathwarp PRIVATE pathwarp::tools CLI11::CLI11 nlohmann_json::nlohmann_json)
-  pathwarp_warnings(pathwarp)
-  install(TARGETS pathwarp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  add_executable(pathwarp-full ${PATHWARP_CLI_SOURCES})
+  target_link_libraries(pathwarp-full PRIVATE pathwarp::tools CLI11::CLI11 nlohmann_json::nlohmann_json)
+  pathwarp_warnings(pathwarp-full)
+  install(TARGETS pathwarp-full RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# the light front end `pathwarp` (front_end/main.cc): plan and --help without
+# the sim library's MuJoCo, OSMesa, FFmpeg and assimp; the rest in pathwarp-full.
+# Its tools library is the same sources compiled without PATHWARP_HAVE_SIM.
+if(PATHWARP_BUILD_SIM)
+  add_library(pathwarp_tools_light STATIC ${PATHWARP_TOOLS_SOURCES})
+  target_include_directories(pathwarp_tools_light PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(pathwarp_tools_light PUBLIC pathwarp::planner pathwarp_output
+    PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+  pathwarp_warnings(pathwarp_tools_light)
+  set(PATHWARP_FRONT_END_TOOLS pathwarp_tools_light)
+else()
+  set(PATHWARP_FRONT_END_TOOLS pathwarp_tools)
+endif()
+set(PATHWARP_FULL_HELP ${CMAKE_CURRENT_BINARY_DIR}/front_end/full_help.inc)
+add_custom_command(OUTPUT ${PATHWARP_FULL_HELP}
+  COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0
+          ${CMAKE_COMMAND} -DFULL=$<TARGET_FILE:pathwarp-full> -DOUT=${PATHWARP_FULL_HELP}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/front_end/gen_help.cmake
+  DEPENDS pathwarp-full ${CMAKE_CURRENT_SOURCE_DIR}/front_end/gen_help.cmake
+  COMMENT "pathwarp-full --help for the front end")
+add_executable(pathwarp ${CMAKE_CURRENT_SOURCE_DIR}/front_end/main.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/cmd_plan.cc ${PATHWARP_FULL_HELP})
+target_include_directories(pathwarp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+  ${CMAKE_CURRENT_BINARY_DIR}/front_end)
+target_link_libraries(pathwarp PRIVATE ${PATHWARP_FRONT_END_TOOLS} CLI11::CLI11)
+pathwarp_warnings(pathwarp)
+install(TARGETS pathwarp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

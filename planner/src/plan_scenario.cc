@@ -9,6 +9,7 @@
 #include "pathwarp/planner/collision_constraint.h"
 #include "pathwarp/planner/contour_map.h"
 #include "pathwarp/planner/dense_check.h"
+#include "pathwarp/planner/input_limits.h"
 #include "pathwarp/planner/path_constraint.h"
 #include "pathwarp/planner/path_integrator.h"
 #include "pathwarp/planner/path_problem.h"
@@ -71,6 +72,8 @@ std::vector<std::string> InputNames(const VehicleGeometry& vehicle) {
 }
 
 std::string ValidateScenario(const Scenario& s) {
+  // size limits first: the checks below grow with the sizes (issue 13)
+  if (std::string limit = CheckScenarioLimits(s); !limit.empty()) return limit;
   std::string e;
   const TractorGeometry& t = s.vehicle.tractor;
   if (!(e = CheckPositive("vehicle.tractor.wheelbase", t.wheelbase)).empty()) return e;

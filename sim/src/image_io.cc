@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "pathwarp/output_file.h"
+
 namespace pathwarp {
 
 void WritePng(const std::string& path, int width, int height, std::span<const unsigned char> rgb) {
@@ -25,9 +27,10 @@ void WritePng(const std::string& path, int width, int height, std::span<const un
 
   // write beside the target, then rename over it
   const std::string tmp = path + ".tmp" + std::to_string(getpid());
+  const TemporaryFileGuard guard(tmp);  // removed if the process is interrupted
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) {
-    throw std::runtime_error("cannot write PNG '" + path + "': " + std::strerror(errno));
+    throw OutputError("cannot write PNG '" + path + "': " + std::strerror(errno));
   }
   png_image image;
   std::memset(&image, 0, sizeof(image));
@@ -41,13 +44,13 @@ void WritePng(const std::string& path, int width, int height, std::span<const un
   const bool closed = std::fclose(f) == 0;
   if (!ok || !closed) {
     std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write PNG '" + path +
-                             "': " + (ok ? std::string(std::strerror(errno)) : message));
+    throw OutputError("cannot write PNG '" + path +
+                      "': " + (ok ? std::string(std::strerror(errno)) : message));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string reason = std::strerror(errno);
     std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write PNG '" + path + "': " + reason);
+    throw OutputError("cannot write PNG '" + path + "': " + reason);
   }
 }
 

@@ -171,7 +171,12 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw fail("no such file");
   if (!std::ifstream(path, std::ios::binary)) throw fail("cannot open file for reading");
-  if (std::filesystem::file_size(path, ec) == 0) throw fail("empty file");
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes == 0) throw fail("empty file");
+  if (!ec && bytes > options.max_file_bytes) {
+    throw fail(std::to_string(bytes) + " bytes, larger than the maximum of " +
+               std::to_string(options.max_file_bytes >> 20) + " MiB");
+  }
 
   Assimp::Importer importer;
   // the file's coordinates as stored: `up` and `scale` describe them

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -120,7 +121,17 @@ ReferenceTrajectory MakeReferenceTrajectory(const WheelCommandMap& map, const Ei
   }
   const double peak = PeakDrivenWheelSpeed(map, x0, lambda);
   const double duration = std::max(peak / max_speed, min_duration);
-  const int steps = static_cast<int>(std::ceil(duration / timestep - 1e-9));
+  const double exact_steps = std::ceil(duration / timestep - 1e-9);
+  if (!(exact_steps <= kMaxReferenceSteps)) {
+    char text[240];
+    std::snprintf(text, sizeof(text),
+                  "the plan would take %.3g s at max_speed %.3g m/s: %.3g steps of %.3g s, more "
+                  "than the maximum of %d (check the coefficients, simulation.max_speed and "
+                  "simulation.timestep)",
+                  duration, max_speed, exact_steps, timestep, kMaxReferenceSteps);
+    throw std::invalid_argument(text);
+  }
+  const int steps = std::max(1, static_cast<int>(exact_steps));
 
   ReferenceTrajectory ref;
   ref.timestep = timestep;

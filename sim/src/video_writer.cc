@@ -10,10 +10,14 @@ extern "C" {
 }
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+
+#include "pathwarp/output_file.h"
 
 namespace pathwarp {
 namespace {
@@ -64,6 +68,8 @@ struct VideoWriter::Impl {
   AVFrame* frame = nullptr;
   AVPacket* packet = nullptr;
   SwsContext* sws = nullptr;
+  // the temporary file, removed if the process is interrupted
+  std::unique_ptr<TemporaryFileGuard> temporary;
 
   ~Impl() {
     sws_freeContext(sws);
@@ -89,6 +95,7 @@ VideoWriter::VideoWriter(const std::string& path, const VideoOptions& opt)
   codec_name_ = encoder->name;
   av_log_set_level(AV_LOG_ERROR);
   tmp_path_ = path + ".tmp" + std::to_string(getpid());
+  impl_->temporary = std::make_unique<TemporaryFileGuard>(tmp_path_);
   // like every other output, the folder is created on demand
   if (const std::filesystem::path parent = std::filesystem::path(path).parent_path();
       !parent.empty()) {
@@ -142,7 +149,7 @@ VideoWriter::VideoWriter(const std::string& path, const VideoOptions& opt)
 
   rc = avio_open(&s.format->pb, tmp_path_.c_str(), AVIO_FLAG_WRITE);
   if (rc < 0) {
-    throw std::runtime_error("cannot open video file '" + path + "' for writing: " + AvError(rc));
+    throw OutputError("cannot open video file '" + path + "' for writing: " + AvError(rc));
   }
   rc = avformat_write_header(s.format, nullptr);
   if (rc < 0) {
@@ -191,7 +198,7 @@ void VideoWriter::Encode(bool flush) {
     s.packet->stream_index = s.stream->index;
     rc = av_interleaved_write_frame(s.format, s.packet);
     if (rc < 0) {
-      throw std::runtime_error("video '" + path_ + "': cannot write: " + AvError(rc));
+      throw OutputError("video '" + path_ + "': cannot write: " + AvError(rc));
     }
   }
 }
@@ -227,7 +234,8 @@ void VideoWriter::Close() {
   rc = avio_closep(&s.format->pb);
   if (rc < 0) throw std::runtime_error("video '" + path_ + "': cannot close: " + AvError(rc));
   if (std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
-    throw std::runtime_error("video '" + path_ + "': cannot rename the finished file into place");
+    throw OutputError("video '" + path_ +
+                      "': cannot rename the finished file into place: " + std::strerror(errno));
   }
   closed_ = true;
 }

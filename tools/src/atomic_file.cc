@@ -11,11 +11,13 @@
 #include <string>
 #include <system_error>
 
+#include "pathwarp/output_file.h"
+
 namespace pathwarp {
 namespace {
 
 [[noreturn]] void Fail(const std::string& path, const std::string& reason) {
-  throw std::runtime_error("cannot write " + path + ": " + reason);
+  throw OutputError("cannot write " + path + ": " + reason);
 }
 
 // writes all of `data`, retrying on short writes and EINTR; false with errno set on failure
@@ -55,6 +57,7 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
   const std::string tmp =
       path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
 
+  const TemporaryFileGuard guard(tmp);  // removed if the process is interrupted
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) Fail(path, std::strerror(errno));
 

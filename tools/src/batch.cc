@@ -25,6 +25,7 @@
 #include "pathwarp/tools/input_error.h"
 #include "pathwarp/tools/plan_chain.h"
 #include "pathwarp/tools/scenario_loader.h"
+#include "pathwarp/tools/text_file.h"
 
 namespace pathwarp {
 namespace {
@@ -618,13 +619,11 @@ std::string BaselineToJson(const Baseline& baseline) {
 
 Baseline ReadBaseline(const std::string& path) {
   const BaselineReader reader(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) reader.Fail("", "cannot open the baseline file");
-  std::stringstream text;
-  text << in.rdbuf();
+  if (!std::ifstream(path, std::ios::binary)) reader.Fail("", "cannot open the baseline file");
+  const std::string text = ReadTextFile(path);  // at most kMaxTextFileBytes (issue 13)
   Json j;
   try {
-    j = Json::parse(text.str());
+    j = Json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     reader.Fail("", std::string("invalid JSON: ") + e.what());
   }

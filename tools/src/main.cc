@@ -1,21 +1,19 @@
-// pathwarp <command> [options]: dispatches to the commands of cmd_*.cc.
+// pathwarp-full <command> [options]: every command, dispatched to the
+// commands of cmd_*.cc. Users run `pathwarp` (tools/front_end/main.cc), which
+// runs plan and --help itself and hands everything else to this executable.
 #include <CLI/CLI.hpp>
-#include <exception>
-#include <iostream>
-#include <string>
 #include <vector>
 
+#include "cli_main.h"
 #include "commands.h"
-#include "pathwarp/tools/input_error.h"
+#include "pathwarp/output_file.h"
 
 int main(int argc, char** argv) {
   namespace cli = pathwarp::cli;
-  CLI::App app{"pathwarp: path-space motion planning for cars and tractor-trailers", "pathwarp"};
-  app.require_subcommand(1);
-  // one line on stderr for usage errors
-  app.failure_message([](const CLI::App*, const CLI::Error& e) {
-    return "pathwarp: " + std::string(e.what()) + " (see pathwarp --help)\n";
-  });
+  // SIGINT/SIGTERM: remove temporary files, exit 130/143 (pathwarp/output_file.h)
+  pathwarp::InstallInterruptHandlers();
+  CLI::App app{cli::kAppDescription, "pathwarp"};
+  cli::ConfigureApp(app);
 
   // one line per command
   const std::vector<cli::Command> commands = {
@@ -24,27 +22,5 @@ int main(int argc, char** argv) {
       cli::AddReplayCommand(app),
       cli::AddBatchCommand(app),
   };
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? cli::kExitSuccess : cli::kExitBadInput;
-  }
-
-  try {
-    for (const cli::Command& command : commands) {
-      if (command.app->parsed()) return command.run();
-    }
-    std::cerr << "pathwarp: no command given (see pathwarp --help)\n";
-    return cli::kExitBadInput;
-  } catch (const pathwarp::InputError& e) {
-    std::cerr << e.what() << "\n";
-    return cli::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "pathwarp: error: " << e.what() << "\n";
-    return cli::kExitInternal;
-  } catch (...) {
-    std::cerr << "pathwarp: error: unknown exception\n";
-    return cli::kExitInternal;
-  }
+  return cli::ParseAndRun(app, commands, argc, argv);
 }

@@ -13,6 +13,7 @@
 #include "pathwarp/planner/solver.h"
 #include "pathwarp/tools/atomic_file.h"
 #include "pathwarp/tools/input_error.h"
+#include "pathwarp/tools/plan_limits.h"
 #include "pathwarp/tools/text_file.h"
 
 namespace pathwarp {
@@ -459,6 +460,7 @@ Plan ReadPlanJson(const std::string& path) {
     }
     s.history.push_back(record);
   }
+  CheckPlanLimits(plan, path);  // finite, and of a size the model can integrate (issue 13)
   return plan;
 }
 

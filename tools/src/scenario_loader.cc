@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/input_limits.h"
 #include "pathwarp/planner/plan_scenario.h"
 #ifdef PATHWARP_HAVE_SIM
 #include "pathwarp/sim/mesh_footprint.h"
@@ -555,7 +556,9 @@ void Loader::LoadMeshes(Scenario* s) {
 #else
   if (!mesh_nodes_.empty()) {
     const auto& [key, node] = *mesh_nodes_.begin();
-    Fail(node, key, "mesh files need the sim library (built with PATHWARP_BUILD_SIM=OFF)");
+    throw SimRequiredError(path_, key,
+                           "mesh files need the sim library (built with PATHWARP_BUILD_SIM=OFF)",
+                           LineOf(node));
   }
   (void)s;
 #endif
@@ -649,7 +652,9 @@ Scenario Loader::Load() {
   if (top.Has("environment")) LoadEnvironment(top.Get("environment"), &s.environment);
   LoadMeshes(&s);
 
-  // semantic checks, then the plan named as initial guess
+  // size limits (issue 13; also checked by ValidateScenario), semantic checks,
+  // then the plan named as initial guess
+  if (std::string limit = CheckScenarioLimits(s); !limit.empty()) FailValidation(limit);
   const std::string problem = ValidateScenario(s);
   if (!problem.empty()) FailValidation(problem);
   if (!s.planner.initial_guess.from_plan.empty()) CheckGuessPlan(s);

@@ -12,7 +12,7 @@
 
 namespace pathwarp {
 
-std::string ReadTextFile(const std::string& path) {
+std::string ReadTextFile(const std::string& path, size_t max_bytes) {
   if (path.empty()) throw InputError(path, "", "empty file name");
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
@@ -34,6 +34,11 @@ std::string ReadTextFile(const std::string& path) {
       const int saved_errno = errno;
       ::close(fd);
       throw InputError(path, "", std::string("cannot read: ") + std::strerror(saved_errno));
+    }
+    if (text.size() + static_cast<size_t>(n) > max_bytes) {
+      ::close(fd);
+      throw InputError(
+          path, "", "file larger than the maximum of " + std::to_string(max_bytes >> 20) + " MiB");
     }
     text.append(buffer, static_cast<size_t>(n));
   }

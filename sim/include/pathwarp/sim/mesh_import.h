@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -42,6 +43,8 @@ struct MeshImportOptions {
   // rejections: more triangles than this, or a bounding box larger than this
   // in any direction (scenario units; infinity: no limit)
   int max_triangles = 1000000;
+  // files larger than this are rejected before they are read (bytes; 256 MiB)
+  std::uintmax_t max_file_bytes = std::uintmax_t{256} << 20;
   double max_extent = std::numeric_limits<double>::infinity();
 };
 

@@ -31,6 +31,9 @@ struct ReferenceTrajectory {
   int num_steps() const { return static_cast<int>(states.cols()) - 1; }
 };
 
+// Most simulator steps of a reference (2000 s at the default 2 ms step).
+inline constexpr int kMaxReferenceSteps = 1000000;
+
 // Peak ground speed (m per unit normalized time) of the driven wheels along
 // the plan with SI coefficients `lambda` from x0 (SI), sampled at `samples`
 // RK4 steps.
@@ -41,7 +44,8 @@ double PeakDrivenWheelSpeed(const WheelCommandMap& map, const Eigen::VectorXd& x
 // max(peak driven wheel speed / max_speed, min_duration) rounded up to a
 // whole number of `timestep` (so the peak speed is at most max_speed).
 // Throws std::invalid_argument for non-positive timestep or max_speed, a
-// wrong-sized x0 or lambda, or a non-finite trajectory.
+// wrong-sized x0 or lambda, a non-finite trajectory, or one of more than
+// kMaxReferenceSteps steps.
 ReferenceTrajectory MakeReferenceTrajectory(const WheelCommandMap& map, const Eigen::VectorXd& x0,
                                             const Eigen::MatrixXd& lambda, double max_speed,
                                             double timestep, double min_duration = 1.0);

@@ -9,9 +9,11 @@ namespace pathwarp {
 // Replaces the file at `path` with `contents` atomically: writes
 // "<path>.tmp.<pid>.<n>" in the same directory, flushes it to disk and renames
 // it over `path`. Creates missing parent directories. On failure throws
-// std::runtime_error naming `path` and the reason; the temporary file is
+// OutputError (pathwarp/output_file.h, a std::runtime_error) naming `path`
+// and the reason; the temporary file is
 // removed and an existing file at `path` is left untouched. Safe to call from
-// several threads at once (for different or equal paths).
+// several threads at once (for different or equal paths). The temporary file
+// is registered for removal on SIGINT/SIGTERM (InstallInterruptHandlers).
 void WriteFileAtomically(const std::string& path, const std::string& contents);
 
 }  // namespace pathwarp

@@ -5,8 +5,17 @@
 #include <string>
 
 #include "pathwarp/planner/scenario.h"
+#include "pathwarp/tools/input_error.h"
 
 namespace pathwarp {
+
+// Thrown by a loader built without the sim library (PATHWARP_HAVE_SIM) for a
+// scenario that names mesh files: the light `pathwarp` front end then hands
+// the command to pathwarp-full (tools/front_end/main.cc).
+class SimRequiredError : public InputError {
+ public:
+  using InputError::InputError;
+};
 
 // Reads the scenario file at `path` into a Scenario: lengths stay in the
 // file's units; angles in the file are degrees and are stored in radians

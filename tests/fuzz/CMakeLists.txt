@@ -1,0 +1,39 @@
+# libFuzzer targets (PATHWARP_BUILD_FUZZERS, clang): the readers of
+# scenarios, plans and baselines, and mesh import (OBJ, STL, PLY) with the
+# footprint. Seeds: tests/fuzz/corpus/<target>/. CTest label `fuzz` runs
+# each target for PATHWARP_FUZZ_SECONDS (new inputs go to the build folder,
+# never into the committed seeds; a crash is written there as crash-*).
+set(PATHWARP_FUZZ_SECONDS 25 CACHE STRING "Seconds per fuzz target in the CTest label fuzz")
+
+function(pathwarp_add_fuzzer name source lib corpus)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${lib})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  pathwarp_warnings(${name})
+  set(work ${PROJECT_BINARY_DIR}/fuzz/${name})
+  file(MAKE_DIRECTORY ${work}/corpus)
+  set(dict_args)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${corpus}.dict)
+    set(dict_args -dict=${CMAKE_CURRENT_SOURCE_DIR}/${corpus}.dict)
+  endif()
+  add_test(NAME ${name}
+    COMMAND ${name} -max_total_time=${PATHWARP_FUZZ_SECONDS} -timeout=20 -rss_limit_mb=2560
+            -print_final_stats=1 -artifact_prefix=${work}/ ${dict_args}
+            ${work}/corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
+  set_tests_properties(${name} PROPERTIES LABELS fuzz
+    TIMEOUT 300 ENVIRONMENT
+    "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tools/sanitizers/lsan.supp;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endfunction()
+
+pathwarp_add_fuzzer(fuzz_scenario fuzz_scenario.cc pathwarp::tools scenario)
+pathwarp_add_fuzzer(fuzz_plan_json fuzz_plan_json.cc pathwarp::tools plan_json)
+pathwarp_add_fuzzer(fuzz_baseline_json fuzz_baseline_json.cc pathwarp::tools baseline_json)
+if(PATHWARP_BUILD_SIM)
+  foreach(format obj stl ply)
+    pathwarp_add_fuzzer(fuzz_mesh_${format} fuzz_mesh.cc pathwarp::sim mesh_${format})
+    target_compile_definitions(fuzz_mesh_${format} PRIVATE
+      PATHWARP_FUZZ_MESH_EXTENSION=".${format}")
+  endforeach()
+endif()

@@ -1,0 +1,203 @@
+// SIGINT and SIGTERM sent to running commands: they stop promptly with exit
+// code 130 or 143, and leave no temporary or half-written file; files that
+// were complete before the signal stay and read back.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tools/temp_dir.h"
+
+extern char** environ;
+
+namespace pathwarp {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const std::string kScenarios = std::string(PATHWARP_SOURCE_DIR) + "/scenarios/";
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// pathwarp with `args`, stdout and stderr to files in `dir`
+pid_t Start(const std::vector<std::string>& args, const fs::path& dir) {
+  std::vector<std::string> argv_strings = {std::string(PATHWARP_BINARY_DIR) + "/bin/pathwarp"};
+  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_strings) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, (dir / "stdout.txt").c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, (dir / "stderr.txt").c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  EXPECT_EQ(rc, 0) << "cannot start " << argv[0];
+  return rc == 0 ? pid : -1;
+}
+
+// waits (up to `limit`) until `ready` holds while the process still runs;
+// false when it ended first or the time ran out
+bool WaitWhileRunning(pid_t pid, const std::function<bool()>& ready, std::chrono::seconds limit) {
+  const auto end = Clock::now() + limit;
+  while (Clock::now() < end) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      ADD_FAILURE() << "the command ended (status " << status << ") before the signal";
+      return false;
+    }
+    if (ready()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ADD_FAILURE() << "timed out waiting for the command to reach the point of the signal";
+  return false;
+}
+
+struct Stopped {
+  int code = -1;         // exit code; -1 when killed by a signal or not ended
+  double seconds = 1e9;  // from the signal to the end
+};
+
+// sends `signal_number`, waits for the end (killing it after 60 s)
+Stopped Signal(pid_t pid, int signal_number) {
+  const auto sent = Clock::now();
+  ::kill(pid, signal_number);
+  Stopped s;
+  for (;;) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      s.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      s.seconds = std::chrono::duration<double>(Clock::now() - sent).count();
+      return s;
+    }
+    if (Clock::now() - sent > std::chrono::seconds(60)) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      return s;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+// files under `dir` whose name marks a temporary file (".tmp")
+std::vector<std::string> TemporaryFiles(const fs::path& dir) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec);
+       it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->path().filename().string().find(".tmp") != std::string::npos) {
+      found.push_back(it->path().string());
+    }
+  }
+  return found;
+}
+
+bool AnyFile(const fs::path& dir, const std::string& name) {
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec);
+       it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->path().filename() == name) return true;
+  }
+  return false;
+}
+
+TEST(Interrupt, PlanStopsOnSigintAndWritesNothing) {
+  testing::TempDir tmp;
+  // a solve of minutes: many path points and harmonics, an unreachable tolerance
+  const std::string scenario = tmp.Write(
+      "slow.yaml",
+      "units: inch\n"
+      "vehicle: {tractor: {wheelbase: 25, length: 38, width: 22}, trailers: [{hitch_offset: 8, "
+      "length: 30, width: 22}]}\n"
+      "start: {x: 0, y: 0, heading: 0}\n"
+      "goal: {x: 200, y: 120, heading: 90}\n"
+      "planner: {harmonics: 60, path_points: 3000, tolerance: 1e-14, max_iterations: 10000}\n");
+  const fs::path out = tmp.path() / "out";
+  const pid_t pid = Start({"plan", scenario, "-o", out.string()}, tmp.path());
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  ASSERT_TRUE(WaitWhileRunning(
+      pid, [] { return true; }, std::chrono::seconds(5)));
+  const Stopped s = Signal(pid, SIGINT);
+  EXPECT_EQ(s.code, 130) << Slurp(tmp.path() / "stderr.txt");
+  EXPECT_LT(s.seconds, 5.0) << "promptly";
+  EXPECT_FALSE(fs::exists(out / "plan.json"));
+  EXPECT_TRUE(TemporaryFiles(tmp.path()).empty());
+}
+
+TEST(Interrupt, BatchStopsOnSigtermKeepingWhatWasComplete) {
+  testing::TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const pid_t pid = Start({"batch", kScenarios, "-j", "2", "-o", out.string()}, tmp.path());
+  ASSERT_GT(pid, 0);
+  // signal once the first plan is written (the replays are still running)
+  ASSERT_TRUE(WaitWhileRunning(
+      pid, [&] { return AnyFile(out, "plan.json"); }, std::chrono::seconds(300)));
+  const Stopped s = Signal(pid, SIGTERM);
+  EXPECT_EQ(s.code, 143) << Slurp(tmp.path() / "stderr.txt");
+  EXPECT_LT(s.seconds, 5.0) << "promptly";
+  EXPECT_TRUE(TemporaryFiles(out).empty());
+  EXPECT_FALSE(fs::exists(out / "summary.json")) << "the batch did not finish";
+  // what was written is whole
+  int plans = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {
+    const std::string name = entry.path().filename().string();
+    if (name != "plan.json" && name != "report.json") continue;
+    ++plans;
+    EXPECT_NO_THROW((void)nlohmann::json::parse(Slurp(entry.path()))) << entry.path();
+  }
+  EXPECT_GE(plans, 1);
+}
+
+TEST(Interrupt, VideoRenderStopsOnSigintAndRemovesThePartialVideo) {
+  testing::TempDir tmp;
+  const fs::path dir = tmp.path() / "plan";
+  {
+    const pid_t pid =
+        Start({"plan", kScenarios + "tt-dock-free.yaml", "-o", dir.string()}, tmp.path());
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << Slurp(tmp.path() / "stderr.txt");
+  }
+  const fs::path video = tmp.path() / "video" / "replay.mp4";
+  const pid_t pid = Start({"replay", (dir / "plan.json").string(), "--no-open-loop", "--video",
+                           video.string(), "--size", "1280x720"},
+                          tmp.path());
+  ASSERT_GT(pid, 0);
+  // signal while the video is being encoded: its temporary file exists
+  ASSERT_TRUE(WaitWhileRunning(
+      pid, [&] { return !TemporaryFiles(video.parent_path()).empty(); },
+      std::chrono::seconds(300)));
+  const Stopped s = Signal(pid, SIGINT);
+  EXPECT_EQ(s.code, 130) << Slurp(tmp.path() / "stderr.txt");
+  EXPECT_LT(s.seconds, 5.0) << "promptly";
+  EXPECT_FALSE(fs::exists(video));
+  EXPECT_TRUE(TemporaryFiles(tmp.path()).empty());
+  // the report, written before the video, is complete
+  EXPECT_NO_THROW((void)nlohmann::json::parse(Slurp(dir / "report.json")));
+}
+
+}  // namespace
+}  // namespace pathwarp

@@ -1,0 +1,111 @@
+// The light front end: `pathwarp plan` and `pathwarp --help` start without the
+// MuJoCo, rendering, video and mesh libraries; every other command, and a plan
+// of a scenario with mesh files, runs in pathwarp-full with the same result.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tools/temp_dir.h"
+
+namespace pathwarp {
+namespace {
+
+const std::string kBin = std::string(PATHWARP_BINARY_DIR) + "/bin/";
+const std::string kScenarios = std::string(PATHWARP_SOURCE_DIR) + "/scenarios/";
+
+struct Output {
+  int code = -1;
+  std::string out;
+};
+
+Output Run(const std::string& command) {
+  Output o;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return o;
+  char buffer[4096];
+  size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) o.out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+// the shared libraries the dynamic loader maps at the start of `executable`
+std::string LoadedLibraries(const std::string& executable) {
+  return Run("LD_TRACE_LOADED_OBJECTS=1 " + executable).out;
+}
+
+const std::vector<std::string> kHeavy = {"libmujoco",  "libOSMesa", "libavcodec", "libavformat",
+                                         "libswscale", "libassimp", "libLLVM"};
+
+TEST(LightStart, FrontEndLoadsNoneOfTheHeavyLibraries) {
+  const std::string light = LoadedLibraries(kBin + "pathwarp");
+  ASSERT_NE(light.find("libc.so"), std::string::npos) << light;
+  for (const std::string& lib : kHeavy) EXPECT_EQ(light.find(lib), std::string::npos) << lib;
+  // and the full executable does load them (the check above can fail)
+  const std::string full = LoadedLibraries(kBin + "pathwarp-full");
+  for (const char* lib : {"libmujoco", "libOSMesa", "libavcodec", "libassimp"}) {
+    EXPECT_NE(full.find(lib), std::string::npos) << lib;
+  }
+}
+
+TEST(LightStart, HelpIsTheFullHelp) {
+  const Output light = Run(kBin + "pathwarp --help");
+  const Output full = Run(kBin + "pathwarp-full --help");
+  EXPECT_EQ(light.code, 0);
+  EXPECT_EQ(light.out, full.out);
+  EXPECT_NE(light.out.find("replay"), std::string::npos);
+  const Output light_plan = Run(kBin + "pathwarp plan --help");
+  const Output full_plan = Run(kBin + "pathwarp-full plan --help");
+  EXPECT_EQ(light_plan.code, 0);
+  EXPECT_EQ(light_plan.out, full_plan.out);
+}
+
+TEST(LightStart, OtherCommandsAndMeshScenariosRunInTheFullExecutable) {
+  testing::TempDir tmp;
+  // replay's usage error comes from pathwarp-full
+  const Output replay = Run(kBin + "pathwarp replay");
+  EXPECT_EQ(replay.code, 1) << replay.out;
+  EXPECT_NE(replay.out.find("plan is required"), std::string::npos) << replay.out;
+  // a mesh scenario plans (the footprint needs assimp) and equals the full plan
+  const std::string light_dir = (tmp.path() / "light").string();
+  const std::string full_dir = (tmp.path() / "full").string();
+  const Output light =
+      Run(kBin + "pathwarp plan " + kScenarios + "tt-dock-mesh.yaml -o " + light_dir);
+  const Output full =
+      Run(kBin + "pathwarp-full plan " + kScenarios + "tt-dock-mesh.yaml -o " + full_dir);
+  EXPECT_EQ(light.code, 0) << light.out;
+  EXPECT_EQ(full.code, 0) << full.out;
+  std::ifstream a(light_dir + "/plan.csv"), b(full_dir + "/plan.csv");
+  std::stringstream sa, sb;
+  sa << a.rdbuf();
+  sb << b.rdbuf();
+  EXPECT_FALSE(sa.str().empty());
+  EXPECT_EQ(sa.str(), sb.str());
+}
+
+TEST(LightStart, PlanInTheFrontEndEqualsTheFullPlan) {
+  testing::TempDir tmp;
+  const std::string light_dir = (tmp.path() / "light").string();
+  const std::string full_dir = (tmp.path() / "full").string();
+  EXPECT_EQ(Run(kBin + "pathwarp plan " + kScenarios + "tt-dock-free.yaml -o " + light_dir).code,
+            0);
+  EXPECT_EQ(
+      Run(kBin + "pathwarp-full plan " + kScenarios + "tt-dock-free.yaml -o " + full_dir).code, 0);
+  std::ifstream a(light_dir + "/plan.csv"), b(full_dir + "/plan.csv");
+  std::stringstream sa, sb;
+  sa << a.rdbuf();
+  sb << b.rdbuf();
+  EXPECT_FALSE(sa.str().empty());
+  EXPECT_EQ(sa.str(), sb.str());
+}
+
+}  // namespace
+}  // namespace pathwarp
