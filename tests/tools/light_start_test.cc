@@ -25,7 +25,7 @@ struct Output {
   std::string out;
 };
 
-Output Run(const std::string& command) {
+Output RunCommand(const std::string& command) {
   Output o;
   FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
   if (!pipe) return o;
@@ -39,7 +39,7 @@ Output Run(const std::string& command) {
 
 // the shared libraries the dynamic loader maps at the start of `executable`
 std::string LoadedLibraries(const std::string& executable) {
-  return Run("LD_TRACE_LOADED_OBJECTS=1 " + executable).out;
+  return RunCommand("LD_TRACE_LOADED_OBJECTS=1 " + executable).out;
 }
 
 const std::vector<std::string> kHeavy = {"libmujoco",  "libOSMesa", "libavcodec", "libavformat",
@@ -57,13 +57,13 @@ TEST(LightStart, FrontEndLoadsNoneOfTheHeavyLibraries) {
 }
 
 TEST(LightStart, HelpIsTheFullHelp) {
-  const Output light = Run(kBin + "pathwarp --help");
-  const Output full = Run(kBin + "pathwarp-full --help");
+  const Output light = RunCommand(kBin + "pathwarp --help");
+  const Output full = RunCommand(kBin + "pathwarp-full --help");
   EXPECT_EQ(light.code, 0);
   EXPECT_EQ(light.out, full.out);
   EXPECT_NE(light.out.find("replay"), std::string::npos);
-  const Output light_plan = Run(kBin + "pathwarp plan --help");
-  const Output full_plan = Run(kBin + "pathwarp-full plan --help");
+  const Output light_plan = RunCommand(kBin + "pathwarp plan --help");
+  const Output full_plan = RunCommand(kBin + "pathwarp-full plan --help");
   EXPECT_EQ(light_plan.code, 0);
   EXPECT_EQ(light_plan.out, full_plan.out);
 }
@@ -71,16 +71,16 @@ TEST(LightStart, HelpIsTheFullHelp) {
 TEST(LightStart, OtherCommandsAndMeshScenariosRunInTheFullExecutable) {
   testing::TempDir tmp;
   // replay's usage error comes from pathwarp-full
-  const Output replay = Run(kBin + "pathwarp replay");
+  const Output replay = RunCommand(kBin + "pathwarp replay");
   EXPECT_EQ(replay.code, 1) << replay.out;
   EXPECT_NE(replay.out.find("plan is required"), std::string::npos) << replay.out;
   // a mesh scenario plans (the footprint needs assimp) and equals the full plan
   const std::string light_dir = (tmp.path() / "light").string();
   const std::string full_dir = (tmp.path() / "full").string();
   const Output light =
-      Run(kBin + "pathwarp plan " + kScenarios + "tt-dock-mesh.yaml -o " + light_dir);
+      RunCommand(kBin + "pathwarp plan " + kScenarios + "tt-dock-mesh.yaml -o " + light_dir);
   const Output full =
-      Run(kBin + "pathwarp-full plan " + kScenarios + "tt-dock-mesh.yaml -o " + full_dir);
+      RunCommand(kBin + "pathwarp-full plan " + kScenarios + "tt-dock-mesh.yaml -o " + full_dir);
   EXPECT_EQ(light.code, 0) << light.out;
   EXPECT_EQ(full.code, 0) << full.out;
   std::ifstream a(light_dir + "/plan.csv"), b(full_dir + "/plan.csv");
@@ -95,10 +95,13 @@ TEST(LightStart, PlanInTheFrontEndEqualsTheFullPlan) {
   testing::TempDir tmp;
   const std::string light_dir = (tmp.path() / "light").string();
   const std::string full_dir = (tmp.path() / "full").string();
-  EXPECT_EQ(Run(kBin + "pathwarp plan " + kScenarios + "tt-dock-free.yaml -o " + light_dir).code,
-            0);
   EXPECT_EQ(
-      Run(kBin + "pathwarp-full plan " + kScenarios + "tt-dock-free.yaml -o " + full_dir).code, 0);
+      RunCommand(kBin + "pathwarp plan " + kScenarios + "tt-dock-free.yaml -o " + light_dir).code,
+      0);
+  EXPECT_EQ(
+      RunCommand(kBin + "pathwarp-full plan " + kScenarios + "tt-dock-free.yaml -o " + full_dir)
+          .code,
+      0);
   std::ifstream a(light_dir + "/plan.csv"), b(full_dir + "/plan.csv");
   std::stringstream sa, sb;
   sa << a.rdbuf();
