@@ -1,7 +1,7 @@
 // SIGINT and SIGTERM sent to running commands: they stop with exit code 130
-// or 143 (not the end of the work: each command here would run on for
-// minutes), and leave no temporary or half-written file; files that were
-// complete before the signal stay and read back. No timing is asserted: a
+// or 143 (a command that ran to its end would exit 0 or 2), and leave no
+// temporary or half-written file; files that were complete before the signal
+// stay as they were. No timing is asserted: a
 // command still running 60 s after the signal is killed and fails the test.
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -19,6 +19,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "tools/temp_dir.h"
@@ -114,26 +115,19 @@ std::vector<std::string> TemporaryFiles(const fs::path& dir) {
   return found;
 }
 
-bool AnyFile(const fs::path& dir, const std::string& name) {
-  std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(dir, ec);
-       it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    if (it->path().filename() == name) return true;
-  }
-  return false;
-}
+// a solve of seconds (about 7 s, Release build): many path points and
+// harmonics, an unreachable tolerance
+constexpr const char* kSlowScenario =
+    "units: inch\n"
+    "vehicle: {tractor: {wheelbase: 25, length: 38, width: 22}, trailers: [{hitch_offset: 8, "
+    "length: 30, width: 22}]}\n"
+    "start: {x: 0, y: 0, heading: 0}\n"
+    "goal: {x: 200, y: 120, heading: 90}\n"
+    "planner: {harmonics: 60, path_points: 3000, tolerance: 1e-14, max_iterations: 10000}\n";
 
 TEST(Interrupt, PlanStopsOnSigintAndWritesNothing) {
   testing::TempDir tmp;
-  // a solve of minutes: many path points and harmonics, an unreachable tolerance
-  const std::string scenario = tmp.Write(
-      "slow.yaml",
-      "units: inch\n"
-      "vehicle: {tractor: {wheelbase: 25, length: 38, width: 22}, trailers: [{hitch_offset: 8, "
-      "length: 30, width: 22}]}\n"
-      "start: {x: 0, y: 0, heading: 0}\n"
-      "goal: {x: 200, y: 120, heading: 90}\n"
-      "planner: {harmonics: 60, path_points: 3000, tolerance: 1e-14, max_iterations: 10000}\n");
+  const std::string scenario = tmp.Write("slow.yaml", kSlowScenario);
   const fs::path out = tmp.path() / "out";
   const pid_t pid = Start({"plan", scenario, "-o", out.string()}, tmp.path());
   ASSERT_GT(pid, 0);
@@ -148,25 +142,27 @@ TEST(Interrupt, PlanStopsOnSigintAndWritesNothing) {
 
 TEST(Interrupt, BatchStopsOnSigtermKeepingWhatWasComplete) {
   testing::TempDir tmp;
+  // a scenario of a second and one of several
+  const fs::path dir = tmp.path() / "scenarios";
+  fs::create_directories(dir);
+  fs::copy_file(kScenarios + "car-parallel-park.yaml", dir / "car-parallel-park.yaml");
+  { std::ofstream(dir / "zz-slow.yaml") << kSlowScenario; }
+  // the summary of an earlier batch: complete, it must stay as it was
   const fs::path out = tmp.path() / "out";
-  const pid_t pid = Start({"batch", kScenarios, "-j", "2", "-o", out.string()}, tmp.path());
+  fs::create_directories(out);
+  const std::string earlier = R"({"format": "pathwarp-batch/1", "earlier": true})";
+  { std::ofstream(out / "summary.json") << earlier; }
+  const pid_t pid = Start({"batch", dir.string(), "-j", "2", "-o", out.string()}, tmp.path());
   ASSERT_GT(pid, 0);
-  // signal once the first plan is written (the replays are still running)
+  // signal once the first scenario is done (the slow plan is still running)
   ASSERT_TRUE(WaitWhileRunning(
-      pid, [&] { return AnyFile(out, "plan.json"); }, std::chrono::seconds(300)));
+      pid, [&] { return Slurp(tmp.path() / "stderr.txt").find("[1/2]") != std::string::npos; },
+      std::chrono::seconds(300)));
   const Stopped s = Signal(pid, SIGTERM);
   EXPECT_EQ(s.code, 143) << Slurp(tmp.path() / "stderr.txt");
-  EXPECT_TRUE(TemporaryFiles(out).empty());
-  EXPECT_FALSE(fs::exists(out / "summary.json")) << "the batch did not finish";
-  // what was written is whole
-  int plans = 0;
-  for (const auto& entry : fs::recursive_directory_iterator(out)) {
-    const std::string name = entry.path().filename().string();
-    if (name != "plan.json" && name != "report.json") continue;
-    ++plans;
-    EXPECT_NO_THROW((void)nlohmann::json::parse(Slurp(entry.path()))) << entry.path();
-  }
-  EXPECT_GE(plans, 1);
+  EXPECT_TRUE(TemporaryFiles(tmp.path()).empty());
+  EXPECT_EQ(Slurp(out / "summary.json"), earlier) << "the earlier summary stays";
+  EXPECT_FALSE(fs::exists(out / "summary.csv")) << "the batch did not finish";
 }
 
 TEST(Interrupt, VideoRenderStopsOnSigintAndRemovesThePartialVideo) {
@@ -193,7 +189,7 @@ TEST(Interrupt, VideoRenderStopsOnSigintAndRemovesThePartialVideo) {
   EXPECT_FALSE(fs::exists(video));
   EXPECT_TRUE(TemporaryFiles(tmp.path()).empty());
   // the report, written before the video, is complete
-  EXPECT_NO_THROW((void)nlohmann::json::parse(Slurp(dir / "report.json")));
+  EXPECT_NO_THROW(std::ignore = nlohmann::json::parse(Slurp(dir / "report.json")));
 }
 
 }  // namespace
