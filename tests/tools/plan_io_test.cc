@@ -30,8 +30,10 @@ Plan MakePlan() {
   plan.input_names = {"speed", "steering_rate"};
   plan.harmonics = 2;
   plan.coefficients.resize(2, 5);
-  plan.coefficients << 0.1, 1.0 / 3, -2e-300, 7, 1e300,  //
-      -0.5, 2.0 / 3, 0, 123456789.123456789, -1e-7;
+  // coefficients within the reader's limit (|c| <= 1e6, input_limits.h);
+  // the extreme magnitudes are in the states below
+  plan.coefficients << 0.1, 1.0 / 3, -2e-300, 7, 999999.99999999988,  //
+      -0.5, 2.0 / 3, 0, 123456.789123456789, -1e-7;
   plan.t.resize(4);
   plan.t << 0, 1.0 / 3, 2.0 / 3, 1;
   plan.states.resize(4, 5);
@@ -40,6 +42,8 @@ Plan MakePlan() {
     for (int j = 0; j < 5; ++j) plan.states(i, j) = std::sin(1.0 + i * 5 + j);
     for (int j = 0; j < 2; ++j) plan.inputs(i, j) = std::cos(0.5 + i * 2 + j) * 100;
   }
+  plan.states(0, 0) = 1e300;
+  plan.states(0, 1) = 123456789.123456789;
   SolverSummary& s = plan.summary;
   s.status = SolverStatus::kConverged;
   s.message = "converged: \"end-point\" error below tolerance";
