@@ -555,7 +555,8 @@ BaselineComparison CompareWithBaseline(const Baseline& baseline,
       }
     }
   }
-  for (const auto& [name, entry] : baseline.scenarios) {
+  for (const auto& entry : baseline.scenarios) {
+    const std::string& name = entry.first;  // not a structured binding: clang 14 cannot capture one
     const bool present = std::any_of(rows.begin(), rows.end(),
                                      [&](const BatchRow& r) { return r.scenario == name; });
     if (!present) out.notes.push_back("note: " + name + " is in the baseline, not in this batch");
