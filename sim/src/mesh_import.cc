@@ -154,6 +154,28 @@ Eigen::AlignedBox3d TriangleMesh::Bounds() const {
   return box;
 }
 
+// A PLY file (starting "ply") whose header does not end with an
+// "end_header" line within its first 64 KiB: assimp 5.2's PLY reader loops
+// forever on such a file (found by tests/fuzz/fuzz_mesh_ply), so it is
+// rejected before assimp sees it. Empty when the file is not PLY or fine.
+namespace {
+std::string PlyHeaderProblem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(64 << 10, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  if (head.rfind("ply", 0) != 0) return "";
+  for (size_t at = head.find("end_header"); at != std::string::npos;
+       at = head.find("end_header", at + 1)) {
+    const bool line_start = at > 0 && head[at - 1] == '\n';
+    const size_t end = at + std::strlen("end_header");
+    const bool line_end = end < head.size() && (head[end] == '\n' || head[end] == '\r');
+    if (line_start && line_end) return "";
+  }
+  return "PLY header without an end_header line in its first 64 KiB";
+}
+}  // namespace
+
 bool IsMeshUpAxis(const std::string& up) {
   return up == "x" || up == "y" || up == "z" || up == "-x" || up == "-y" || up == "-z";
 }
@@ -177,6 +199,8 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
     throw fail(std::to_string(bytes) + " bytes, larger than the maximum of " +
                std::to_string(options.max_file_bytes >> 20) + " MiB");
   }
+
+  if (const std::string problem = PlyHeaderProblem(path); !problem.empty()) throw fail(problem);
 
   Assimp::Importer importer;
   // the file's coordinates as stored: `up` and `scale` describe them

@@ -258,6 +258,11 @@ TEST(MeshImportTest, BadMeshesAreClearErrors) {
   expect_error((dir.path() / "missing.obj").string(), "no such file");
   expect_error(dir.Write("empty.obj", ""), "empty file");
   expect_error(dir.Write("garbage.stl", "this is not a mesh"), "cannot read mesh");
+  // assimp's PLY reader never returns on a header without end_header (found by fuzzing)
+  expect_error(dir.Write("noend.ply",
+                         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                         "end_head\n0\n1\n2\n"),
+               "PLY header without an end_header line");
   expect_error(dir.Write("nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "contains no faces");
   expect_error(dir.Write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n"),
                "degenerate geometry: all 2 triangles have zero area");

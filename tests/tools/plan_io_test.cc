@@ -245,6 +245,8 @@ TEST(PlanIoTest, ReadErrorsNameFileAndKey) {
        ": coefficients: expected 1 rows (one per input), got 2"},
       {edited("\"format\": \"pathwarp-plan/1\",", ""), ": format: missing required key"},
       {edited("\"step\": 0.7", "\"step\": true"), ": history[1].step: expected a number, got true"},
+      // a number beyond a double: nlohmann's out_of_range, not a parse_error (found by fuzzing)
+      {edited("\"step\": 0.7", "\"step\": 0.28e30860366694"), ": invalid JSON: number overflow"},
   };
   for (const Case& c : cases) {
     const std::string path = dir.Write("bad.json", c.text);
