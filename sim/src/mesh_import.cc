@@ -11,8 +11,24 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <utility>
+
+// Debian's assimp 5.2 is built with ASSIMP_BUILD_DEBUG: a failed internal
+// assertion calls Assimp::aiAssertViolation, which aborts the process (for
+// example in its triangulation of a malformed PLY, found by
+// tests/fuzz/fuzz_mesh_ply). This definition takes the place of assimp's (the
+// library calls it through its PLT, so the executable's definition interposes)
+// and throws instead: Importer::ReadFile catches std::exception and reports a
+// failed read, which ImportMesh turns into a MeshError.
+namespace Assimp {
+[[noreturn]] void aiAssertViolation(const char* expression, const char* file, int line);
+void aiAssertViolation(const char* expression, const char* file, int line) {
+  throw std::runtime_error(std::string("internal check failed (") + expression + ", " + file + ":" +
+                           std::to_string(line) + ")");
+}
+}  // namespace Assimp
 
 namespace pathwarp {
 namespace {

@@ -263,6 +263,12 @@ TEST(MeshImportTest, BadMeshesAreClearErrors) {
                          "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                          "end_head\n0\n1\n2\n"),
                "PLY header without an end_header line");
+  // a PLY on which assimp's triangulation fails an internal assertion (found by
+  // fuzzing): an error, not an abort
+  const std::string assert_ply =
+      std::string(PATHWARP_SOURCE_DIR) + "/tests/fuzz/corpus/mesh_ply/regress-assimp-assert.ply";
+  expect_error(assert_ply, "cannot read mesh");
+  expect_error(assert_ply, "internal check failed");
   expect_error(dir.Write("nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "contains no faces");
   expect_error(dir.Write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n"),
                "degenerate geometry: all 2 triangles have zero area");
