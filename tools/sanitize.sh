@@ -2,8 +2,9 @@
 # The sanitizer and fuzzing build: everything compiled by clang with
 # AddressSanitizer, UndefinedBehaviorSanitizer (any report fails) and
 # libFuzzer's instrumentation into build-sanitize/ (RelWithDebInfo), then the
-# tests run there: by default every label but regression and install, which
-# includes `fuzz` (each fuzz target for PATHWARP_FUZZ_SECONDS, 25 s).
+# tests run there: by default every label but regression, install and
+# open-problem (the PLY fuzz target, docs/reliability.md), which includes
+# `fuzz` (each other fuzz target for PATHWARP_FUZZ_SECONDS, 25 s).
 # Extra arguments go to ctest instead of the default label selection
 # (e.g. -L fuzz, or -L planner).
 set -euo pipefail
@@ -25,5 +26,5 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:dete
 export LSAN_OPTIONS="suppressions=$top/tools/sanitizers/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 cd "$dir"
-if [ $# -eq 0 ]; then set -- -LE 'regression|install'; fi
+if [ $# -eq 0 ]; then set -- -LE 'regression|install|open-problem'; fi
 ctest --output-on-failure -j "$jobs" --timeout 900 "$@"
