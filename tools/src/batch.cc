@@ -26,6 +26,7 @@
 #include "pathwarp/tools/plan_chain.h"
 #include "pathwarp/tools/scenario_loader.h"
 #include "pathwarp/tools/scenario_outputs.h"
+#include "pathwarp/tools/text_file.h"
 
 namespace pathwarp {
 namespace {
@@ -583,7 +584,8 @@ BaselineComparison CompareWithBaseline(const Baseline& baseline,
       }
     }
   }
-  for (const auto& [name, entry] : baseline.scenarios) {
+  for (const auto& entry : baseline.scenarios) {
+    const std::string& name = entry.first;  // not a structured binding: clang 14 cannot capture one
     const bool present = std::any_of(rows.begin(), rows.end(),
                                      [&](const BatchRow& r) { return r.scenario == name; });
     if (!present) out.notes.push_back("note: " + name + " is in the baseline, not in this batch");
@@ -649,13 +651,11 @@ std::string BaselineToJson(const Baseline& baseline) {
 
 Baseline ReadBaseline(const std::string& path) {
   const BaselineReader reader(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) reader.Fail("", "cannot open the baseline file");
-  std::stringstream text;
-  text << in.rdbuf();
+  if (!std::ifstream(path, std::ios::binary)) reader.Fail("", "cannot open the baseline file");
+  const std::string text = ReadTextFile(path);  // at most kMaxTextFileBytes (issue 13)
   Json j;
   try {
-    j = Json::parse(text.str());
+    j = Json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     reader.Fail("", std::string("invalid JSON: ") + e.what());
   }

@@ -13,6 +13,7 @@
 #include "pathwarp/planner/solver.h"
 #include "pathwarp/tools/atomic_file.h"
 #include "pathwarp/tools/input_error.h"
+#include "pathwarp/tools/plan_limits.h"
 #include "pathwarp/tools/text_file.h"
 
 namespace pathwarp {
@@ -371,7 +372,7 @@ Plan ReadPlanJson(const std::string& path) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // also out_of_range: a number too large for a double
     std::string what = e.what();
     const size_t bracket = what.find("] ");
     if (what.rfind("[json.exception", 0) == 0 && bracket != std::string::npos) {
@@ -497,6 +498,7 @@ Plan ReadPlanJson(const std::string& path) {
     if (it->contains("cusps")) sr.cusps = r.Int((*it)["cusps"], "search.cusps", 0);
     if (it->contains("message")) sr.message = r.String((*it)["message"], "search.message");
   }
+  CheckPlanLimits(plan, path);  // finite, and of a size the model can integrate (issue 13)
   return plan;
 }
 
