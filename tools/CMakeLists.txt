@@ -9,8 +9,22 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # output files: OutputError, interruption without half-written files (SIGINT/SIGTERM); used by sim too
 add_library(pathwarp_output STATIC ${CMAKE_CURRENT_SOURCE_DIR}/output/output_file.cc)
 target_include_directories(pathwarp_output PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/output/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/output/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(pathwarp_output PROPERTIES EXPORT_NAME output OUTPUT_NAME pathwarp_output)
 pathwarp_warnings(pathwarp_output)
+# installed with the first library that needs it: sim when it is built, else tools
+if(TARGET pathwarp_sim)
+  get_target_property(_pathwarp_sim_type pathwarp_sim TYPE)
+endif()
+if(_pathwarp_sim_type STREQUAL "STATIC_LIBRARY" OR _pathwarp_sim_type STREQUAL "SHARED_LIBRARY")
+  set(_pathwarp_output_export pathwarpSimTargets)
+else()
+  set(_pathwarp_output_export pathwarpToolsTargets)
+endif()
+install(TARGETS pathwarp_output EXPORT ${_pathwarp_output_export}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY output/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 file(GLOB PATHWARP_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 list(FILTER PATHWARP_TOOLS_SOURCES EXCLUDE REGEX ".*/(main|cmd_[a-z_]+)\\.cc$")
