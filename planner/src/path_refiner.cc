@@ -38,11 +38,26 @@ constexpr double kPathPointViolationShare = 0.5;
 // 0.5 in for the paper's 22 in wide vehicle)
 constexpr double kMapResolutionPerWidth = 1.0 / 22.0;
 constexpr double kClearancePerWidth = 0.5 / 22.0;
+// a converged plan keeps at least this share of the clearance margin from
+// every obstacle at every dense sample, so that the replay's tracking error
+// (a millimetre) does not turn a touching plan into a collision
+constexpr double kRequiredClearanceShare = 0.25;
 
 std::string Num(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
+}
+
+// what the dense check found, for messages: the worst violation, else the
+// clearance shortfall
+std::string DenseFinding(const DenseCheckResult& d, double clearance) {
+  if (d.max_violation > 0) {
+    return d.worst + (d.max_penetration > 0 ? " overlapping by " : " violated by ") +
+           Num(d.max_violation) + " at t = " + Num(d.worst_time);
+  }
+  return d.shortfall_body + " closer than the required clearance " + Num(clearance) + " by " +
+         Num(d.max_clearance_shortfall) + " at t = " + Num(d.shortfall_time);
 }
 
 using Clock = std::chrono::steady_clock;
@@ -144,9 +159,15 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) 
   // dense_factor RK4 steps per interval, so dense sample k is its step k)
   std::vector<int> violating;
   const double limit_threshold = options_.exchange_limit_share * tol;
-  out.dense = DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold);
+  const double clearance =
+      s.obstacles.empty() || s.collision_points <= 0
+          ? 0.0
+          : kRequiredClearanceShare * kClearancePerWidth * s.vehicle.tractor.width;
+  out.dense =
+      DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold, clearance);
   auto dense_ok = [&] {
-    return out.dense.max_penetration <= 0 && out.dense.max_limit_excursion <= tol;
+    return out.dense.max_penetration <= 0 && out.dense.max_clearance_shortfall <= 0 &&
+           out.dense.max_limit_excursion <= tol;
   };
   if (out.solver.status == SolverStatus::kConverged && !dense_ok() &&
       options_.exchange_rounds > 0) {
@@ -172,8 +193,8 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) 
         r.iteration = static_cast<int>(history.size());
         history.push_back(r);
       }
-      out.dense =
-          DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold);
+      out.dense = DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold,
+                             clearance);
       if (out.solver.status != SolverStatus::kConverged || dense_ok()) break;
     }
     out.solver.iterations = iterations;
@@ -185,9 +206,8 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) 
   if (out.solver.status == SolverStatus::kConverged && !dense_ok()) {
     out.solver.status = SolverStatus::kStalled;
     out.solver.message =
-        "converged at the path points, but the dense check found " + out.dense.worst +
-        (out.dense.max_penetration > 0 ? " overlapping by " : " violated by ") +
-        Num(out.dense.max_violation) + " at t = " + Num(out.dense.worst_time) +
+        "converged at the path points, but the dense check found " +
+        DenseFinding(out.dense, clearance) +
         (out.exchange_rounds > 0
              ? " after " + std::to_string(out.exchange_rounds) + " rounds of added samples"
              : "");
@@ -195,10 +215,8 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) 
              out.exchange_rounds > 0) {
     // the exchange rounds ran out of iterations or time: say what they were fixing
     out.solver.message += " in round " + std::to_string(out.exchange_rounds) +
-                          " of added samples (the dense check found " + out.dense.worst +
-                          (out.dense.max_penetration > 0 ? " overlapping by " : " violated by ") +
-                          Num(out.dense.max_violation) + " at t = " + Num(out.dense.worst_time) +
-                          ")";
+                          " of added samples (the dense check found " +
+                          DenseFinding(out.dense, clearance) + ")";
   }
   out.solver.solve_time_ms = 1e3 * SecondsSince(t0);
   return out;
