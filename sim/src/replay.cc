@@ -339,9 +339,8 @@ ReplayReport Run(const Setup& s, const SimModel& sim, const std::string& control
       &stability, &collision, &joint_limits, &tracking_monitor, &slip, &ground_contact, &clearance};
   std::unique_ptr<FrameRecorder> recorder;
   if (recording && options.record_fps > 0) {
-    recorder =
-        std::make_unique<FrameRecorder>(context, options.record_fps, &tracking_monitor, &slip,
-                                        recording);
+    recorder = std::make_unique<FrameRecorder>(context, options.record_fps, &tracking_monitor,
+                                               &slip, recording);
     monitors.push_back(recorder.get());
   } else if (recording) {
     recording->fps = options.record_fps;

@@ -31,7 +31,7 @@ struct BatchCliOptions {
   std::string output_dir = "out/batch";
   std::string baseline;
   bool update_baseline = false;
-  std::string shard;  // "I/N": only that block of the scenario files
+  std::string shard;   // "I/N": only that block of the scenario files
   bool report = true;  // per-scenario folders and DIR/report.html
 };
 

@@ -17,12 +17,8 @@ int main(int argc, char** argv) {
 
   // one line per command
   const std::vector<cli::Command> commands = {
-      cli::AddPlanCommand(app),
-      cli::AddModelCommand(app),
-      cli::AddReplayCommand(app),
-      cli::AddBatchCommand(app),
-      cli::AddValidateCommand(app),
-      cli::AddMergeCommand(app),
+      cli::AddPlanCommand(app),   cli::AddModelCommand(app),    cli::AddReplayCommand(app),
+      cli::AddBatchCommand(app),  cli::AddValidateCommand(app), cli::AddMergeCommand(app),
       cli::AddReportCommand(app),
   };
   return cli::ParseAndRun(app, commands, argc, argv);
