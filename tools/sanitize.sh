@@ -6,7 +6,9 @@
 # open-problem (the PLY fuzz target, docs/reliability.md), which includes
 # `fuzz` (each other fuzz target for PATHWARP_FUZZ_SECONDS, 25 s).
 # Extra arguments go to ctest instead of the default label selection
-# (e.g. -L fuzz, or -L planner).
+# (e.g. -L fuzz, or -L planner). The Python module is not built here: a
+# sanitized extension cannot load into Debian's unsanitized interpreter
+# (undefined __ubsan_* symbols); its tests run in the normal build.
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # clang and its runtime libraries (sanitizers, libFuzzer) only for this build
@@ -17,7 +19,8 @@ jobs="$(nproc 2>/dev/null || echo 2)"
 if [ ! -f "$dir/CMakeCache.txt" ]; then
   cmake -S "$top" -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_COMPILER=clang++ \
-    -DPATHWARP_BUILD_FUZZERS=ON -DPATHWARP_BUILD_BENCHMARKS=OFF ${PATHWARP_CMAKE_ARGS:-}
+    -DPATHWARP_BUILD_FUZZERS=ON -DPATHWARP_BUILD_BENCHMARKS=OFF \
+    -DPATHWARP_BUILD_PYTHON=OFF ${PATHWARP_CMAKE_ARGS:-}
 fi
 cmake --build "$dir" -j "$jobs"
 
