@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "pathwarp/planner/body_geometry.h"
+#include "pathwarp/planner/format_number.h"
 #include "pathwarp/planner/polygon.h"
 #include "pathwarp/planner/reeds_shepp.h"
 
@@ -30,12 +31,6 @@ std::uint64_t Mix(std::uint64_t h, std::int64_t v) {
   return z ^ (z >> 31);
 }
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 // the steering limit the search uses: the planner's limit, else the
 // vehicle's physical range, else 35 degrees
 double SteeringLimit(const Scenario& s) {
@@ -49,7 +44,7 @@ double SteeringLimit(const Scenario& s) {
 std::string HybridAStarOptions::Validate() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   if (!positive(cell_per_width))
-    return "cell_per_width: expected a positive number, got " + Num(cell_per_width);
+    return "cell_per_width: expected a positive number, got " + FormatNumber(cell_per_width);
   if (heading_bins < 4)
     return "heading_bins: expected at least 4, got " + std::to_string(heading_bins);
   if (steering_values < 3 || steering_values % 2 == 0)
@@ -59,22 +54,24 @@ std::string HybridAStarOptions::Validate() const {
            std::to_string(trailer_steering_values);
   }
   if (!positive(step_per_width))
-    return "step_per_width: expected a positive number, got " + Num(step_per_width);
+    return "step_per_width: expected a positive number, got " + FormatNumber(step_per_width);
   if (substeps < 1) return "substeps: expected at least 1, got " + std::to_string(substeps);
-  if (!(reverse_cost >= 1)) return "reverse_cost: expected at least 1, got " + Num(reverse_cost);
+  if (!(reverse_cost >= 1))
+    return "reverse_cost: expected at least 1, got " + FormatNumber(reverse_cost);
   if (!(switch_per_width >= 0) || !(steering_change_per_width >= 0) || !(steering_cost >= 0))
     return "costs: expected non-negative numbers";
   if (!(heuristic_weight >= 1))
-    return "heuristic_weight: expected at least 1, got " + Num(heuristic_weight);
+    return "heuristic_weight: expected at least 1, got " + FormatNumber(heuristic_weight);
   if (!(clearance_per_width >= 0))
-    return "clearance_per_width: expected >= 0, got " + Num(clearance_per_width);
-  if (!(limit_backoff >= 0)) return "limit_backoff: expected >= 0, got " + Num(limit_backoff);
+    return "clearance_per_width: expected >= 0, got " + FormatNumber(clearance_per_width);
+  if (!(limit_backoff >= 0))
+    return "limit_backoff: expected >= 0, got " + FormatNumber(limit_backoff);
   if (!positive(goal_position_per_width) || !positive(goal_angle_tolerance))
     return "goal tolerances: expected positive numbers";
   if (expansion_interval < 0) return "expansion_interval: expected >= 0";
   if (max_expansions < 1) return "max_expansions: expected at least 1";
   if (!positive(time_limit_s))
-    return "time_limit_s: expected a positive number, got " + Num(time_limit_s);
+    return "time_limit_s: expected a positive number, got " + FormatNumber(time_limit_s);
   return "";
 }
 
@@ -368,8 +365,8 @@ HybridAStarResult HybridAStar::Search() {
   };
 
   if (!StateValid(s.start)) {
-    return finish("the start collides with an obstacle (with a clearance of " + Num(clearance_) +
-                  ") or exceeds a limit");
+    return finish("the start collides with an obstacle (with a clearance of " +
+                  FormatNumber(clearance_) + ") or exceeds a limit");
   }
   if (grid_.GoalDistance(s.start.head<2>()) == kInf) {
     return finish(
@@ -464,13 +461,13 @@ HybridAStarResult HybridAStar::Search() {
 
   if (goal_node < 0) {
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    std::string why = timeout ? "the time limit of " + Num(options_.time_limit_s) + " s ran out"
-                      : budget
-                          ? "the node budget of " + std::to_string(options_.max_expansions) +
-                                " expansions ran out"
-                          : "every reachable lattice cell was explored without reaching the goal";
+    std::string why =
+        timeout  ? "the time limit of " + FormatNumber(options_.time_limit_s) + " s ran out"
+        : budget ? "the node budget of " + std::to_string(options_.max_expansions) +
+                       " expansions ran out"
+                 : "every reachable lattice cell was explored without reaching the goal";
     return finish("searched " + std::to_string(result.expansions) + " states in " +
-                  Num(std::round(ms)) + " ms: " + why);
+                  FormatNumber(std::round(ms)) + " ms: " + why);
   }
 
   // the path: primitives from the start to goal_node, then the expansion
@@ -500,8 +497,8 @@ HybridAStarResult HybridAStar::Search() {
   AtGoal(result.states.col(result.states.cols() - 1), &result.end_error);
   result.found = true;
   return finish("found " + std::to_string(result.segments.size()) + " segments, " +
-                std::to_string(result.cusps) + " cusps, length " + Num(result.length) + " after " +
-                std::to_string(result.expansions) + " expansions");
+                std::to_string(result.cusps) + " cusps, length " + FormatNumber(result.length) +
+                " after " + std::to_string(result.expansions) + " expansions");
 }
 
 }  // namespace pathwarp

@@ -4,23 +4,19 @@
 #include <sstream>
 #include <string>
 
+#include "pathwarp/planner/format_number.h"
+
 namespace pathwarp {
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 std::string TooMany(const std::string& key, size_t value, double max, const char* what) {
-  return key + ": " + Num(static_cast<double>(value)) + " " + what + ", more than the maximum of " +
-         Num(max);
+  return key + ": " + FormatNumber(static_cast<double>(value)) + " " + what +
+         ", more than the maximum of " + FormatNumber(max);
 }
 
 std::string TooLarge(const std::string& key, double value) {
-  return key + ": " + Num(value) + " is larger in magnitude than the maximum of " +
-         Num(kMaxMagnitude);
+  return key + ": " + FormatNumber(value) + " is larger in magnitude than the maximum of " +
+         FormatNumber(kMaxMagnitude);
 }
 
 }  // namespace
@@ -46,8 +42,8 @@ std::string CheckScenarioLimits(const Scenario& s) {
                          s.vehicle.num_inputs() * (2.0 * std::max(p.harmonics, 0) + 1);
   if (entries > kMaxSensitivityEntries) {
     return "planner.path_points: path_points x states x inputs x (2 harmonics + 1) = " +
-           Num(entries) + ", more than the maximum of " + Num(kMaxSensitivityEntries) +
-           " (fewer path points or harmonics)";
+           FormatNumber(entries) + ", more than the maximum of " +
+           FormatNumber(kMaxSensitivityEntries) + " (fewer path points or harmonics)";
   }
   if (s.collision_points > kMaxCollisionPoints) {
     return "collision_points: " + std::to_string(s.collision_points) +

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "pathwarp/planner/body_geometry.h"
+#include "pathwarp/planner/format_number.h"
 
 namespace pathwarp {
 namespace {
@@ -43,21 +44,16 @@ constexpr double kClearancePerWidth = 0.5 / 22.0;
 // (a millimetre) does not turn a touching plan into a collision
 constexpr double kRequiredClearanceShare = 0.25;
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 // what the dense check found, for messages: the worst violation, else the
 // clearance shortfall
 std::string DenseFinding(const DenseCheckResult& d, double clearance) {
   if (d.max_violation > 0) {
     return d.worst + (d.max_penetration > 0 ? " overlapping by " : " violated by ") +
-           Num(d.max_violation) + " at t = " + Num(d.worst_time);
+           FormatNumber(d.max_violation) + " at t = " + FormatNumber(d.worst_time);
   }
-  return d.shortfall_body + " closer than the required clearance " + Num(clearance) + " by " +
-         Num(d.max_clearance_shortfall) + " at t = " + Num(d.shortfall_time);
+  return d.shortfall_body + " closer than the required clearance " + FormatNumber(clearance) +
+         " by " + FormatNumber(d.max_clearance_shortfall) +
+         " at t = " + FormatNumber(d.shortfall_time);
 }
 
 using Clock = std::chrono::steady_clock;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "pathwarp/planner/dense_check.h"
+#include "pathwarp/planner/format_number.h"
 #include "pathwarp/planner/input_limits.h"
 #include "pathwarp/planner/path_constraint.h"
 #include "pathwarp/planner/path_integrator.h"
@@ -21,14 +22,9 @@
 namespace pathwarp {
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 std::string CheckPositive(const std::string& key, double v) {
-  if (!std::isfinite(v) || !(v > 0)) return key + ": expected a positive number, got " + Num(v);
+  if (!std::isfinite(v) || !(v > 0))
+    return key + ": expected a positive number, got " + FormatNumber(v);
   return "";
 }
 
@@ -37,9 +33,10 @@ std::string StartGoalProblem(const Scenario& s, const TractorTrailerModel& model
   for (const auto& [key, x] : {std::pair{"start", &s.start}, std::pair{"goal", &s.goal}}) {
     const DenseCheckResult r = CheckState(s, model, *x);
     if (r.max_violation > 0) {
-      return std::string(key) + ": infeasible: " + r.worst + " by " + Num(r.max_violation) +
-             (r.max_penetration > 0 ? " (overlap)" : " rad") + "; no path can " +
-             (std::string(key) == "start" ? "leave it" : "end there") + ", nothing was searched";
+      return std::string(key) + ": infeasible: " + r.worst + " by " +
+             FormatNumber(r.max_violation) + (r.max_penetration > 0 ? " (overlap)" : " rad") +
+             "; no path can " + (std::string(key) == "start" ? "leave it" : "end there") +
+             ", nothing was searched";
     }
   }
   return "";
@@ -117,7 +114,8 @@ std::string ValidateScenario(const Scenario& s) {
   for (size_t i = 0; i < segs.size(); ++i) {
     const std::string key = "planner.initial_guess[" + std::to_string(i) + "]";
     if (!(segs[i].until > prev) || segs[i].until > 1) {
-      return key + ".until: expected increasing times in (0, 1], got " + Num(segs[i].until);
+      return key + ".until: expected increasing times in (0, 1], got " +
+             FormatNumber(segs[i].until);
     }
     if (!std::isfinite(segs[i].speed) || !std::isfinite(segs[i].steering_rate)) {
       return key + ": expected finite speed and steering_rate";

@@ -18,24 +18,7 @@ namespace {
 
 using testing::Deg;
 
-// the car of scenarios/car-parallel-park.yaml (metres)
-Scenario Car() {
-  Scenario s;
-  s.name = "car";
-  s.units = LengthUnit::kMeter;
-  s.vehicle.tractor.wheelbase = 2.7;
-  s.vehicle.tractor.length = 4.5;
-  s.vehicle.tractor.width = 1.8;
-  s.vehicle.tractor.rear_overhang = 0.9;
-  s.vehicle.tractor.wheel_radius = 0.32;
-  s.vehicle.tractor.track = 1.55;
-  s.limits.steering = Deg(35);
-  s.start = Eigen::VectorXd::Zero(4);
-  s.goal = Eigen::VectorXd::Zero(4);
-  s.planner.harmonics = 10;
-  s.collision_points = 16;
-  return s;
-}
+Scenario Car() { return testing::ParkingCar(); }
 
 // drives the found segments again with the search's own model (RK4, fine
 // steps), checking every state: the path the seed fit receives is feasible

@@ -19,23 +19,7 @@ namespace {
 
 using testing::Deg;
 
-Scenario Car() {
-  Scenario s;
-  s.name = "car";
-  s.units = LengthUnit::kMeter;
-  s.vehicle.tractor.wheelbase = 2.7;
-  s.vehicle.tractor.length = 4.5;
-  s.vehicle.tractor.width = 1.8;
-  s.vehicle.tractor.rear_overhang = 0.9;
-  s.vehicle.tractor.wheel_radius = 0.32;
-  s.vehicle.tractor.track = 1.55;
-  s.limits.steering = Deg(35);
-  s.start = Eigen::VectorXd::Zero(4);
-  s.goal = Eigen::VectorXd::Zero(4);
-  s.planner.harmonics = 10;
-  s.collision_points = 16;
-  return s;
-}
+Scenario Car() { return testing::ParkingCar(); }
 
 // A car driving 20 m straight with only 3 path points (t = 0, 0.5, 1; the
 // axle at x = 0, 10, 20): a post at x = 5 lies between the path points, so

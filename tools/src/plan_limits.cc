@@ -4,24 +4,18 @@
 #include <sstream>
 #include <string>
 
+#include "pathwarp/planner/format_number.h"
 #include "pathwarp/planner/input_limits.h"
 #include "pathwarp/planner/vehicle_model.h"
 #include "pathwarp/tools/input_error.h"
 
 namespace pathwarp {
-namespace {
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 void CheckPlanLimits(const Plan& plan, const std::string& path) {
   auto too_many = [&](const char* key, double value, double max) {
-    throw InputError(path, key, Num(value) + ", more than the maximum of " + Num(max));
+    throw InputError(path, key,
+                     FormatNumber(value) + ", more than the maximum of " + FormatNumber(max));
   };
   if (plan.harmonics > kMaxHarmonics) too_many("basis.harmonics", plan.harmonics, kMaxHarmonics);
   if (plan.state_names.size() > static_cast<size_t>(kMaxStates)) {
@@ -36,9 +30,11 @@ void CheckPlanLimits(const Plan& plan, const std::string& path) {
       const double v = c(i, k);
       if (std::isfinite(v) && std::abs(v) <= kMaxMagnitude) continue;
       const std::string key = "coefficients[" + std::to_string(i) + "][" + std::to_string(k) + "]";
-      if (!std::isfinite(v)) throw InputError(path, key, "expected a finite number, got " + Num(v));
-      throw InputError(
-          path, key, Num(v) + " is larger in magnitude than the maximum of " + Num(kMaxMagnitude));
+      if (!std::isfinite(v))
+        throw InputError(path, key, "expected a finite number, got " + FormatNumber(v));
+      throw InputError(path, key,
+                       FormatNumber(v) + " is larger in magnitude than the maximum of " +
+                           FormatNumber(kMaxMagnitude));
     }
   }
 }
