@@ -116,7 +116,10 @@ void PathProblem::AddSample(const Eigen::Ref<const Eigen::VectorXd>& x, const Ei
     for (int k = 0; k < con->num_rows(); ++k, ++row) {
       const double c = ws->c[row];
       m->max_violation = std::max(m->max_violation, c);
-      if (con->hard()) m->max_hard_violation = std::max(m->max_hard_violation, c);
+      if (con->hard()) {
+        m->max_hard_violation = std::max(m->max_hard_violation, c);
+        m->max_hard_value = std::max(m->max_hard_value, c);
+      }
       double dg = 0;
       z[row] +=
           con->weight() * ExteriorPenalty((c + con->margin()) * inv_scale, jac ? &dg : nullptr);

@@ -1,6 +1,7 @@
 #include "pathwarp/planner/path_refiner.h"
 
 #include <chrono>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -133,12 +134,24 @@ std::unique_ptr<PathProblem> PathRefiner::MakeProblem(const PathIntegrator& inte
   return problem;
 }
 
+double PathRefiner::RequiredClearance() const {
+  const Scenario& s = *scenario_;
+  return s.obstacles.empty() || s.collision_points <= 0
+             ? 0.0
+             : kRequiredClearanceShare * kClearancePerWidth * s.vehicle.tractor.width;
+}
+
 SolverOptions PathRefiner::Options(double time_limit_s) const {
   SolverOptions o;
   o.tolerance = scenario_->planner.tolerance;
   o.max_iterations = scenario_->planner.max_iterations;
   o.violation_tolerance = kPathPointViolationShare * scenario_->planner.tolerance;
   o.max_step = kMaxStep;
+  // the samples keep the clearance the dense check requires, so that a
+  // sample the exchange method adds is a constraint the Newton steps meet
+  // (with only "no overlap" there, a sample could pass and the dense check
+  // fail at the same time, round after round)
+  o.hard_clearance = RequiredClearance();
   o.time_limit_s = std::max(time_limit_s, 1e-3);
   return o;
 }
@@ -155,10 +168,7 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) 
   // dense_factor RK4 steps per interval, so dense sample k is its step k)
   std::vector<int> violating;
   const double limit_threshold = options_.exchange_limit_share * tol;
-  const double clearance =
-      s.obstacles.empty() || s.collision_points <= 0
-          ? 0.0
-          : kRequiredClearanceShare * kClearancePerWidth * s.vehicle.tractor.width;
+  const double clearance = RequiredClearance();
   out.dense =
       DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold, clearance);
   auto dense_ok = [&] {

@@ -1,9 +1,14 @@
 #include "pathwarp/planner/seed_fit.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
+
+#include "pathwarp/planner/path_problem.h"
 
 namespace pathwarp {
 namespace {
@@ -30,10 +35,27 @@ struct AngleProfile {
 
 }  // namespace
 
+std::string SeedFitOptions::Validate() const {
+  if (tracking_iterations < 0)
+    return "tracking_iterations: expected a non-negative integer, got " +
+           std::to_string(tracking_iterations);
+  if (!(end_weight > 0) || !std::isfinite(end_weight))
+    return "end_weight: expected a positive number";
+  return "";
+}
+
 Eigen::VectorXd FitSearchSeed(const std::vector<SearchSegment>& segments,
                               const TractorTrailerModel& model, const Eigen::VectorXd& start,
-                              const Eigen::VectorXd& goal, const FourierBasis& basis) {
+                              const Eigen::VectorXd& goal, const PathIntegrator& integrator,
+                              const SeedFitOptions& options) {
   if (segments.empty()) throw std::invalid_argument("FitSearchSeed: no segments");
+  if (std::string e = options.Validate(); !e.empty())
+    throw std::invalid_argument("SeedFitOptions: " + e);
+  if (options.linear_equalities.rows() > 0 &&
+      options.linear_equalities.cols() != integrator.num_parameters())
+    throw std::invalid_argument("SeedFitOptions: linear_equalities: expected " +
+                                std::to_string(integrator.num_parameters()) + " columns");
+  const FourierBasis& basis = integrator.basis();
   const int m = model.num_inputs(), M = basis.size(), K = basis.harmonics();
   const int S = static_cast<int>(segments.size());
 
@@ -55,28 +77,68 @@ Eigen::VectorXd FitSearchSeed(const std::vector<SearchSegment>& segments,
   const int R = static_cast<int>(run_length.size());
   double total = 0;
   for (double l : run_length) total += l;
-  // durations: proportional to length, plus a share that keeps short runs
-  // long enough for the basis to resolve them
+
+  // the wheel angles: steering, then each steerable trailer's
+  const int ns = model.num_steerable();
+  std::vector<int> state_index = {TractorTrailerModel::kSteering};
+  for (int k = 1; k <= model.num_trailers(); ++k)
+    if (model.trailer_steering_index(k) >= 0)
+      state_index.push_back(model.trailer_steering_index(k));
+  auto seg_angle = [&](int a, int i) {
+    return a == 0 ? segments[i].steering : segments[i].trailer_steering[a - 1];
+  };
+  // before run r (r = R: after the last) the wheels turn at rest from the
+  // angles before to the angles after, as the search's primitives assume
+  // (they start with their wheel angles set); a dwell where nothing turns
+  // takes no time
+  std::vector<int> first_seg(R, -1), last_seg(R, -1);
+  for (int i = 0; i < S; ++i) {
+    if (first_seg[run_of[i]] < 0) first_seg[run_of[i]] = i;
+    last_seg[run_of[i]] = i;
+  }
+  auto angle_before = [&](int a, int r) {  // the angle ahead of dwell r
+    return r == 0 ? start[state_index[a]] : seg_angle(a, last_seg[r - 1]);
+  };
+  auto angle_after = [&](int a, int r) {
+    return r == R ? goal[state_index[a]] : seg_angle(a, first_seg[r]);
+  };
+
+  // durations: runs proportional to length plus a share that keeps short
+  // runs long enough for the basis to resolve them; dwells a share of that
   const double extra = 0.25 * total / R + 0.5 * model.wheelbase();
-  std::vector<double> run_start(R + 1, 0.0);
+  const double dwell_weight = 0.5 * extra;
+  std::vector<double> weight;  // dwell 0, run 0, dwell 1, ..., run R-1, dwell R
   double sum = 0;
-  for (double l : run_length) sum += l + extra;
-  for (int r = 0; r < R; ++r) run_start[r + 1] = run_start[r] + (run_length[r] + extra) / sum;
+  for (int r = 0; r <= R; ++r) {
+    bool turns = false;
+    for (int a = 0; a <= ns; ++a)
+      turns = turns || std::abs(angle_after(a, r) - angle_before(a, r)) > 1e-9;
+    weight.push_back(turns ? dwell_weight : 0.0);
+    if (r < R) weight.push_back(run_length[r] + extra);
+  }
+  for (double w : weight) sum += w;
+  std::vector<double> edge(weight.size() + 1, 0.0);
+  for (size_t k = 0; k < weight.size(); ++k) edge[k + 1] = edge[k] + weight[k] / sum;
+  edge.back() = 1.0;
+  // run r spans [edge[2r + 1], edge[2r + 2]], dwell r [edge[2r], edge[2r + 1]]
+  std::vector<double> run_start(R + 1);
+  for (int r = 0; r < R; ++r) run_start[r] = edge[2 * r + 1];
   run_start[R] = 1.0;
+  auto run_end = [&](int r) { return edge[2 * r + 2]; };
 
   // arc length within a run: s(theta) = L (theta - sin(2 pi theta) / 2 pi),
   // speed L (1 - cos 2 pi theta) / tau: at rest at both ends
-  auto theta_at = [](double fraction) {  // inverse of s / L by Newton
-    double th = fraction;
-    for (int it = 0; it < 30; ++it) {
-      const double f = th - std::sin(2 * M_PI * th) / (2 * M_PI) - fraction;
-      const double df = 1 - std::cos(2 * M_PI * th);
-      if (std::abs(f) < 1e-13) break;
-      th -= f / std::max(df, 1e-3);
-      th = std::clamp(th, 0.0, 1.0);
+  // (s / L is increasing on [0, 1], flat at both ends: bisection, which
+  // Newton's method is not safe for there)
+  auto theta_at = [](double fraction) {  // inverse of s / L
+    double lo = 0, hi = 1;
+    for (int it = 0; it < 60; ++it) {
+      const double th = 0.5 * (lo + hi);
+      (th - std::sin(2 * M_PI * th) / (2 * M_PI) < fraction ? lo : hi) = th;
     }
-    return th;
+    return 0.5 * (lo + hi);
   };
+
   // segment end times
   std::vector<double> seg_end(S);
   {
@@ -85,41 +147,46 @@ Eigen::VectorXd FitSearchSeed(const std::vector<SearchSegment>& segments,
       const int r = run_of[i];
       if (i > 0 && run_of[i - 1] != r) within = 0;
       within += segments[i].length;
-      const double tau = run_start[r + 1] - run_start[r];
+      const double tau = run_end(r) - run_start[r];
       seg_end[i] = run_start[r] + tau * theta_at(std::min(1.0, within / run_length[r]));
     }
   }
 
-  // angle profiles: steering, then each steerable trailer's wheel angle
-  const int ns = model.num_steerable();
-  std::vector<int> state_index = {TractorTrailerModel::kSteering};
-  for (int k = 1; k <= model.num_trailers(); ++k)
-    if (model.trailer_steering_index(k) >= 0)
-      state_index.push_back(model.trailer_steering_index(k));
+  // angle profiles: across every dwell, and within a run at the segment
+  // boundaries, centred there, while moving
   std::vector<AngleProfile> angles(1 + ns);
   for (int a = 0; a <= ns; ++a) {
     AngleProfile& p = angles[a];
-    auto seg_angle = [&](int i) {
-      return a == 0 ? segments[i].steering : segments[i].trailer_steering[a - 1];
-    };
     p.value.push_back(start[state_index[a]]);
-    // transition into segment 0 right after the start, where the speed is low
-    const double first_span = seg_end[0] - run_start[0];
-    p.time.push_back(0.3 * first_span);
-    p.width.push_back(0.3 * first_span);
-    p.value.push_back(seg_angle(0));
-    for (int i = 0; i + 1 < S; ++i) {
-      const double left = seg_end[i] - (i > 0 ? seg_end[i - 1] : 0.0);
-      const double right = seg_end[i + 1] - seg_end[i];
-      p.time.push_back(seg_end[i]);
-      p.width.push_back(std::max(1e-6, 0.3 * std::min(left, right)));
-      p.value.push_back(seg_angle(i + 1));
+    for (int r = 0; r <= R; ++r) {
+      const double d0 = edge[2 * r], d1 = edge[2 * r + 1];
+      p.time.push_back(0.5 * (d0 + d1));
+      p.width.push_back(std::max(1e-9, 0.5 * (d1 - d0)));
+      p.value.push_back(angle_after(a, r));
+      if (r == R) break;
+      for (int i = first_seg[r]; i < last_seg[r]; ++i) {
+        const double left = seg_end[i] - (i > first_seg[r] ? seg_end[i - 1] : run_start[r]);
+        const double right = seg_end[i + 1] - seg_end[i];
+        p.time.push_back(seg_end[i]);
+        p.width.push_back(std::max(1e-9, 0.3 * std::min(left, right)));
+        p.value.push_back(seg_angle(a, i + 1));
+      }
     }
-    const double last_span = seg_end[S - 1] - (S > 1 ? seg_end[S - 2] : 0.0);
-    p.time.push_back(1.0 - 0.3 * last_span);
-    p.width.push_back(0.3 * last_span);
-    p.value.push_back(goal[state_index[a]]);
   }
+
+  // the time law's inputs at t: rear-axle speed (0 in the dwells) and the
+  // wheel angles
+  std::vector<int> run_direction(R, 1);
+  for (int r = 0; r < R; ++r) run_direction[r] = segments[first_seg[r]].direction;
+  auto axle_speed = [&](double t) {
+    for (int r = 0; r < R; ++r) {
+      if (t < run_start[r] || t > run_end(r)) continue;
+      const double tau = run_end(r) - run_start[r];
+      const double th = (t - run_start[r]) / tau;
+      return run_direction[r] * run_length[r] / tau * (1 - std::cos(2 * M_PI * th));
+    }
+    return 0.0;
+  };
 
   // samples of the profiles
   const int Q = std::max(400, 12 * M);
@@ -131,43 +198,134 @@ Eigen::VectorXd FitSearchSeed(const std::vector<SearchSegment>& segments,
     const double t = (q + 0.5) / Q;
     basis.Evaluate(t, phi);
     Phi.row(q) = phi.transpose();
-    int r = static_cast<int>(std::upper_bound(run_start.begin(), run_start.end(), t) -
-                             run_start.begin()) -
-            1;
-    r = std::clamp(r, 0, R - 1);
-    const double tau = run_start[r + 1] - run_start[r];
-    const double th = (t - run_start[r]) / tau;
-    int dir = 1;
-    for (int i = 0; i < S; ++i)
-      if (run_of[i] == r) {
-        dir = segments[i].direction;
-        break;
-      }
     for (int a = 0; a <= ns; ++a) angle(q, a) = angles[a](t);
-    const double v = dir * run_length[r] / tau * (1 - std::cos(2 * M_PI * th));  // rear axle
-    speed[q] = v / std::cos(angle(q, 0));
+    speed[q] = axle_speed(t) / std::cos(angle(q, 0));
   }
 
-  // least squares: speed directly; angles minus their linear trend, then
-  // differentiated term by term (cos k -> sin k and back), the trend's slope
-  // in the constant term
+  // least squares: the speed directly; each angle in the basis of the
+  // integrals of the Fourier terms, which is what integrating the fitted rate
+  // gives (so the fitted angle starts exactly at the start's and has no offset
+  // from the fit's error at t = 0), with the goal's angle as a heavily
+  // weighted last row
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Phi);
   Eigen::VectorXd lambda = Eigen::VectorXd::Zero(m * M);
   lambda.head(M) = qr.solve(speed);
-  Eigen::VectorXd tq(Q);
-  for (int q = 0; q < Q; ++q) tq[q] = (q + 0.5) / Q;
+  constexpr double kEndWeight = 30;
+  Eigen::MatrixXd Psi(Q + 1, M);
+  for (int q = 0; q <= Q; ++q) {
+    const double t = q < Q ? (q + 0.5) / Q : 1.0;
+    const double w = q < Q ? 1.0 : kEndWeight;
+    Psi(q, 0) = w * t;
+    for (int k = 1; k <= K; ++k) {
+      const double f = 2 * M_PI * k;
+      Psi(q, 2 * k - 1) = w * std::sin(f * t) / f;    // integral of cos f t
+      Psi(q, 2 * k) = w * (1 - std::cos(f * t)) / f;  // integral of sin f t
+    }
+  }
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_angle(Psi);
   for (int a = 0; a <= ns; ++a) {
     const double a0 = start[state_index[a]], a1 = goal[state_index[a]];
-    const Eigen::VectorXd rest = angle.col(a) - (Eigen::VectorXd::Constant(Q, a0) + (a1 - a0) * tq);
-    const Eigen::VectorXd c = qr.solve(rest);
-    Eigen::VectorXd rate = Eigen::VectorXd::Zero(M);
-    rate[0] = a1 - a0;
-    for (int k = 1; k <= K; ++k) {
-      const double w = 2 * M_PI * k;
-      rate[2 * k - 1] = w * c[2 * k];   // d/dt (b sin wt) = w b cos wt
-      rate[2 * k] = -w * c[2 * k - 1];  // d/dt (a cos wt) = -w a sin wt
+    Eigen::VectorXd rise(Q + 1);
+    rise.head(Q) = angle.col(a).array() - a0;
+    rise[Q] = kEndWeight * (a1 - a0);
+    lambda.segment((1 + a) * M, M) = qr_angle.solve(rise);
+  }
+  if (options.tracking_iterations == 0) return lambda;
+
+  // the reference: the model driven by the time law's own inputs (the
+  // angles' rates by central differences of their smooth ramps), sampled at
+  // the path points
+  const int n = model.num_states(), N = integrator.path_points();
+  Eigen::MatrixXd reference(n, N);
+  {
+    auto inputs_at = [&](double t, Eigen::VectorXd& u) {
+      constexpr double h = 1e-6;
+      const double phi_t = angles[0](t);
+      u[0] = axle_speed(t) / std::cos(phi_t);
+      for (int a = 0; a <= ns; ++a) {
+        const double lo = std::max(0.0, t - h), hi = std::min(1.0, t + h);
+        u[1 + a] = (angles[a](hi) - angles[a](lo)) / (hi - lo);
+      }
+    };
+    const int steps_per_interval = 16;
+    const double dt = 1.0 / ((N - 1) * steps_per_interval);
+    Eigen::VectorXd x = start, u(m), k1(n), k2(n), k3(n), k4(n);
+    reference.col(0) = x;
+    for (int j = 1; j < N; ++j) {
+      for (int k = 0; k < steps_per_interval; ++k) {
+        const double t = ((j - 1) * steps_per_interval + k) * dt;
+        inputs_at(t, u);
+        model.Evaluate(x, u, k1, nullptr, nullptr);
+        inputs_at(t + dt / 2, u);
+        model.Evaluate(x + dt / 2 * k1, u, k2, nullptr, nullptr);
+        model.Evaluate(x + dt / 2 * k2, u, k3, nullptr, nullptr);
+        inputs_at(t + dt, u);
+        model.Evaluate(x + dt * k3, u, k4, nullptr, nullptr);
+        x += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      }
+      reference.col(j) = x;
     }
-    lambda.segment((1 + a) * M, M) = rate;
+    // the last point is the goal (headings taken the same way round as the
+    // reference's)
+    for (int i = 0; i < n; ++i)
+      reference(i, N - 1) += WrappedDifference(model, i, goal[i], reference(i, N - 1));
+  }
+
+  // Levenberg-Marquardt on sum_j |D (x_j(lambda) - reference_j)|^2, the goal
+  // weighted end_weight times: positions per wheelbase, angles in radians
+  Eigen::VectorXd D(n);
+  for (int i = 0; i < n; ++i) D[i] = i < 2 ? 1.0 / model.wheelbase() : 1.0;
+  const int P = integrator.num_parameters();
+  PathData data = integrator.CreateData(/*sensitivity=*/true);
+  // the equalities as heavily weighted rows
+  const Eigen::MatrixXd& E = options.linear_equalities;
+  const int q = static_cast<int>(E.rows());
+  constexpr double kEqualityWeight = 1e3;
+  auto residual = [&](const Eigen::VectorXd& lam, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
+    if (J) {
+      integrator.IntegrateWithSensitivity(start, lam, &data);
+    } else {
+      integrator.Integrate(start, lam, &data);
+    }
+    for (int j = 1; j < N; ++j) {
+      const double w = j == N - 1 ? options.end_weight : 1.0;
+      for (int i = 0; i < n; ++i) {
+        (*r)[(j - 1) * n + i] = w * D[i] * (data.states(i, j) - reference(i, j));
+        if (J) J->row((j - 1) * n + i) = w * D[i] * data.sensitivity[j].row(i);
+      }
+    }
+    if (q > 0) {
+      r->tail(q) = kEqualityWeight * (E * lam);
+      if (J) J->bottomRows(q) = kEqualityWeight * E;
+    }
+    return r->squaredNorm();
+  };
+  Eigen::VectorXd r((N - 1) * n + q), r_try((N - 1) * n + q);
+  Eigen::MatrixXd J((N - 1) * n + q, P);
+  double cost = residual(lambda, &r, &J);
+  double mu = 1e-3;
+  for (int it = 0; it < options.tracking_iterations && std::isfinite(cost); ++it) {
+    const Eigen::MatrixXd H = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r;
+    bool improved = false;
+    for (int tries = 0; tries < 8 && !improved; ++tries) {
+      Eigen::MatrixXd A = H;
+      A.diagonal().array() += mu * (H.diagonal().array().maxCoeff() + 1e-12);
+      const Eigen::VectorXd step = A.ldlt().solve(-g);
+      const Eigen::VectorXd trial = lambda + step;
+      const double c = residual(trial, &r_try, nullptr);
+      if (std::isfinite(c) && c < cost) {
+        lambda = trial;
+        improved = true;
+        mu = std::max(mu / 3, 1e-9);
+      } else {
+        mu *= 10;
+      }
+    }
+    if (!improved) break;
+    const double previous = cost;
+    cost = residual(lambda, &r, &J);
+    if (previous - cost < 1e-4 * previous) break;
   }
   return lambda;
 }

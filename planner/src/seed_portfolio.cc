@@ -115,9 +115,11 @@ Outcome RunSeed(const PathRefiner& refiner, SeedKind kind, const Eigen::VectorXd
         return o;
       }
       // no segments: the start is already within the goal region
-      o.lambda = r.segments.empty() ? Eigen::VectorXd::Zero(integrator.num_parameters())
-                                    : FitSearchSeed(r.segments, refiner.model(), s.start, s.goal,
-                                                    integrator.basis());
+      SeedFitOptions fit;
+      fit.linear_equalities = refiner.problem().linear_equalities();
+      o.lambda = r.segments.empty()
+                     ? Eigen::VectorXd::Zero(integrator.num_parameters())
+                     : FitSearchSeed(r.segments, refiner.model(), s.start, s.goal, integrator, fit);
       break;
     }
     case SeedKind::kForwardBack:

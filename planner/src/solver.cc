@@ -36,6 +36,8 @@ std::string SolverOptions::Validate() const {
     return "singular_threshold must be in (0, 1)";
   if (!(damping > 0)) return "damping must be positive";
   if (!(max_step >= 0)) return "max_step must be >= 0";
+  if (!(hard_clearance >= 0) || !std::isfinite(hard_clearance))
+    return "hard_clearance must be >= 0 and finite";
   if (!(time_limit_s >= 0) || !std::isfinite(time_limit_s)) return "time_limit_s must be >= 0";
   if (!(min_relative_decrease >= 0 && min_relative_decrease < 1)) {
     return "min_relative_decrease must be in [0, 1)";
@@ -89,6 +91,7 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
     rec.end_point_error = metrics.end_point_error;
     rec.max_violation = metrics.max_violation;
     rec.max_hard_violation = metrics.max_hard_violation;
+    rec.max_hard_value = metrics.max_hard_value;
     rec.residual_norm = metrics.residual_norm;
     rec.step = alpha;
     rec.damped = damped;
@@ -99,7 +102,7 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
     const double vt =
         options_.violation_tolerance > 0 ? options_.violation_tolerance : options_.tolerance;
     return metrics.end_point_error <= options_.tolerance && metrics.max_violation <= vt &&
-           metrics.max_hard_violation <= 0;
+           metrics.max_hard_violation <= 0 && metrics.max_hard_value <= -options_.hard_clearance;
   };
   record(0, 0.0, false);
 

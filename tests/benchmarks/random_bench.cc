@@ -32,8 +32,9 @@ namespace pathwarp::bench {
 namespace {
 
 struct Record {
-  std::string family, name, verdict, message;
-  int index = 0, iterations = 0;
+  std::string family, name, verdict, message, seed, attempts;
+  int index = 0, iterations = 0, search_expansions = 0;
+  double search_ms = 0;
   double time_ms = 0, cpu_ms = 0, end_point_error = 0, max_violation = 0, max_penetration = 0;
   bool solved = false;
 };
@@ -130,6 +131,10 @@ nlohmann::json Json(const std::vector<Record>& records, uint64_t seed, int per_f
                         {"end_point_error", r.end_point_error},
                         {"max_violation", r.max_violation},
                         {"max_penetration", r.max_penetration},
+                        {"seed", r.seed},
+                        {"attempts", r.attempts},
+                        {"search_ms", r.search_ms},
+                        {"search_expansions", r.search_expansions},
                         {"message", r.message}});
   }
   return {{"seed", seed}, {"per_family", per_family}, {"problems", problems}};
@@ -231,12 +236,21 @@ int main(int argc, char** argv) {
         r.max_violation = o.dense.max_violation;
         r.max_penetration = o.dense.max_penetration;
         r.message = o.plan.summary.message;
+        r.seed = o.plan.seed;
+        r.search_ms = o.plan.search.time_ms;
+        r.search_expansions = o.plan.search.expansions;
+        for (const pathwarp::SeedAttempt& a : o.plan.attempts) {
+          r.attempts += (r.attempts.empty() ? "" : "; ") + a.seed + " " +
+                        pathwarp::SolverStatusName(a.status) + " " + Fmt(a.time_ms, "%.0f") + " ms";
+        }
       }
       std::cerr << r.name << ": " << r.verdict << ", " << r.iterations << " iterations, "
                 << Fmt(r.time_ms, "%.1f") << " ms (CPU " << Fmt(r.cpu_ms, "%.1f") << "), end error "
                 << Fmt(r.end_point_error, "%.3g") << ", dense violation "
                 << Fmt(r.max_violation, "%.3g")
-                << (o.dense.worst.empty() ? "" : " (" + o.dense.worst + ")") << "\n";
+                << (o.dense.worst.empty() ? "" : " (" + o.dense.worst + ")") << ", seed " << r.seed
+                << ", search " << Fmt(r.search_ms, "%.0f") << " ms / " << r.search_expansions
+                << " expansions [" << r.attempts << "]\n";
       records.push_back(std::move(r));
     }
   }

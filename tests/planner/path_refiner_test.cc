@@ -92,7 +92,7 @@ TEST(SeedFit, FittedInputsFollowTheSearchedPath) {
   ASSERT_TRUE(found.found) << found.message;
   const PathRefiner refiner(s);
   const Eigen::VectorXd lambda =
-      FitSearchSeed(found.segments, model, s.start, s.goal, refiner.integrator().basis());
+      FitSearchSeed(found.segments, model, s.start, s.goal, refiner.integrator());
   PathData d = refiner.integrator().CreateData(false);
   refiner.integrator().Integrate(s.start, lambda, &d);
   const Eigen::VectorXd end = d.states.col(d.states.cols() - 1);
@@ -101,8 +101,64 @@ TEST(SeedFit, FittedInputsFollowTheSearchedPath) {
       std::abs(std::remainder(
           end[TractorTrailerModel::kHeading] - s.goal[TractorTrailerModel::kHeading], 2 * M_PI)),
       0.2);
-  EXPECT_THROW(FitSearchSeed({}, model, s.start, s.goal, refiner.integrator().basis()),
+  EXPECT_THROW(FitSearchSeed({}, model, s.start, s.goal, refiner.integrator()),
                std::invalid_argument);
+}
+
+// A parallel-parking manoeuvre with several cusps and full-lock segments
+// right at the start: the path fit keeps the integrated path on the
+// searched one (the input fit alone drifts: its heading error grows along
+// the path) and holds the rest-to-rest equality the refinement imposes.
+TEST(SeedFit, PathFitTracksTheSearchAcrossCusps) {
+  Scenario s = Car();
+  s.start << 0, 0, 0, 0;
+  s.goal << -1.0, -2.2, 0, 0;  // one lane to the right, behind: back in
+  s.planner.harmonics = 10;
+  const TractorTrailerModel model(s.vehicle);
+  HybridAStar search(s, model);
+  const HybridAStarResult found = search.Search();
+  ASSERT_TRUE(found.found) << found.message;
+  ASSERT_GE(found.segments.size(), 2u);
+  const PathRefiner refiner(s);
+  const PathIntegrator& in = refiner.integrator();
+  auto end_miss = [&](const Eigen::VectorXd& lambda) {
+    PathData d = in.CreateData(false);
+    in.Integrate(s.start, lambda, &d);
+    const Eigen::VectorXd x = d.states.col(d.states.cols() - 1);
+    return (x.head<2>() - found.states.col(found.states.cols() - 1).head<2>()).norm();
+  };
+  SeedFitOptions input_only;
+  input_only.tracking_iterations = 0;
+  SeedFitOptions tracked;
+  tracked.linear_equalities = refiner.problem().linear_equalities();
+  const Eigen::VectorXd a = FitSearchSeed(found.segments, model, s.start, s.goal, in, input_only);
+  const Eigen::VectorXd b = FitSearchSeed(found.segments, model, s.start, s.goal, in, tracked);
+  EXPECT_LT(end_miss(b), 0.5 * s.vehicle.tractor.width);
+  EXPECT_LE(end_miss(b), end_miss(a) + 1e-9);
+  // rest to rest: the speed starts (and ends) at zero
+  ASSERT_EQ(refiner.problem().num_linear_rows(), 1);
+  EXPECT_LT(std::abs((refiner.problem().linear_equalities() * b)[0]), 1e-6 * b.norm());
+  SeedFitOptions bad;
+  bad.tracking_iterations = -1;
+  EXPECT_THROW(FitSearchSeed(found.segments, model, s.start, s.goal, in, bad),
+               std::invalid_argument);
+  bad = SeedFitOptions{};
+  bad.linear_equalities = Eigen::MatrixXd::Zero(1, 3);
+  EXPECT_THROW(FitSearchSeed(found.segments, model, s.start, s.goal, in, bad),
+               std::invalid_argument);
+}
+
+// A converged refinement keeps the clearance the dense check requires at
+// every sample, so the exchange method's added samples can be met.
+TEST(PathRefiner, ConvergedPlansKeepTheRequiredClearanceAtTheSamples) {
+  const Scenario s = PostBetweenPathPoints();
+  const PathRefiner refiner(s);
+  Eigen::VectorXd lambda = StraightSeed(refiner);
+  const RefineSummary r = refiner.Refine(&lambda, 10.0);
+  ASSERT_EQ(r.solver.status, SolverStatus::kConverged) << r.solver.message;
+  EXPECT_LE(r.dense.max_clearance_shortfall, 0);
+  ASSERT_FALSE(r.solver.history.empty());
+  EXPECT_LT(r.solver.history.back().max_hard_value, 0);
 }
 
 TEST(SeedPortfolio, RanksPutTheGivenGuessFirst) {

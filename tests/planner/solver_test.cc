@@ -30,6 +30,11 @@ TEST(SolverOptions, ValidateNamesTheProblem) {
   o = SolverOptions();
   o.max_iterations = -2;
   EXPECT_NE(o.Validate().find("max_iterations"), std::string::npos);
+  o = SolverOptions();
+  o.hard_clearance = -0.1;
+  EXPECT_NE(o.Validate().find("hard_clearance"), std::string::npos);
+  o.hard_clearance = NAN;
+  EXPECT_NE(o.Validate().find("hard_clearance"), std::string::npos);
 }
 
 TEST(SolverStatus, Names) {

@@ -8,6 +8,7 @@
 #define PATHWARP_PLANNER_PATH_PROBLEM_H_
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "pathwarp/planner/path_constraint.h"
@@ -19,7 +20,10 @@ struct PathMetrics {
   double end_point_error = 0;     // max_i |x_i(1) - goal_i| (headings modulo 2 pi)
   double max_violation = 0;       // max over constraint rows and path points of max(c, 0)
   double max_hard_violation = 0;  // the same over the hard rows (collision) only
-  double residual_norm = 0;       // |r|
+  // max of c itself over the hard rows and samples (< 0: every sample clear
+  // of the obstacles by at least -max_hard_value); -infinity without hard rows
+  double max_hard_value = -std::numeric_limits<double>::infinity();
+  double residual_norm = 0;  // |r|
 };
 
 struct PathWorkspace {

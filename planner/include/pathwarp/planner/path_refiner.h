@@ -58,6 +58,8 @@ class PathRefiner {
   const Scenario& scenario() const { return *scenario_; }
   const TractorTrailerModel& model() const { return model_; }
   const PathIntegrator& integrator() const { return integrator_; }
+  // the path-point problem the Newton iteration solves first
+  const PathProblem& problem() const { return *problem_; }
 
   // Newton from *lambda (m M), then verify and exchange; *lambda receives the
   // last iterate. `time_limit_s` (> 0) bounds the whole call.
@@ -65,6 +67,8 @@ class PathRefiner {
 
  private:
   SolverOptions Options(double time_limit_s) const;
+  // the clearance a converged plan keeps from every obstacle (0 without)
+  double RequiredClearance() const;
   std::unique_ptr<PathProblem> MakeProblem(const PathIntegrator& integrator) const;
 
   const Scenario* scenario_;

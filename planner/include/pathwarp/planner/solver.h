@@ -35,6 +35,7 @@ struct IterationRecord {
   double step = 0;                // alpha of the step that led here (0 for iteration 0)
   bool damped = false;            // the step used the damped fallback
   double max_hard_violation = 0;  // max_violation over the hard (collision) rows only
+  double max_hard_value = 0;      // max of c over the hard rows (-inf without)
 };
 
 struct SolverSummary {
@@ -52,6 +53,9 @@ struct SolverOptions {
   // on max violation at the path points, when positive (default: tolerance);
   // a tighter value leaves room for excursions between the path points
   double violation_tolerance = 0;
+  // hard rows (collision) must be at most -hard_clearance at every sample
+  // (>= 0: a clearance the solution keeps; 0: no overlap)
+  double hard_clearance = 0;
   int max_iterations = 100;
   // candidate step lengths of the line search (long to short); the best one
   // is taken. When neither the step nor the damped step decreases |r| over
