@@ -185,7 +185,11 @@ std::vector<SeedKind> SeedRanks(const Scenario& s, bool given) {
   } else if (!s.planner.initial_guess.segments.empty()) {
     ranks.push_back(SeedKind::kSegments);
   }
-  for (SeedKind k : {SeedKind::kSearch, SeedKind::kSearchGreedy, SeedKind::kForwardBack,
+  // the greedy search first: on the randomized benchmark it solves as many
+  // problems as the finer search (189 against 190 of 204) at about two
+  // thirds of the CPU time
+  // (docs/performance.md); the finer search is the fallback
+  for (SeedKind k : {SeedKind::kSearchGreedy, SeedKind::kSearch, SeedKind::kForwardBack,
                      SeedKind::kBackForward, SeedKind::kZero}) {
     ranks.push_back(k);
   }

@@ -165,7 +165,8 @@ TEST(SeedPortfolio, RanksPutTheGivenGuessFirst) {
   Scenario s = Car();
   std::vector<SeedKind> r = SeedRanks(s, false);
   ASSERT_EQ(r.size(), 5u);
-  EXPECT_EQ(r[0], SeedKind::kSearch);
+  EXPECT_EQ(r[0], SeedKind::kSearchGreedy);
+  EXPECT_EQ(r[1], SeedKind::kSearch);
   EXPECT_EQ(r.back(), SeedKind::kZero);
   s.planner.initial_guess.segments = {{1.0, 8, 0, {}}};
   EXPECT_EQ(SeedRanks(s, false)[0], SeedKind::kSegments);

@@ -64,9 +64,10 @@ obstacles:
 )");
   EXPECT_EQ(o.code, 2) << o.out;
   const std::string line = FirstLine(o.out);
-  EXPECT_NE(line.find("no seed converged: search: infeasible (search: no corridor"),
+  EXPECT_NE(line.find("no seed converged: search-greedy: infeasible (search: no corridor"),
             std::string::npos)
       << line;
+  EXPECT_NE(line.find("; search: infeasible (search: no corridor"), std::string::npos) << line;
   ASSERT_TRUE(o.plan.is_object()) << o.out;
   EXPECT_NE(o.plan["status"], "converged");
   EXPECT_EQ(o.plan["search"]["found"], false);
@@ -95,7 +96,8 @@ obstacles:
 )");
   EXPECT_EQ(o.code, 2) << o.out;
   const std::string line = FirstLine(o.out);
-  EXPECT_NE(line.find("no seed converged: search: infeasible"), std::string::npos) << line;
+  EXPECT_NE(line.find("no seed converged: search-greedy: infeasible"), std::string::npos) << line;
+  EXPECT_NE(line.find("; search: infeasible"), std::string::npos) << line;
   EXPECT_NE(o.plan["status"], "converged");
 }
 
