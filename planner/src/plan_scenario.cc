@@ -12,6 +12,7 @@
 #include "pathwarp/planner/input_limits.h"
 #include "pathwarp/planner/path_constraint.h"
 #include "pathwarp/planner/path_integrator.h"
+#include "pathwarp/planner/path_optimizer.h"
 #include "pathwarp/planner/path_problem.h"
 #include "pathwarp/planner/path_refiner.h"
 #include "pathwarp/planner/polygon.h"
@@ -178,6 +179,12 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
     plan.attempts = std::move(r.attempts);
     lambda = std::move(r.lambda);
   }
+  // optimize once feasible (path_optimizer.h; off unless planner.objective has a weight)
+  RunOptimizationStage(
+      refiner,
+      s.planner.time_limit -
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+      &lambda, &plan);
   plan.summary.solve_time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 

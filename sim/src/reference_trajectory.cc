@@ -45,6 +45,31 @@ class Rk4 {
     *x += dt / 6.0 * (k1_ + 2 * k2_ + 2 * k3_ + k4_);
   }
 
+  // x at real time tau + dt from x at tau under `schedule`: the inputs are
+  // lambda phi(t(tau)) dt/dtau (scale 1)
+  void StepScheduled(const TimeSchedule& schedule, double tau, double dt, Eigen::VectorXd* x) {
+    ScheduledInputs(schedule, tau);
+    model_.Evaluate(*x, u_, k1_, nullptr, nullptr);
+    xs_ = *x + 0.5 * dt * k1_;
+    ScheduledInputs(schedule, tau + 0.5 * dt);
+    model_.Evaluate(xs_, u_, k2_, nullptr, nullptr);
+    xs_ = *x + 0.5 * dt * k2_;
+    model_.Evaluate(xs_, u_, k3_, nullptr, nullptr);
+    xs_ = *x + dt * k3_;
+    ScheduledInputs(schedule, tau + dt);
+    model_.Evaluate(xs_, u_, k4_, nullptr, nullptr);
+    *x += dt / 6.0 * (k1_ + 2 * k2_ + 2 * k3_ + k4_);
+  }
+
+  // real-time inputs at tau under `schedule`
+  const Eigen::VectorXd& ScheduledInputs(const TimeSchedule& schedule, double tau) {
+    double t = 0, rate = 0;
+    schedule.Evaluate(tau, &t, &rate);
+    Inputs(t);
+    u_ *= rate;
+    return u_;
+  }
+
  private:
   const KinematicModel& model_;
   const Eigen::MatrixXd& lambda_;
@@ -86,41 +111,54 @@ Eigen::MatrixXd CoefficientsToSi(const Eigen::MatrixXd& coefficients, double met
   return si;
 }
 
-double PeakDrivenWheelSpeed(const WheelCommandMap& map, const Eigen::VectorXd& x0,
-                            const Eigen::MatrixXd& lambda, int samples) {
+namespace {
+
+// the plan sampled at samples + 1 evenly spaced normalized times t: the signed
+// ground speed of the fastest driven wheel and the largest |angle-rate input|,
+// both per unit normalized time (with SI coefficients: m and rad)
+void SampleRates(const WheelCommandMap& map, const Eigen::VectorXd& x0,
+                 const Eigen::MatrixXd& lambda, int samples, Eigen::VectorXd* t,
+                 Eigen::VectorXd* speed, Eigen::VectorXd* steering) {
   CheckShapes(map, x0, lambda);
-  Rk4 rk4(map.model(), lambda, 1.0);
+  const TractorTrailerModel& model = map.model();
+  Rk4 rk4(model, lambda, 1.0);
   WheelCommandData data = map.CreateData();
   WheelCommands commands;
   Eigen::VectorXd x = x0;
-  double peak = 0;
+  t->resize(samples + 1);
+  speed->setZero(samples + 1);
+  steering->setZero(samples + 1);
   const double h = 1.0 / samples;
   for (int k = 0; k <= samples; ++k) {
-    const double t = k * h;
-    map.Compute(x, rk4.Inputs(t), &data, &commands);
+    (*t)[k] = k * h;
+    const Eigen::VectorXd& u = rk4.Inputs((*t)[k]);
+    if (model.num_inputs() > 1)
+      (*steering)[k] = u.tail(model.num_inputs() - 1).cwiseAbs().maxCoeff();
+    map.Compute(x, u, &data, &commands);
     for (int i = 0; i < map.num_wheels(); ++i) {
       const WheelCommandMap::Wheel& w = map.wheels()[i];
       if (w.layout->drive_actuator.empty()) continue;
-      peak = std::max(peak, std::abs(commands.spin_rate[i]) * w.rolling_radius);
+      const double v = commands.spin_rate[i] * w.rolling_radius;
+      if (std::abs(v) > std::abs((*speed)[k])) (*speed)[k] = v;
     }
-    if (k < samples) rk4.Step(t, h, h, &x);
+    if (k < samples) rk4.Step(k * h, h, h, &x);
   }
-  return peak;
+  (*t)[samples] = 1.0;  // exactly, for the schedule's grid
 }
 
-ReferenceTrajectory MakeReferenceTrajectory(const WheelCommandMap& map, const Eigen::VectorXd& x0,
-                                            const Eigen::MatrixXd& lambda, double max_speed,
-                                            double timestep, double min_duration) {
-  if (!(timestep > 0) || !std::isfinite(timestep)) {
-    throw std::invalid_argument("reference trajectory: expected a positive timestep, got " +
-                                std::to_string(timestep));
-  }
-  if (!(max_speed > 0) || !std::isfinite(max_speed)) {
-    throw std::invalid_argument("reference trajectory: expected a positive max_speed, got " +
-                                std::to_string(max_speed));
-  }
-  const double peak = PeakDrivenWheelSpeed(map, x0, lambda);
-  const double duration = std::max(peak / max_speed, min_duration);
+}  // namespace
+
+double PeakDrivenWheelSpeed(const WheelCommandMap& map, const Eigen::VectorXd& x0,
+                            const Eigen::MatrixXd& lambda, int samples) {
+  Eigen::VectorXd t, speed, steering;
+  SampleRates(map, x0, lambda, samples, &t, &speed, &steering);
+  return speed.cwiseAbs().maxCoeff();
+}
+
+namespace {
+
+// steps of `timestep` for a reference of `duration` s (at least 1)
+int ReferenceSteps(double duration, double timestep, double max_speed) {
   const double exact_steps = std::ceil(duration / timestep - 1e-9);
   if (!(exact_steps <= kMaxReferenceSteps)) {
     char text[240];
@@ -131,7 +169,29 @@ ReferenceTrajectory MakeReferenceTrajectory(const WheelCommandMap& map, const Ei
                   duration, max_speed, exact_steps, timestep, kMaxReferenceSteps);
     throw std::invalid_argument(text);
   }
-  const int steps = std::max(1, static_cast<int>(exact_steps));
+  return std::max(1, static_cast<int>(exact_steps));
+}
+
+void CheckTimestep(double timestep) {
+  if (!(timestep > 0) || !std::isfinite(timestep)) {
+    throw std::invalid_argument("reference trajectory: expected a positive timestep, got " +
+                                std::to_string(timestep));
+  }
+}
+
+}  // namespace
+
+ReferenceTrajectory MakeReferenceTrajectory(const WheelCommandMap& map, const Eigen::VectorXd& x0,
+                                            const Eigen::MatrixXd& lambda, double max_speed,
+                                            double timestep, double min_duration) {
+  CheckTimestep(timestep);
+  if (!(max_speed > 0) || !std::isfinite(max_speed)) {
+    throw std::invalid_argument("reference trajectory: expected a positive max_speed, got " +
+                                std::to_string(max_speed));
+  }
+  const double peak = PeakDrivenWheelSpeed(map, x0, lambda);
+  const double duration = std::max(peak / max_speed, min_duration);
+  const int steps = ReferenceSteps(duration, timestep, max_speed);
 
   ReferenceTrajectory ref;
   ref.timestep = timestep;
@@ -152,6 +212,58 @@ ReferenceTrajectory MakeReferenceTrajectory(const WheelCommandMap& map, const Ei
     throw std::invalid_argument("reference trajectory: the plan integrates to non-finite states");
   }
   return ref;
+}
+
+ReferenceTrajectory MakeScheduledReference(const WheelCommandMap& map, const Eigen::VectorXd& x0,
+                                           const Eigen::MatrixXd& lambda,
+                                           const ScheduleLimits& limits, double timestep,
+                                           double min_duration, int samples) {
+  CheckTimestep(timestep);
+  if (std::string e = limits.Validate(); !e.empty())
+    throw std::invalid_argument("reference trajectory: " + e);
+  if (samples < 1) throw std::invalid_argument("reference trajectory: expected samples >= 1");
+  const TractorTrailerModel& model = map.model();
+
+  // the rates along the path per unit normalized time
+  Eigen::VectorXd t, speed, steering;
+  SampleRates(map, x0, lambda, samples, &t, &speed, &steering);
+  if (!speed.allFinite() || !steering.allFinite()) {
+    throw std::invalid_argument("reference trajectory: the plan integrates to non-finite states");
+  }
+  TimeSchedule schedule = TimeOptimalSchedule(t, speed, steering, limits);
+  const double wanted = std::max(schedule.duration(), min_duration);
+  const int steps = ReferenceSteps(wanted, timestep, limits.max_speed);
+  schedule = schedule.Stretched(steps * timestep / schedule.duration());
+
+  ReferenceTrajectory ref;
+  ref.timestep = timestep;
+  ref.duration = steps * timestep;
+  ref.scheduled = true;
+  ref.states.resize(model.num_states(), steps + 1);
+  ref.inputs.resize(model.num_inputs(), steps + 1);
+  Rk4 rk4(model, lambda, 1.0);
+  Eigen::VectorXd x = x0;
+  for (int k = 0; k <= steps; ++k) {
+    ref.states.col(k) = x;
+    ref.inputs.col(k) = rk4.ScheduledInputs(schedule, k * timestep);
+    if (k < steps) rk4.StepScheduled(schedule, k * timestep, timestep, &x);
+  }
+  if (!ref.states.allFinite()) {
+    throw std::invalid_argument("reference trajectory: the plan integrates to non-finite states");
+  }
+  return ref;
+}
+
+ReferenceTrajectory MakeScenarioReference(const WheelCommandMap& map, const Eigen::VectorXd& x0,
+                                          const Eigen::MatrixXd& lambda,
+                                          const SimulationSettings& simulation, double timestep) {
+  if (simulation.max_acceleration > 0) {
+    return MakeScheduledReference(
+        map, x0, lambda,
+        {simulation.max_speed, simulation.max_acceleration, simulation.max_steering_rate},
+        timestep);
+  }
+  return MakeReferenceTrajectory(map, x0, lambda, simulation.max_speed, timestep);
 }
 
 }  // namespace pathwarp

@@ -204,9 +204,9 @@ void MakeSetup(const Scenario& scenario, const Plan& plan, const ReplayOptions& 
   }
 
   const double mpu = s.layout.meters_per_unit;
-  s.ref = MakeReferenceTrajectory(*s.map, StateToSi(s.scenario.start, mpu),
-                                  CoefficientsToSi(plan.coefficients, mpu),
-                                  s.scenario.simulation.max_speed, dt);
+  s.ref =
+      MakeScenarioReference(*s.map, StateToSi(s.scenario.start, mpu),
+                            CoefficientsToSi(plan.coefficients, mpu), s.scenario.simulation, dt);
   if (s.scenario.goal.size() == s.scenario.start.size()) s.goal = StateToSi(s.scenario.goal, mpu);
 
   // reference wheel commands and their derivatives (central differences)
@@ -307,6 +307,7 @@ ReplayReport Run(const Setup& s, const SimModel& sim, const std::string& control
   r.controller = controller;
   r.timestep_s = dt;
   r.plan_duration_s = ref.duration;
+  r.schedule = ref.scheduled ? "time-optimal" : "constant";
   r.model_build_s = sim.build_s;
   if (tracking) r.control_period_s = s.steps_per_control * dt;
 

@@ -35,6 +35,10 @@ add_executable(pathwarp_random_bench ${CMAKE_CURRENT_SOURCE_DIR}/random_bench.cc
 target_link_libraries(pathwarp_random_bench PRIVATE pathwarp_problem_generator pathwarp::tools
   nlohmann_json::nlohmann_json)
 pathwarp_warnings(pathwarp_random_bench)
+# the optimization stage and the time schedule on the same problems (issue 14)
+add_executable(pathwarp_optimizer_bench ${CMAKE_CURRENT_SOURCE_DIR}/optimizer_bench.cc)
+target_link_libraries(pathwarp_optimizer_bench PRIVATE pathwarp_problem_generator pathwarp::tools)
+pathwarp_warnings(pathwarp_optimizer_bench)
 # a fixed sample of it through plan and replay (no timing; ctest -L benchmark-sample)
 add_executable(benchmark_sample_test ${CMAKE_CURRENT_SOURCE_DIR}/benchmark_sample_test.cc)
 target_link_libraries(benchmark_sample_test PRIVATE pathwarp_problem_generator pathwarp::tools
@@ -52,7 +56,7 @@ if(PATHWARP_BUILD_OMPL_COMPARISON)
 endif()
 
 file(GLOB PATHWARP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
-list(FILTER PATHWARP_BENCH_SOURCES EXCLUDE REGEX ".*/random_bench\\.cc$")  # its own main
+list(FILTER PATHWARP_BENCH_SOURCES EXCLUDE REGEX ".*/(random|optimizer)_bench\\.cc$")  # own mains
 if(NOT PATHWARP_BENCH_SOURCES)
   return()
 endif()

@@ -198,6 +198,28 @@ goal: {x: 10, y: 2, heading: 30}
   EXPECT_EQ(s.planner.path_points, defaults.path_points);
   EXPECT_EQ(s.planner.rest_to_rest, defaults.rest_to_rest);
   EXPECT_TRUE(s.planner.initial_guess.segments.empty());
+  // no optimization, the constant-scale schedule
+  EXPECT_FALSE(s.planner.objective.enabled());
+  EXPECT_EQ(s.simulation.max_acceleration, 0);
+  EXPECT_EQ(s.simulation.max_steering_rate, 0);
+}
+
+TEST(ScenarioLoaderTest, ObjectiveAndScheduleKeys) {
+  TempDir dir;
+  const std::string path =
+      dir.Write("opt.yaml", Edit("  max_iterations: 40\n",
+                                 "  max_iterations: 40\n  objective: {length: 1, cusps: 0.5, "
+                                 "steering_effort: 0.1, time_budget: 3}\n") +
+                                "  max_acceleration: 0.8\n  max_steering_rate: 45\n");
+  const Scenario s = LoadScenario(path);
+  EXPECT_TRUE(s.planner.objective.enabled());
+  EXPECT_DOUBLE_EQ(s.planner.objective.length, 1);
+  EXPECT_DOUBLE_EQ(s.planner.objective.cusps, 0.5);
+  EXPECT_DOUBLE_EQ(s.planner.objective.steering_effort, 0.1);
+  EXPECT_DOUBLE_EQ(s.planner.objective.trailer_length, 0);
+  EXPECT_DOUBLE_EQ(s.planner.objective.time_budget, 3);
+  EXPECT_DOUBLE_EQ(s.simulation.max_acceleration, 0.8);
+  EXPECT_DOUBLE_EQ(s.simulation.max_steering_rate, 45 * kDeg);
 }
 
 TEST(ScenarioLoaderTest, TrailersDefaultToTheTractorHeading) {
@@ -471,6 +493,18 @@ const BadCase kBadCases[] = {
      "simulation.controller: expected tracking or open-loop, got \"pid\""},
     {"NegativeFriction", "  max_speed: 0.4\n", "  max_speed: 0.4\n  friction: -1\n",
      "simulation.friction: expected a positive number, got -1"},
+    {"NegativeObjectiveWeight", "  max_iterations: 40\n",
+     "  max_iterations: 40\n  objective: {length: -1}\n",
+     "planner.objective.length: expected a number >= 0, got -1"},
+    {"UnknownObjectiveKey", "  max_iterations: 40\n",
+     "  max_iterations: 40\n  objective: {lenght: 1}\n", "planner.objective.lenght: unknown key"},
+    {"ZeroObjectiveBudget", "  max_iterations: 40\n",
+     "  max_iterations: 40\n  objective: {length: 1, time_budget: 0}\n",
+     "planner.objective.time_budget: expected a positive number, got 0"},
+    {"ZeroAcceleration", "  max_speed: 0.4\n", "  max_speed: 0.4\n  max_acceleration: 0\n",
+     "simulation.max_acceleration: expected a positive number, got 0"},
+    {"NegativeSteeringRate", "  max_speed: 0.4\n", "  max_speed: 0.4\n  max_steering_rate: -5\n",
+     "simulation.max_steering_rate: expected a positive number, got -5"},
     {"MissingMesh", "    width: 22\n", "    width: 22\n    mesh: none.obj\n",
      "vehicle.tractor.mesh: no such file: "},
 };

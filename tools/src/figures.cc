@@ -420,6 +420,17 @@ bool AllFinite(const Polygon& p) {
   return !p.empty();
 }
 
+// a polyline through `trace` (data coordinates) as the current path
+void TracePath(cairo_t* cr, const Frame& f, const std::vector<Eigen::Vector2d>& trace) {
+  for (size_t i = 0; i < trace.size(); ++i) {
+    if (i == 0) {
+      cairo_move_to(cr, f.X(trace[i].x()), f.Y(trace[i].y()));
+    } else {
+      cairo_line_to(cr, f.X(trace[i].x()), f.Y(trace[i].y()));
+    }
+  }
+}
+
 void PolygonPath(cairo_t* cr, const Frame& f, const Polygon& p) {
   for (size_t i = 0; i < p.size(); ++i) {
     if (i == 0) {
@@ -440,6 +451,9 @@ struct PathFigureData {
   std::vector<int> outline_rows;                     // path points with an outline
   std::vector<std::vector<Polygon>> outlines;        // [row][body], empty polygon: not finite
   std::vector<std::vector<Eigen::Vector2d>> traces;  // [body]: finite axle midpoints
+  // [body]: the feasibility-only plan's axle midpoints (plan.feasible_states,
+  // when the optimization stage ran), drawn faint and dashed
+  std::vector<std::vector<Eigen::Vector2d>> feasible_traces;
   // arrows on the tractor's trace: position and unit direction of motion
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> arrows;
   std::vector<Polygon> start, goal;  // [body]
@@ -473,6 +487,20 @@ PathFigureData ComputePathData(const Scenario& scenario, const Plan& plan,
       double heading = 0;
       model.BodyPose(x, b, &p_W, &heading);
       if (p_W.allFinite()) d.traces[b].push_back(p_W);
+    }
+  }
+  if (plan.feasible_states.rows() > 0 && plan.feasible_states.cols() == n) {
+    d.feasible_traces.resize(d.num_bodies);
+    for (int i = 0; i < plan.feasible_states.rows(); ++i) {
+      x = plan.feasible_states.row(i).transpose();
+      for (int b = 0; b < d.num_bodies && x.allFinite(); ++b) {
+        Eigen::Vector2d p_W;
+        double heading = 0;
+        model.BodyPose(x, b, &p_W, &heading);
+        if (!p_W.allFinite()) continue;
+        swept.extend(p_W);
+        d.feasible_traces[b].push_back(p_W);
+      }
     }
   }
   for (int i = 0; i < rows; i += options.outline_interval) d.outline_rows.push_back(i);
@@ -573,6 +601,19 @@ void DrawPath(cairo_t* cr, const Scenario& scenario, const Plan& plan, const Fig
            cairo_stroke(cr);
          }
        }});
+  if (!d.feasible_traces.empty()) {
+    entries.push_back(
+        {"before optimization", [u](cairo_t* cr, double x, double y, double w, double h) {
+           const double dashes[] = {4 * u, 3 * u};
+           cairo_move_to(cr, x, y + h / 2);
+           cairo_line_to(cr, x + w, y + h / 2);
+           SetColor(cr, BodyColor(0), 0.4);
+           cairo_set_line_width(cr, 1.4 * u);
+           cairo_set_dash(cr, dashes, 2, 0);
+           cairo_stroke(cr);
+           cairo_set_dash(cr, nullptr, 0, 0);
+         }});
+  }
   if (!d.arrows.empty()) {
     entries.push_back(
         {"direction of motion", [u](cairo_t* cr, double x, double y, double w, double h) {
@@ -655,16 +696,22 @@ void DrawPath(cairo_t* cr, const Scenario& scenario, const Plan& plan, const Fig
     cairo_stroke(cr);
   }
 
+  // the feasibility-only plan's traces, faint and dashed, under the final ones
+  const double before_dashes[] = {4 * u, 3 * u};
+  for (size_t b = 0; b < d.feasible_traces.size(); ++b) {
+    const std::vector<Eigen::Vector2d>& trace = d.feasible_traces[b];
+    TracePath(cr, f, trace);
+    SetColor(cr, BodyColor(static_cast<int>(b)), 0.4);
+    cairo_set_line_width(cr, 1.4 * u);
+    cairo_set_dash(cr, before_dashes, 2, 0);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+  }
+
   // axle-midpoint traces
   for (int b = 0; b < d.num_bodies; ++b) {
     const std::vector<Eigen::Vector2d>& trace = d.traces[b];
-    for (size_t i = 0; i < trace.size(); ++i) {
-      if (i == 0) {
-        cairo_move_to(cr, f.X(trace[i].x()), f.Y(trace[i].y()));
-      } else {
-        cairo_line_to(cr, f.X(trace[i].x()), f.Y(trace[i].y()));
-      }
-    }
+    TracePath(cr, f, trace);
     SetColor(cr, BodyColor(b), 0.9);
     cairo_set_line_width(cr, 1.8 * u);
     cairo_stroke(cr);

@@ -127,6 +127,29 @@ OrderedJson PlanToJsonValue(const Plan& plan) {
     }
     j["seeds"] = std::move(seeds);
   }
+  // the optimization stage (planner.objective): cost terms before and after
+  // and the feasibility-only plan it started from
+  if (plan.optimization.ran) {
+    const OptimizeSummary& o = plan.optimization;
+    const auto terms = [](const ObjectiveTerms& t) {
+      return OrderedJson{{"cost", Number(t.cost)},
+                         {"length", Number(t.length)},
+                         {"trailer_length", Number(t.trailer_length)},
+                         {"cusps", Number(t.cusps)},
+                         {"cusp_sharpness", Number(t.cusp_sharpness)},
+                         {"steering_effort", Number(t.steering_effort)},
+                         {"peak_steering_rate", Number(t.peak_steering_rate)}};
+    };
+    j["optimization"] = {{"message", o.message},
+                         {"iterations", o.iterations},
+                         {"accepted", o.accepted},
+                         {"newton_iterations", o.newton_iterations},
+                         {"time_ms", Number(o.time_ms)},
+                         {"before", terms(o.before)},
+                         {"after", terms(o.after)},
+                         {"feasible_coefficients", Rows(plan.feasible_coefficients)},
+                         {"feasible_states", Rows(plan.feasible_states)}};
+  }
   return j;
 }
 
@@ -497,6 +520,44 @@ Plan ReadPlanJson(const std::string& path) {
     if (it->contains("length")) sr.length = r.Double((*it)["length"], "search.length");
     if (it->contains("cusps")) sr.cusps = r.Int((*it)["cusps"], "search.cusps", 0);
     if (it->contains("message")) sr.message = r.String((*it)["message"], "search.message");
+  }
+  // the optimization stage (optional)
+  if (const auto it = j.find("optimization"); it != j.end()) {
+    if (!it->is_object())
+      r.Fail("optimization", "expected an object, got " + PlanReader::Describe(*it));
+    OptimizeSummary& o = plan.optimization;
+    o.ran = true;
+    const auto number = [&](const json& parent, const std::string& key, const char* name,
+                            double* value) {
+      if (parent.contains(name)) *value = r.Double(parent[name], key + "." + name);
+    };
+    if (it->contains("message")) o.message = r.String((*it)["message"], "optimization.message");
+    if (it->contains("iterations"))
+      o.iterations = r.Int((*it)["iterations"], "optimization.iterations", 0);
+    if (it->contains("accepted")) o.accepted = r.Int((*it)["accepted"], "optimization.accepted", 0);
+    number(*it, "optimization", "time_ms", &o.time_ms);
+    for (const auto& [name, t] : {std::pair{"before", &o.before}, std::pair{"after", &o.after}}) {
+      if (!it->contains(name)) continue;
+      const json& terms = (*it)[name];
+      const std::string key = std::string("optimization.") + name;
+      if (!terms.is_object()) r.Fail(key, "expected an object, got " + PlanReader::Describe(terms));
+      number(terms, key, "cost", &t->cost);
+      number(terms, key, "length", &t->length);
+      number(terms, key, "trailer_length", &t->trailer_length);
+      number(terms, key, "cusps", &t->cusps);
+      number(terms, key, "cusp_sharpness", &t->cusp_sharpness);
+      number(terms, key, "steering_effort", &t->steering_effort);
+      number(terms, key, "peak_steering_rate", &t->peak_steering_rate);
+    }
+    if (it->contains("feasible_coefficients")) {
+      plan.feasible_coefficients =
+          r.Matrix((*it)["feasible_coefficients"], "optimization.feasible_coefficients", m,
+                   num_terms, "one per input", "2 * harmonics + 1");
+    }
+    if (it->contains("feasible_states")) {
+      plan.feasible_states = r.Matrix((*it)["feasible_states"], "optimization.feasible_states",
+                                      num_points, n, "one per entry of t", "one per state name");
+    }
   }
   CheckPlanLimits(plan, path);  // finite, and of a size the model can integrate (issue 13)
   return plan;

@@ -72,6 +72,7 @@ std::string ReportToJson(const ReplayReport& r, const std::string& plan_path,
   j["controller"] = r.controller;
   j["duration_s"] = Number(r.duration_s);
   j["plan_duration_s"] = Number(r.plan_duration_s);
+  j["schedule"] = r.schedule;
   j["timestep_s"] = Number(r.timestep_s);
   j["control_period_s"] = Number(r.control_period_s);
   j["realtime_factor"] = Number(r.realtime_factor);

@@ -124,6 +124,7 @@ class Loader {
   void LoadLimits(const YAML::Node& node, Limits* limits);
   void LoadObstacles(const YAML::Node& node, std::vector<Polygon>* obstacles);
   void LoadPlanner(const YAML::Node& node, const VehicleGeometry& vehicle, Scenario* scenario);
+  void LoadObjective(const YAML::Node& node, ObjectiveSettings* objective);
   void LoadInitialGuess(const YAML::Node& node, const VehicleGeometry& vehicle, Scenario* scenario);
   void LoadSimulation(const YAML::Node& node, SimulationSettings* simulation);
   void LoadEnvironment(const YAML::Node& node, EnvironmentSettings* environment);
@@ -417,7 +418,7 @@ void Loader::LoadPlanner(const YAML::Node& node, const VehicleGeometry& vehicle,
                          Scenario* scenario) {
   const Map m = OpenMap(node, "planner",
                         {"harmonics", "path_points", "tolerance", "max_iterations", "rest_to_rest",
-                         "initial_guess", "time_limit"});
+                         "initial_guess", "time_limit", "objective"});
   PlannerSettings& p = scenario->planner;
   if (m.Has("harmonics")) p.harmonics = Integer(m.Get("harmonics"), "planner.harmonics", 1);
   if (m.Has("path_points")) {
@@ -430,6 +431,25 @@ void Loader::LoadPlanner(const YAML::Node& node, const VehicleGeometry& vehicle,
   if (m.Has("rest_to_rest")) p.rest_to_rest = Bool(m.Get("rest_to_rest"), "planner.rest_to_rest");
   if (m.Has("time_limit")) p.time_limit = Positive(m.Get("time_limit"), "planner.time_limit");
   if (m.Has("initial_guess")) LoadInitialGuess(m.Get("initial_guess"), vehicle, scenario);
+  if (m.Has("objective")) LoadObjective(m.Get("objective"), &p.objective);
+}
+
+void Loader::LoadObjective(const YAML::Node& node, ObjectiveSettings* objective) {
+  const Map m = OpenMap(node, "planner.objective",
+                        {"length", "trailer_length", "cusps", "cusp_sharpness", "steering_effort",
+                         "peak_steering_rate", "time_budget"});
+  for (const auto& [name, value] :
+       {std::pair{"length", &objective->length},
+        std::pair{"trailer_length", &objective->trailer_length},
+        std::pair{"cusps", &objective->cusps},
+        std::pair{"cusp_sharpness", &objective->cusp_sharpness},
+        std::pair{"steering_effort", &objective->steering_effort},
+        std::pair{"peak_steering_rate", &objective->peak_steering_rate}}) {
+    if (m.Has(name)) *value = NonNegative(m.Get(name), Join("planner.objective", name));
+  }
+  if (m.Has("time_budget")) {
+    objective->time_budget = Positive(m.Get("time_budget"), "planner.objective.time_budget");
+  }
 }
 
 void Loader::LoadInitialGuess(const YAML::Node& node, const VehicleGeometry& vehicle,
@@ -511,7 +531,8 @@ void Loader::LoadInitialGuess(const YAML::Node& node, const VehicleGeometry& veh
 void Loader::LoadSimulation(const YAML::Node& node, SimulationSettings* simulation) {
   const Map m = OpenMap(node, "simulation",
                         {"max_speed", "friction", "timestep", "controller", "max_position_error",
-                         "max_heading_error_deg", "max_slip", "max_final_position_error"});
+                         "max_heading_error_deg", "max_slip", "max_final_position_error",
+                         "max_acceleration", "max_steering_rate"});
   SimulationSettings& s = *simulation;
   auto positive = [&](const char* name, double* value) {
     if (m.Has(name)) *value = Positive(m.Get(name), Join("simulation", name));
@@ -523,6 +544,11 @@ void Loader::LoadSimulation(const YAML::Node& node, SimulationSettings* simulati
   positive("max_heading_error_deg", &s.max_heading_error_deg);
   positive("max_slip", &s.max_slip);
   positive("max_final_position_error", &s.max_final_position_error);
+  positive("max_acceleration", &s.max_acceleration);
+  if (m.Has("max_steering_rate")) {
+    s.max_steering_rate =
+        Positive(m.Get("max_steering_rate"), "simulation.max_steering_rate") * kRadPerDeg;
+  }
   if (m.Has("controller")) {
     s.controller = String(m.Get("controller"), "simulation.controller");
     if (s.controller != "tracking" && s.controller != "open-loop") {

@@ -32,6 +32,32 @@ struct SeedAttempt {
   double time_ms = 0;
 };
 
+// The cost terms of one plan (scenario units, radians, normalized time).
+struct ObjectiveTerms {
+  double length = 0;
+  double trailer_length = 0;
+  double cusps = 0;
+  double cusp_sharpness = 0;
+  double steering_effort = 0;
+  double peak_steering_rate = 0;
+  double cost = 0;  // the weighted, normalized sum J
+};
+
+// What the optimization stage (path_optimizer.h) did (plan.json "optimization").
+struct OptimizeSummary {
+  bool ran = false;
+  std::string message;        // why it stopped
+  int iterations = 0;         // trial steps
+  int accepted = 0;           // accepted steps
+  int newton_iterations = 0;  // of the projections, summed
+  double time_ms = 0;
+  ObjectiveTerms before, after;
+  // the metrics of the final plan (of the last accepted projection; the
+  // input plan's when nothing was accepted: then these stay 0)
+  double end_point_error = 0;
+  double max_violation = 0;
+};
+
 struct Plan {
   std::string scenario;       // scenario name
   std::string scenario_file;  // absolute path of the scenario file it came from (may be empty)
@@ -51,6 +77,11 @@ struct Plan {
   std::string seed;
   SearchReport search;
   std::vector<SeedAttempt> attempts;  // in rank order, the ones that ran
+  // planner.objective's stage; when it ran, the feasibility-only plan it
+  // started from (coefficients m x (2K+1), states N x n at the path points)
+  OptimizeSummary optimization;
+  Eigen::MatrixXd feasible_coefficients;
+  Eigen::MatrixXd feasible_states;
 };
 
 }  // namespace pathwarp

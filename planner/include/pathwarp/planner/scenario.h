@@ -86,6 +86,24 @@ struct InitialGuess {
   std::string from_plan;               // path to a plan.json (resolved by the loader)
 };
 
+// planner.objective: what the optimization stage (path_optimizer.h) minimizes
+// once a plan is feasible. Each term is divided by its value on the
+// feasibility-only plan (floored, see path_optimizer.h), so the weights are
+// unitless shares; all weights 0 (the default) turns the stage off.
+struct ObjectiveSettings {
+  double length = 0;           // tractor rear-axle path length
+  double trailer_length = 0;   // last trailer's axle path length (the tractor's without trailers)
+  double cusps = 0;            // smooth count of direction changes
+  double cusp_sharpness = 0;   // steering angle squared at the direction changes
+  double steering_effort = 0;  // integral of the squared steering rates
+  double peak_steering_rate = 0;  // smooth maximum of |steering rate|
+  double time_budget = 1;         // s of wall clock for the stage (within time_limit)
+  bool enabled() const {
+    return length > 0 || trailer_length > 0 || cusps > 0 || cusp_sharpness > 0 ||
+           steering_effort > 0 || peak_steering_rate > 0;
+  }
+};
+
 struct PlannerSettings {
   int harmonics = 20;       // K: 2K+1 Fourier terms per input
   int path_points = 101;    // N
@@ -94,10 +112,18 @@ struct PlannerSettings {
   bool rest_to_rest = true;  // speed zero at t = 0 and t = 1
   InitialGuess initial_guess;
   double time_limit = 10;  // s, wall clock for the whole job (search and refinement)
+  ObjectiveSettings objective;
 };
 
 struct SimulationSettings {
   double max_speed = 0.5;  // m/s at the driven wheels: sets the real duration
+  // the time schedule (time_schedule.h): with max_acceleration > 0 the
+  // replay follows the time-optimal profile under max_speed, this
+  // acceleration of the driven wheels (m/s^2) and max_steering_rate (rad/s,
+  // 0: none); with max_acceleration 0 (the default) one constant scale puts
+  // the peak driven-wheel speed at max_speed
+  double max_acceleration = 0;
+  double max_steering_rate = 0;
   double friction = 1.0;
   double timestep = 0.002;  // s
   std::string controller = "tracking";

@@ -5,13 +5,17 @@
 // t in [0, 1], in the scenario's length unit. Real time is t_s = T t with the
 // duration T chosen so that the faster driven front wheel's ground speed peaks
 // at the scenario's simulation.max_speed; the reference integrates
-// x' = f(x) u with classical RK4 at the simulator's time step.
+// x' = f(x) u with classical RK4 at the simulator's time step. With
+// simulation.max_acceleration > 0 the map from real to normalized time is the
+// time-optimal schedule of planner/time_schedule.h instead (MakeScheduledReference).
 #ifndef PATHWARP_SIM_REFERENCE_TRAJECTORY_H_
 #define PATHWARP_SIM_REFERENCE_TRAJECTORY_H_
 
 #include <Eigen/Core>
 
 #include "pathwarp/planner/fourier_basis.h"
+#include "pathwarp/planner/scenario.h"
+#include "pathwarp/planner/time_schedule.h"
 #include "pathwarp/sim/wheel_commands.h"
 
 namespace pathwarp {
@@ -28,6 +32,7 @@ struct ReferenceTrajectory {
   double duration = 0;     // s, T = num_steps() * timestep
   Eigen::MatrixXd states;  // n x (N + 1): x(k timestep), SI
   Eigen::MatrixXd inputs;  // m x (N + 1): u(k timestep), m/s and rad/s
+  bool scheduled = false;  // the time-optimal schedule (else one constant scale)
   int num_steps() const { return static_cast<int>(states.cols()) - 1; }
 };
 
@@ -49,6 +54,26 @@ double PeakDrivenWheelSpeed(const WheelCommandMap& map, const Eigen::VectorXd& x
 ReferenceTrajectory MakeReferenceTrajectory(const WheelCommandMap& map, const Eigen::VectorXd& x0,
                                             const Eigen::MatrixXd& lambda, double max_speed,
                                             double timestep, double min_duration = 1.0);
+
+// The reference under the time-optimal schedule with `limits` (SI): the plan
+// sampled at `samples` + 1 evenly spaced normalized times gives the signed
+// ground speed of the fastest driven wheel and the largest |angle-rate input|
+// (steering rates), TimeOptimalSchedule maps real to normalized time, and
+// the real-time inputs are u(t(tau)) dt/dtau. A duration below
+// min_duration, or not a whole number of timesteps, is slowed uniformly up
+// to the next whole step (so no limit is exceeded). Throws
+// std::invalid_argument like MakeReferenceTrajectory and for invalid limits.
+ReferenceTrajectory MakeScheduledReference(const WheelCommandMap& map, const Eigen::VectorXd& x0,
+                                           const Eigen::MatrixXd& lambda,
+                                           const ScheduleLimits& limits, double timestep,
+                                           double min_duration = 1.0, int samples = 2000);
+
+// The scenario's reference: MakeScheduledReference under max_speed,
+// max_acceleration and max_steering_rate when simulation.max_acceleration > 0,
+// else MakeReferenceTrajectory at max_speed (the constant scale).
+ReferenceTrajectory MakeScenarioReference(const WheelCommandMap& map, const Eigen::VectorXd& x0,
+                                          const Eigen::MatrixXd& lambda,
+                                          const SimulationSettings& simulation, double timestep);
 
 }  // namespace pathwarp
 

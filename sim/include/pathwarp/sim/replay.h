@@ -183,6 +183,9 @@ struct ReplayReport {
   std::string controller;
   double duration_s = 0;       // simulated, settles included
   double plan_duration_s = 0;  // T
+  // how real time maps to the plan's normalized time: "constant" (one scale,
+  // peak driven-wheel speed at max_speed) or "time-optimal" (time_schedule.h)
+  std::string schedule = "constant";
   double timestep_s = 0;
   double control_period_s = 0;  // tracking only
   double realtime_factor = 0;   // simulated time / wall time of the stepping loop

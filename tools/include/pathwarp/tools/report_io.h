@@ -15,7 +15,8 @@ namespace pathwarp {
 inline constexpr const char* kReportFormat = "pathwarp-replay/1";
 
 // report.json text, SI units and degrees: format, plan (`plan_path` as
-// given), scenario_file, controller, duration_s, plan_duration_s, timestep_s,
+// given), scenario_file, controller, duration_s, plan_duration_s, schedule
+// ("constant" or "time-optimal"), timestep_s,
 // control_period_s, realtime_factor, wall_time_s, model_build_s, completed,
 // feasible, verdict, tracking {max_position_error_m, rms_position_error_m,
 // max_heading_error_deg, max_hitch_error_deg, max_trailer_heading_error_deg,

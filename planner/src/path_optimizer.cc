@@ -1,0 +1,335 @@
+#include "pathwarp/planner/path_optimizer.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "pathwarp/planner/path_problem.h"
+
+namespace pathwarp {
+namespace {
+
+// smoothing of the lengths' |d|, per wheelbase: each path-point interval
+// comes out shorter by at most this (0.0001 wheelbase over 101 points)
+constexpr double kLengthEpsPerWheelbase = 1e-6;
+// u_eps of the direction indicator tanh(u1 / u_eps): this share of the mean
+// |u1| of the feasibility-only plan (floored at a thousandth of a wheelbase
+// per unit time), wide enough that a change of direction spans a few path
+// points, so the indicator has a gradient wherever the speed crosses zero
+constexpr double kSpeedEpsShare = 0.25;
+constexpr double kSpeedEpsFloorPerWheelbase = 1e-3;
+// rho_c's smoothing of the indicator's changes
+constexpr double kCuspDelta = 1e-3;
+// exponent and floor of the smooth maximum of the steering rates
+constexpr int kPeakExponent = 16;
+constexpr double kPeakEps = 1e-3;  // rad per unit normalized time
+// floors of the normalizers (path_optimizer.h)
+constexpr double kCuspFloor = 1, kSharpnessFloor = 0.01, kEffortFloor = 1, kPeakFloor = 1;
+
+double Smooth(double x2, double eps) { return std::sqrt(x2 + eps * eps) - eps; }
+
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+PathCost::PathCost(const TractorTrailerModel& model, const PathIntegrator& integrator,
+                   const ObjectiveSettings& weights, Eigen::VectorXd x0,
+                   const Eigen::VectorXd& reference)
+    : model_(&model), integrator_(&integrator), weights_(weights), x0_(std::move(x0)) {
+  if (reference.size() != integrator.num_parameters()) {
+    throw std::invalid_argument("PathCost: expected " +
+                                std::to_string(integrator.num_parameters()) +
+                                " coefficients, got " + std::to_string(reference.size()));
+  }
+  length_eps_ = kLengthEpsPerWheelbase * model.wheelbase();
+  PathCostWorkspace ws = CreateWorkspace();
+  integrator.Integrate(x0_, reference, &ws.path);
+  speed_eps_ = std::max(kSpeedEpsShare * ws.path.inputs.row(0).cwiseAbs().mean(),
+                        kSpeedEpsFloorPerWheelbase * model.wheelbase());
+  norm_ = ObjectiveTerms{1, 1, 1, 1, 1, 1, 0};
+  const ObjectiveTerms t = Terms(reference, &ws, nullptr);
+  norm_.length = std::max(t.length, model.wheelbase());
+  norm_.trailer_length = std::max(t.trailer_length, model.wheelbase());
+  norm_.cusps = std::max(t.cusps, kCuspFloor);
+  norm_.cusp_sharpness = std::max(t.cusp_sharpness, kSharpnessFloor);
+  norm_.steering_effort = std::max(t.steering_effort, kEffortFloor);
+  norm_.peak_steering_rate = std::max(t.peak_steering_rate, kPeakFloor);
+}
+
+PathCostWorkspace PathCost::CreateWorkspace() const {
+  PathCostWorkspace ws;
+  const int N = integrator_->path_points(), P = integrator_->num_parameters();
+  ws.path = integrator_->CreateData(/*sensitivity=*/true);
+  ws.phi.resize(integrator_->basis().size());
+  ws.u.resize(integrator_->num_inputs());
+  ws.dp_dx.setZero(2, integrator_->num_states());
+  ws.positions.resize(2, N);
+  ws.dpos.resize(2, P);
+  ws.dpos_prev.resize(2, P);
+  return ws;
+}
+
+double PathCost::BodyLength(int body, PathCostWorkspace* ws, double weight,
+                            Eigen::VectorXd* gradient) const {
+  const int N = integrator_->path_points();
+  const PathData& d = ws->path;
+  double length = 0;
+  Eigen::Vector2d p_prev = Eigen::Vector2d::Zero();
+  for (int j = 0; j < N; ++j) {
+    Eigen::Vector2d p;
+    double heading = 0;
+    model_->BodyPose(d.states.col(j), body, &p, &heading, gradient ? &ws->dp_dx : nullptr);
+    if (gradient) ws->dpos.noalias() = ws->dp_dx * d.sensitivity[j];
+    if (j > 0) {
+      const Eigen::Vector2d delta = p - p_prev;
+      length += Smooth(delta.squaredNorm(), length_eps_);
+      if (gradient) {
+        const Eigen::Vector2d unit =
+            delta / std::sqrt(delta.squaredNorm() + length_eps_ * length_eps_);
+        gradient->noalias() += weight * ws->dpos.transpose() * unit;
+        gradient->noalias() -= weight * ws->dpos_prev.transpose() * unit;
+      }
+    }
+    p_prev = p;
+    if (gradient) ws->dpos_prev.swap(ws->dpos);
+  }
+  return length;
+}
+
+ObjectiveTerms PathCost::Terms(const Eigen::VectorXd& lambda, PathCostWorkspace* ws,
+                               Eigen::VectorXd* gradient) const {
+  const PathIntegrator& integ = *integrator_;
+  const int N = integ.path_points(), M = integ.basis().size(), m = integ.num_inputs();
+  if (gradient) {
+    integ.IntegrateWithSensitivity(x0_, lambda, &ws->path);
+  } else {
+    integ.Integrate(x0_, lambda, &ws->path);
+  }
+  const PathData& d = ws->path;
+  const ObjectiveSettings& w = weights_;
+  // the gradient of term k enters with w_k / n_k; a zero weight skips it
+  auto factor = [&](double weight, double norm) { return gradient ? weight / norm : 0.0; };
+  auto wants = [&](double weight) { return gradient != nullptr && weight > 0; };
+  ObjectiveTerms t;
+
+  t.length =
+      BodyLength(0, ws, factor(w.length, norm_.length), wants(w.length) ? gradient : nullptr);
+  const int last = model_->num_trailers();
+  t.trailer_length = BodyLength(last, ws, factor(w.trailer_length, norm_.trailer_length),
+                                wants(w.trailer_length) ? gradient : nullptr);
+
+  // direction indicator s_j and its changes
+  const double fc = factor(w.cusps, norm_.cusps);
+  const double fs = factor(w.cusp_sharpness, norm_.cusp_sharpness);
+  const bool cusp_grad = wants(w.cusps) || wants(w.cusp_sharpness);
+  for (int j = 0; j + 1 < N; ++j) {
+    const double s0 = std::tanh(d.inputs(0, j) / speed_eps_);
+    const double s1 = std::tanh(d.inputs(0, j + 1) / speed_eps_);
+    const double delta = s1 - s0;
+    const double c = 0.5 * Smooth(delta * delta, kCuspDelta);
+    const double phi0 = d.states(TractorTrailerModel::kSteering, j);
+    const double phi1 = d.states(TractorTrailerModel::kSteering, j + 1);
+    const double q = 0.5 * (phi0 * phi0 + phi1 * phi1);
+    t.cusps += c;
+    t.cusp_sharpness += c * q;
+    if (!cusp_grad) continue;
+    // dc/ds1 = -dc/ds0 = delta / (2 sqrt(delta^2 + delta_c^2))
+    const double dc = 0.5 * delta / std::sqrt(delta * delta + kCuspDelta * kCuspDelta);
+    const double k = (fc + fs * q) * dc;  // d(fc c + fs c q)/d(s1)
+    integ.basis().Evaluate(integ.path_time(j + 1), ws->phi);
+    gradient->head(M) += k * (1 - s1 * s1) / speed_eps_ * ws->phi;
+    integ.basis().Evaluate(integ.path_time(j), ws->phi);
+    gradient->head(M) -= k * (1 - s0 * s0) / speed_eps_ * ws->phi;
+    if (fs != 0) {
+      gradient->noalias() += fs * c *
+                             (phi0 * d.sensitivity[j].row(TractorTrailerModel::kSteering) +
+                              phi1 * d.sensitivity[j + 1].row(TractorTrailerModel::kSteering))
+                                 .transpose();
+    }
+  }
+
+  // the steering-rate inputs: effort and smooth peak
+  const double h = 1.0 / (N - 1);
+  double q_sum = 0;
+  for (int j = 0; j < N; ++j) {
+    const double wj = (j == 0 || j == N - 1) ? 0.5 * h : h;
+    for (int i = 1; i < m; ++i) {
+      const double u = d.inputs(i, j);
+      t.steering_effort += wj * u * u;
+      q_sum += wj * std::pow(u * u + kPeakEps * kPeakEps, 0.5 * kPeakExponent);
+    }
+  }
+  t.peak_steering_rate = std::pow(q_sum, 1.0 / kPeakExponent);
+  const double fe = factor(w.steering_effort, norm_.steering_effort);
+  const double fp = factor(w.peak_steering_rate, norm_.peak_steering_rate);
+  if (wants(w.steering_effort) || wants(w.peak_steering_rate)) {
+    // d peak / du_ij = Q^(1/p - 1) w_j (u^2 + e^2)^(p/2 - 1) u
+    const double peak_scale = std::pow(q_sum, 1.0 / kPeakExponent - 1.0);
+    for (int j = 0; j < N; ++j) {
+      const double wj = (j == 0 || j == N - 1) ? 0.5 * h : h;
+      integ.basis().Evaluate(integ.path_time(j), ws->phi);
+      for (int i = 1; i < m; ++i) {
+        const double u = d.inputs(i, j);
+        const double du = fe * 2 * wj * u +
+                          fp * peak_scale * wj *
+                              std::pow(u * u + kPeakEps * kPeakEps, 0.5 * kPeakExponent - 1) * u;
+        gradient->segment(i * M, M) += du * ws->phi;
+      }
+    }
+  }
+  return t;
+}
+
+ObjectiveTerms PathCost::Evaluate(const Eigen::VectorXd& lambda, PathCostWorkspace* ws,
+                                  Eigen::VectorXd* gradient) const {
+  if (lambda.size() != integrator_->num_parameters()) {
+    throw std::invalid_argument("PathCost: expected " +
+                                std::to_string(integrator_->num_parameters()) +
+                                " coefficients, got " + std::to_string(lambda.size()));
+  }
+  if (gradient) gradient->setZero(lambda.size());
+  ObjectiveTerms t = Terms(lambda, ws, gradient);
+  const ObjectiveSettings& w = weights_;
+  t.cost = w.length * t.length / norm_.length +
+           w.trailer_length * t.trailer_length / norm_.trailer_length +
+           w.cusps * t.cusps / norm_.cusps +
+           w.cusp_sharpness * t.cusp_sharpness / norm_.cusp_sharpness +
+           w.steering_effort * t.steering_effort / norm_.steering_effort +
+           w.peak_steering_rate * t.peak_steering_rate / norm_.peak_steering_rate;
+  return t;
+}
+
+std::string OptimizeOptions::Validate() const {
+  if (!(time_budget_s > 0) || !std::isfinite(time_budget_s))
+    return "time_budget_s: expected a positive number";
+  if (max_iterations < 0) return "max_iterations: expected >= 0";
+  if (!(initial_step > 0) || !(min_step > 0) || !std::isfinite(initial_step))
+    return "initial_step and min_step: expected positive numbers";
+  if (!(min_relative_improvement >= 0)) return "min_relative_improvement: expected >= 0";
+  if (patience < 1) return "patience: expected at least 1";
+  return "";
+}
+
+OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings& weights,
+                             Eigen::VectorXd* lambda, const OptimizeOptions& options) {
+  const auto t0 = Clock::now();
+  if (std::string e = options.Validate(); !e.empty())
+    throw std::invalid_argument("OptimizeOptions: " + e);
+  const Scenario& s = refiner.scenario();
+  const PathIntegrator& integ = refiner.integrator();
+  const int P = integ.num_parameters(), M = integ.basis().size();
+  if (lambda->size() != P) {
+    throw std::invalid_argument("OptimizePath: expected " + std::to_string(P) +
+                                " coefficients, got " + std::to_string(lambda->size()));
+  }
+  OptimizeSummary out;
+  out.ran = true;
+  const PathCost cost(refiner.model(), integ, weights, s.start, *lambda);
+  PathCostWorkspace ws = cost.CreateWorkspace();
+
+  // the equality rows: the end point and, for rest to rest, u1(0) = u1(1) = 0
+  // (the refiner's own linear equality)
+  PathProblem equalities(integ, s.start, s.goal);
+  if (s.planner.rest_to_rest) {
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(1, P);
+    E.row(0).head(M) = integ.basis().EndValueFunctional();
+    equalities.SetLinearEqualities(E);
+  }
+  const int R = equalities.num_residuals();
+  PathWorkspace pws = equalities.CreateWorkspace();
+  Eigen::VectorXd r(R), y(R), gs(P), dir(P), grad(P), trial_grad(P), trial(P);
+  Eigen::MatrixXd G(R, P), Gs(R, P), GGt(R, R);
+  const Eigen::VectorXd input_scale = refiner.model().InputScale();
+  Eigen::VectorXd scale(P);
+  for (int i = 0; i < input_scale.size(); ++i) scale.segment(i * M, M).setConstant(input_scale[i]);
+
+  out.before = cost.Evaluate(*lambda, &ws, &grad);
+  ObjectiveTerms current = out.before;
+  double step = options.initial_step;
+  int small = 0;
+  while (true) {
+    const double left = options.time_budget_s - SecondsSince(t0);
+    if (left <= 0) {
+      out.message = "time budget reached";
+      break;
+    }
+    if (out.iterations >= options.max_iterations) {
+      out.message = "iteration limit reached";
+      break;
+    }
+    if (step < options.min_step) {
+      out.message = "no step length decreased the cost";
+      break;
+    }
+    // the gradient projected onto the null space of G, in scaled coefficients
+    equalities.ResidualAndJacobian(*lambda, &pws, r, G);
+    Gs.noalias() = G * scale.asDiagonal();
+    gs = grad.cwiseProduct(scale);
+    GGt.noalias() = Gs * Gs.transpose();
+    GGt.diagonal().array() += 1e-12 * std::max(GGt.trace(), 1e-300);
+    y = GGt.ldlt().solve(Gs * gs);
+    dir.noalias() = Gs.transpose() * y;
+    dir -= gs;  // -(I - Gs^T (Gs Gs^T)^-1 Gs) gs
+    const double norm = dir.norm();
+    if (!(norm > 0) || !std::isfinite(norm)) {
+      out.message = "the cost gradient vanishes in the null space";
+      break;
+    }
+    ++out.iterations;
+    trial = *lambda + (step / norm) * dir.cwiseProduct(scale);
+    const RefineSummary rs = refiner.Refine(&trial, left);
+    out.newton_iterations += rs.solver.iterations;
+    bool accepted = false;
+    if (rs.solver.status == SolverStatus::kConverged) {
+      const ObjectiveTerms t = cost.Evaluate(trial, &ws, &trial_grad);
+      if (t.cost < current.cost) {
+        const double improvement = (current.cost - t.cost) / std::max(current.cost, 1e-12);
+        *lambda = trial;
+        current = t;
+        grad.swap(trial_grad);
+        out.end_point_error = rs.solver.end_point_error;
+        out.max_violation = rs.solver.max_violation;
+        ++out.accepted;
+        accepted = true;
+        step *= 1.5;
+        small = improvement < options.min_relative_improvement ? small + 1 : 0;
+      }
+    }
+    if (!accepted) step *= 0.3;
+    if (small >= options.patience) {
+      out.message = "the cost stopped improving";
+      break;
+    }
+  }
+  out.after = current;
+  out.time_ms = 1e3 * SecondsSince(t0);
+  return out;
+}
+
+void RunOptimizationStage(const PathRefiner& refiner, double time_left_s, Eigen::VectorXd* lambda,
+                          Plan* plan) {
+  const ObjectiveSettings& objective = refiner.scenario().planner.objective;
+  if (plan->summary.status != SolverStatus::kConverged || !objective.enabled()) return;
+  const PathIntegrator& integ = refiner.integrator();
+  const int m = integ.num_inputs(), M = integ.basis().size();
+  PathData data = integ.CreateData(/*sensitivity=*/false);
+  integ.Integrate(refiner.scenario().start, *lambda, &data);
+  plan->feasible_states = data.states.transpose();
+  plan->feasible_coefficients.resize(m, M);
+  for (int i = 0; i < m; ++i)
+    plan->feasible_coefficients.row(i) = lambda->segment(i * M, M).transpose();
+  OptimizeOptions options;
+  options.time_budget_s = std::max(std::min(objective.time_budget, time_left_s), 1e-3);
+  plan->optimization = OptimizePath(refiner, objective, lambda, options);
+  if (plan->optimization.accepted > 0) {
+    plan->summary.end_point_error = plan->optimization.end_point_error;
+    plan->summary.max_violation = plan->optimization.max_violation;
+  }
+}
+
+}  // namespace pathwarp

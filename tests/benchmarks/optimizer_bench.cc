@@ -1,0 +1,262 @@
+// The optimization stage and the time schedule measured (issue 14, item 3):
+// the randomized problems (problem_generator.h) and the shipped scenarios,
+// each planned once with planner.objective on; the plan then holds both the
+// feasibility-only plan it started from and the optimized one.
+//
+// For every converged plan:
+//   length     the tractor's rear-axle path length of both plans, measured
+//              here on 1001 RK4 points (not the optimizer's own sum), and the
+//              global search's path length when the search ran
+//   duration   the optimized plan at the scenario's simulation.max_speed,
+//              with one constant scale (peak driven-wheel speed at
+//              max_speed) and with the time-optimal schedule under the same
+//              max_speed, max_acceleration = max_speed / 1 s and
+//              max_steering_rate = 1 rad/s (unless the scenario sets them)
+//   feasible   the exact dense check (factor 10) of both plans: no
+//              penetration, limits within the tolerance; for the shipped
+//              scenarios with --replay also the MuJoCo replay of the
+//              optimized plan under the schedule
+// Usage: pathwarp_optimizer_bench [--seed S] [--per-family N] [--budget SECONDS]
+//                                 [--scenarios DIR] [--replay] [--output FILE.md]
+// Prints a Markdown table per problem set and the medians; progress on stderr.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pathwarp/planner/dense_check.h"
+#include "pathwarp/planner/path_integrator.h"
+#include "pathwarp/planner/plan_scenario.h"
+#include "pathwarp/planner/vehicle_model.h"
+#include "pathwarp/sim/mjcf_builder.h"
+#include "pathwarp/sim/reference_trajectory.h"
+#include "pathwarp/sim/replay.h"
+#include "pathwarp/sim/wheel_commands.h"
+#include "pathwarp/tools/atomic_file.h"
+#include "pathwarp/tools/scenario_loader.h"
+#include "problem_generator.h"
+
+namespace pathwarp::bench {
+namespace {
+
+struct Row {
+  std::string name;
+  std::string verdict;  // "solved", the solver status, "dense" (a plan failed the dense check)
+  double length_before = 0, length_after = 0, search_length = NAN;
+  double cusps_before = 0, cusps_after = 0;
+  double constant_s = 0, schedule_s = 0, feasible_constant_s = 0;
+  double optimize_ms = 0;
+  int accepted = 0;
+  std::string replay;  // the replay's verdict (--replay, shipped scenarios)
+};
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+std::string Fmt(double v, const char* format = "%.3g") {
+  if (!std::isfinite(v)) return "-";
+  char b[48];
+  std::snprintf(b, sizeof(b), format, v);
+  return b;
+}
+
+Eigen::VectorXd Stacked(const Eigen::MatrixXd& coefficients) {
+  Eigen::VectorXd lambda(coefficients.size());
+  for (int i = 0; i < coefficients.rows(); ++i)
+    lambda.segment(i * coefficients.cols(), coefficients.cols()) = coefficients.row(i).transpose();
+  return lambda;
+}
+
+// the tractor's rear-axle path length on 1001 points
+double Length(const Scenario& s, const Eigen::MatrixXd& coefficients) {
+  const TractorTrailerModel model(s.vehicle);
+  const PathIntegrator integ(model, static_cast<int>(coefficients.cols() - 1) / 2, 1001, 1);
+  PathData d = integ.CreateData(false);
+  integ.Integrate(s.start, Stacked(coefficients), &d);
+  double length = 0;
+  for (int j = 1; j < d.states.cols(); ++j)
+    length += (d.states.block<2, 1>(0, j) - d.states.block<2, 1>(0, j - 1)).norm();
+  return length;
+}
+
+bool DenseFeasible(const Scenario& s, const Eigen::MatrixXd& coefficients) {
+  const DenseCheckResult d = DenseCheck(s, TractorTrailerModel(s.vehicle), Stacked(coefficients));
+  return d.max_penetration <= 0 && d.max_limit_excursion <= s.planner.tolerance;
+}
+
+// the schedule's limits of the benchmark where the scenario has none
+void SetScheduleLimits(Scenario* s) {
+  SimulationSettings& sim = s->simulation;
+  if (!(sim.max_acceleration > 0)) sim.max_acceleration = sim.max_speed / 1.0;
+  if (!(sim.max_steering_rate > 0)) sim.max_steering_rate = 1.0;
+}
+
+Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay) {
+  Row row;
+  row.name = s.name;
+  if (!s.planner.objective.enabled()) s.planner.objective = objective;
+  s.planner.objective.time_budget = objective.time_budget;
+  SetScheduleLimits(&s);
+  const Plan plan = PlanScenario(s);
+  if (plan.summary.status != SolverStatus::kConverged || !plan.optimization.ran) {
+    row.verdict = SolverStatusName(plan.summary.status);
+    return row;
+  }
+  row.accepted = plan.optimization.accepted;
+  row.optimize_ms = plan.optimization.time_ms;
+  row.cusps_before = plan.optimization.before.cusps;
+  row.cusps_after = plan.optimization.after.cusps;
+  if (plan.search.ran && plan.search.found) row.search_length = plan.search.length;
+  row.length_before = Length(s, plan.feasible_coefficients);
+  row.length_after = Length(s, plan.coefficients);
+  const bool feasible =
+      DenseFeasible(s, plan.feasible_coefficients) && DenseFeasible(s, plan.coefficients);
+  row.verdict = feasible ? "solved" : "dense";
+
+  const VehicleLayout layout = MakeVehicleLayout(s);
+  const WheelCommandMap map(layout);
+  const double mpu = layout.meters_per_unit;
+  const Eigen::VectorXd x0 = StateToSi(s.start, mpu);
+  const SimulationSettings& sim = s.simulation;
+  row.constant_s = MakeReferenceTrajectory(map, x0, CoefficientsToSi(plan.coefficients, mpu),
+                                           sim.max_speed, sim.timestep)
+                       .duration;
+  row.feasible_constant_s =
+      MakeReferenceTrajectory(map, x0, CoefficientsToSi(plan.feasible_coefficients, mpu),
+                              sim.max_speed, sim.timestep)
+          .duration;
+  row.schedule_s =
+      MakeScenarioReference(map, x0, CoefficientsToSi(plan.coefficients, mpu), sim, sim.timestep)
+          .duration;
+  if (replay) row.replay = Replay(s, plan).Verdict();
+  return row;
+}
+
+std::string Table(const std::string& title, const std::vector<Row>& rows, bool replay) {
+  std::ostringstream o;
+  o << "### " << title << "\n\n";
+  o << "| problem | verdict | search length | length before | after | change | cusps before | "
+       "after | steps | optimize ms | constant s | schedule s | change |"
+    << (replay ? " replay |" : "") << "\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|" << (replay ? "---|" : "") << "\n";
+  std::vector<double> length_change, duration_change, before, after, constant, schedule;
+  int solved = 0;
+  for (const Row& r : rows) {
+    const bool ok = r.verdict == "solved";
+    o << "| " << r.name << " | " << r.verdict;
+    if (r.length_before > 0) {
+      const double lc = r.length_after / r.length_before - 1;
+      const double dc = r.schedule_s / r.constant_s - 1;
+      o << " | " << Fmt(r.search_length, "%.4g") << " | " << Fmt(r.length_before, "%.4g") << " | "
+        << Fmt(r.length_after, "%.4g") << " | " << Fmt(100 * lc, "%+.1f %%") << " | "
+        << Fmt(r.cusps_before, "%.2f") << " | " << Fmt(r.cusps_after, "%.2f") << " | " << r.accepted
+        << " | " << Fmt(r.optimize_ms, "%.0f") << " | " << Fmt(r.constant_s, "%.2f") << " | "
+        << Fmt(r.schedule_s, "%.2f") << " | " << Fmt(100 * dc, "%+.1f %%");
+      if (ok) {
+        ++solved;
+        length_change.push_back(lc);
+        duration_change.push_back(dc);
+        before.push_back(r.length_before);
+        after.push_back(r.length_after);
+        constant.push_back(r.constant_s);
+        schedule.push_back(r.schedule_s);
+      }
+    } else {
+      o << " | | | | | | | | | | | |";
+    }
+    if (replay) o << " | " << r.replay;
+    o << " |\n";
+  }
+  o << "\n"
+    << solved << " of " << rows.size()
+    << " converged with both plans passing the dense check. Medians over them: path length "
+    << Fmt(Median(before), "%.4g") << " -> " << Fmt(Median(after), "%.4g")
+    << " (median change per problem " << Fmt(100 * Median(length_change), "%+.1f %%")
+    << "); duration constant scale " << Fmt(Median(constant), "%.2f") << " s -> schedule "
+    << Fmt(Median(schedule), "%.2f") << " s (median change per problem "
+    << Fmt(100 * Median(duration_change), "%+.1f %%") << ")\n\n";
+  return o.str();
+}
+
+int Main(int argc, char** argv) {
+  uint64_t seed = 1;
+  int per_family = 4;
+  std::string scenarios_dir, output;
+  bool replay = false;
+  ObjectiveSettings objective;
+  objective.length = 1;
+  objective.trailer_length = 0.5;
+  objective.cusps = 0.2;
+  objective.steering_effort = 0.05;
+  objective.time_budget = 2;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << a << ": expected a value\n";
+        std::exit(1);
+      }
+      return argv[++i];
+    };
+    if (a == "--seed") {
+      seed = std::stoull(value());
+    } else if (a == "--per-family") {
+      per_family = std::stoi(value());
+    } else if (a == "--budget") {
+      objective.time_budget = std::stod(value());
+    } else if (a == "--scenarios") {
+      scenarios_dir = value();
+    } else if (a == "--replay") {
+      replay = true;
+    } else if (a == "--output") {
+      output = value();
+    } else {
+      std::cerr << "unknown argument " << a
+                << " (expected --seed, --per-family, --budget, --scenarios, --replay, --output)\n";
+      return 1;
+    }
+  }
+  std::ostringstream out;
+  out << "Objective: length 1, trailer_length 0.5, cusps 0.2, steering_effort 0.05, time_budget "
+      << objective.time_budget << " s; schedule: max_acceleration = max_speed / 1 s, "
+      << "max_steering_rate 1 rad/s where the scenario sets none.\n\n";
+  if (per_family > 0) {
+    std::vector<Row> rows;
+    for (const GeneratedProblem& p : GenerateProblems(seed, per_family)) {
+      std::cerr << p.scenario.name << "\n";
+      rows.push_back(Measure(p.scenario, objective, false));
+    }
+    out << Table("Randomized problems (seed " + std::to_string(seed) + ", " +
+                     std::to_string(per_family) + " per family)",
+                 rows, false);
+  }
+  if (!scenarios_dir.empty()) {
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(scenarios_dir))
+      if (e.path().extension() == ".yaml") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    std::vector<Row> rows;
+    for (const auto& f : files) {
+      std::cerr << f.filename().string() << "\n";
+      rows.push_back(Measure(LoadScenario(f.string()), objective, replay));
+    }
+    out << Table("Shipped scenarios", rows, replay);
+  }
+  std::cout << out.str();
+  if (!output.empty()) WriteFileAtomically(output, out.str());
+  return 0;
+}
+
+}  // namespace
+}  // namespace pathwarp::bench
+
+int main(int argc, char** argv) { return pathwarp::bench::Main(argc, argv); }

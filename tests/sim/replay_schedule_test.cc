@@ -1,0 +1,115 @@
+// The replay under the time-optimal schedule (simulation.max_acceleration):
+// the reference respects the limits, and the replay follows it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "pathwarp/planner/plan.h"
+#include "pathwarp/planner/plan_scenario.h"
+#include "pathwarp/sim/mjcf_builder.h"
+#include "pathwarp/sim/reference_trajectory.h"
+#include "pathwarp/sim/replay.h"
+#include "pathwarp/sim/wheel_commands.h"
+#include "pathwarp/tools/scenario_loader.h"
+#include "sim/mujoco_fixture.h"
+
+namespace pathwarp {
+namespace {
+
+using ReplayScheduleTest = ::pathwarp::testing::MuJoCoTest;
+
+// the paper's docking vehicle with no limits or obstacles
+Scenario PaperVehicle() {
+  Scenario s = LoadScenario(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/tt-dock-free.yaml");
+  s.obstacles.clear();
+  s.limits = Limits();
+  return s;
+}
+
+// forward and back (a cusp at t = 1/2): speed a sin 2 pi t, steering rate
+// c cos 2 pi t
+Plan ForwardBackPlan(const Scenario& s, double a, double c) {
+  Plan p;
+  p.scenario = s.name;
+  p.units = s.units;
+  p.state_names = StateNames(s.vehicle);
+  p.input_names = InputNames(s.vehicle);
+  p.harmonics = 2;
+  p.coefficients = Eigen::MatrixXd::Zero(s.vehicle.num_inputs(), 5);
+  p.coefficients(0, 2) = a;
+  p.coefficients(1, 1) = c;
+  return p;
+}
+
+TEST_F(ReplayScheduleTest, ReferenceRespectsTheLimits) {
+  Scenario s = PaperVehicle();
+  const VehicleLayout layout = MakeVehicleLayout(s);
+  const WheelCommandMap map(layout);
+  const double mpu = layout.meters_per_unit;
+  const Plan plan = ForwardBackPlan(s, 150, 1.0);
+  const ScheduleLimits limits{0.5, 0.3, 0.4};
+  const double dt = s.simulation.timestep;
+  const ReferenceTrajectory ref = MakeScheduledReference(
+      map, StateToSi(s.start, mpu), CoefficientsToSi(plan.coefficients, mpu), limits, dt);
+  EXPECT_TRUE(ref.scheduled);
+  WheelCommandData data = map.CreateData();
+  WheelCommands c;
+  double peak = 0, peak_steering = 0, peak_acceleration = 0, previous = 0;
+  for (int k = 0; k <= ref.num_steps(); ++k) {
+    map.Compute(ref.states.col(k), ref.inputs.col(k), &data, &c);
+    double v = 0;  // the fastest driven wheel's signed ground speed
+    for (int i = 0; i < map.num_wheels(); ++i) {
+      if (map.wheels()[i].layout->drive_actuator.empty()) continue;
+      const double w = c.spin_rate[i] * map.wheels()[i].rolling_radius;
+      if (std::abs(w) > std::abs(v)) v = w;
+    }
+    peak = std::max(peak, std::abs(v));
+    peak_steering = std::max(peak_steering, std::abs(ref.inputs(1, k)));
+    if (k > 0) peak_acceleration = std::max(peak_acceleration, std::abs(v - previous) / dt);
+    previous = v;
+  }
+  const ReferenceTrajectory constant = MakeReferenceTrajectory(
+      map, StateToSi(s.start, mpu), CoefficientsToSi(plan.coefficients, mpu), limits.max_speed, dt);
+  std::printf("schedule %.2f s (peak %.3f m/s, %.3f m/s^2, %.3f rad/s), constant scale %.2f s\n",
+              ref.duration, peak, peak_acceleration, peak_steering, constant.duration);
+  EXPECT_LE(peak, limits.max_speed * 1.001);
+  EXPECT_LE(peak_steering, limits.max_steering_rate * 1.001);
+  EXPECT_LE(peak_acceleration, limits.max_acceleration * 1.05);
+  // the limits bind somewhere (else the schedule could be faster)
+  EXPECT_GT(std::max({peak / limits.max_speed, peak_steering / limits.max_steering_rate,
+                      peak_acceleration / limits.max_acceleration}),
+            0.95);
+  // the reference ends where the plan does: at rest at the plan's end state
+  EXPECT_NEAR(ref.inputs(0, ref.num_steps()), 0, 1e-9);
+  EXPECT_LT(
+      (ref.states.col(ref.num_steps()) - constant.states.col(constant.num_steps())).head(2).norm(),
+      1e-4);
+}
+
+TEST_F(ReplayScheduleTest, ReplayUsesTheSchedule) {
+  Scenario s = PaperVehicle();
+  const Plan plan = ForwardBackPlan(s, 100, 0.5);
+  const ReplayReport constant = Replay(s, plan);
+  EXPECT_EQ(constant.schedule, "constant");
+  s.simulation.max_acceleration = 0.3;
+  s.simulation.max_steering_rate = 0.5;
+  const ReplayReport scheduled = Replay(s, plan);
+  EXPECT_EQ(scheduled.schedule, "time-optimal");
+  const VehicleLayout layout = MakeVehicleLayout(s);
+  const WheelCommandMap map(layout);
+  const double mpu = layout.meters_per_unit;
+  const ReferenceTrajectory ref =
+      MakeScenarioReference(map, StateToSi(s.start, mpu), CoefficientsToSi(plan.coefficients, mpu),
+                            s.simulation, s.simulation.timestep);
+  EXPECT_DOUBLE_EQ(scheduled.plan_duration_s, ref.duration);
+  EXPECT_NE(scheduled.plan_duration_s, constant.plan_duration_s);
+  std::printf("replay: constant %.2f s, time-optimal %.2f s (%s)\n", constant.plan_duration_s,
+              scheduled.plan_duration_s, scheduled.Verdict().c_str());
+  EXPECT_TRUE(scheduled.feasible) << scheduled.Verdict();
+  EXPECT_TRUE(constant.feasible) << constant.Verdict();
+}
+
+}  // namespace
+}  // namespace pathwarp
