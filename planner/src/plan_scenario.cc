@@ -180,11 +180,9 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
     lambda = std::move(r.lambda);
   }
   // optimize once feasible (path_optimizer.h; off unless planner.objective has a weight)
-  RunOptimizationStage(
-      refiner,
-      s.planner.time_limit -
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-      &lambda, &plan);
+  const double elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  RunOptimizationStage(refiner, s.planner.time_limit - elapsed_s, &lambda, &plan);
   plan.summary.solve_time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
