@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "pathwarp/planner/path_problem.h"
 
@@ -26,6 +27,14 @@ constexpr double kCuspDelta = 1e-3;
 constexpr int kPeakExponent = 16;
 constexpr double kPeakEps = 1e-3;  // rad per unit normalized time
 // floors of the normalizers (path_optimizer.h)
+// the null-space step's own projection onto the equality rows: at most this
+// many Newton steps, until the end-point error is this share of the tolerance
+constexpr int kEqualityNewtonSteps = 4;
+constexpr double kEqualityShare = 0.01;
+// L-BFGS pairs kept
+constexpr int kMemory = 6;
+// how many blocking directions the descent keeps clear of
+constexpr int kMaxBlocking = 8;
 constexpr double kCuspFloor = 1, kSharpnessFloor = 0.01, kEffortFloor = 1, kPeakFloor = 1;
 
 double Smooth(double x2, double eps) { return std::sqrt(x2 + eps * eps) - eps; }
@@ -243,7 +252,14 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
   const int R = equalities.num_residuals();
   PathWorkspace pws = equalities.CreateWorkspace();
   Eigen::VectorXd r(R), y(R), gs(P), dir(P), grad(P), trial_grad(P), trial(P);
-  Eigen::MatrixXd G(R, P), Gs(R, P), GGt(R, R);
+  Eigen::MatrixXd G(R, P), Gs(R, P), GGt(R, R), A, AAt;
+  Eigen::VectorXd before_refine(P);
+  // directions the refiner's Newton pushed rejected trials back along (scaled
+  // coefficients, unit length): the normals of the limits and obstacles the
+  // descent runs into; the step keeps clear of the latest kMaxBlocking
+  std::vector<Eigen::VectorXd> blocking;
+  // L-BFGS memory: accepted steps and gradient changes (scaled coefficients)
+  std::vector<Eigen::VectorXd> memory_s, memory_y;
   const Eigen::VectorXd input_scale = refiner.model().InputScale();
   Eigen::VectorXd scale(P);
   for (int i = 0; i < input_scale.size(); ++i) scale.segment(i * M, M).setConstant(input_scale[i]);
@@ -266,22 +282,65 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
       out.message = "no step length decreased the cost";
       break;
     }
-    // the gradient projected onto the null space of G, in scaled coefficients
+    // the gradient projected onto the null space of G and of the blocking
+    // directions, in scaled coefficients: -(I - A^T (A A^T)^-1 A) gs
     equalities.ResidualAndJacobian(*lambda, &pws, r, G);
-    Gs.noalias() = G * scale.asDiagonal();
+    const int nb = static_cast<int>(blocking.size());
+    A.resize(R + nb, P);
+    A.topRows(R).noalias() = G * scale.asDiagonal();
+    for (int b = 0; b < nb; ++b) A.row(R + b) = blocking[b].transpose();
     gs = grad.cwiseProduct(scale);
-    GGt.noalias() = Gs * Gs.transpose();
-    GGt.diagonal().array() += 1e-12 * std::max(GGt.trace(), 1e-300);
-    y = GGt.ldlt().solve(Gs * gs);
-    dir.noalias() = Gs.transpose() * y;
-    dir -= gs;  // -(I - Gs^T (Gs Gs^T)^-1 Gs) gs
+    AAt.noalias() = A * A.transpose();
+    AAt.diagonal().array() += 1e-12 * std::max(AAt.trace(), 1e-300);
+    const auto ldlt = AAt.ldlt();
+    // the quasi-Newton direction (L-BFGS two-loop recursion on the accepted
+    // steps), projected; the projected gradient when it is no descent
+    dir = -gs;
+    if (!memory_s.empty()) {
+      const int h = static_cast<int>(memory_s.size());
+      std::vector<double> alpha(h);
+      for (int i = h - 1; i >= 0; --i) {
+        alpha[i] = memory_s[i].dot(dir) / memory_s[i].dot(memory_y[i]);
+        dir -= alpha[i] * memory_y[i];
+      }
+      dir *= memory_s.back().dot(memory_y.back()) / memory_y.back().squaredNorm();
+      for (int i = 0; i < h; ++i) {
+        const double beta = memory_y[i].dot(dir) / memory_s[i].dot(memory_y[i]);
+        dir += (alpha[i] - beta) * memory_s[i];
+      }
+    }
+    dir -= A.transpose() * ldlt.solve(A * dir);
+    if (!(dir.dot(gs) < 0)) {
+      memory_s.clear();
+      memory_y.clear();
+      dir = -gs;
+      dir -= A.transpose() * ldlt.solve(A * dir);
+    }
     const double norm = dir.norm();
     if (!(norm > 0) || !std::isfinite(norm)) {
       out.message = "the cost gradient vanishes in the null space";
       break;
     }
     ++out.iterations;
-    trial = *lambda + (step / norm) * dir.cwiseProduct(scale);
+    // the quasi-Newton step, or the steepest one of length `step`, capped at `step`
+    const double length = memory_s.empty() ? step : std::min(step, norm);
+    trial = *lambda + (length / norm) * dir.cwiseProduct(scale);
+    // back onto the equality rows by Newton with the minimum-norm step (the
+    // paper's iteration on the end point alone), to well inside the
+    // tolerance: the refiner's Newton then has no end-point error to remove
+    // (it would stop at the tolerance's edge, and the next step would cross it
+    // again), and acts only where a limit or an obstacle needs it
+    for (int k = 0; k < kEqualityNewtonSteps; ++k) {
+      const PathMetrics pm = equalities.ResidualAndJacobian(trial, &pws, r, G);
+      if (pm.end_point_error <= kEqualityShare * s.planner.tolerance) break;
+      Gs.noalias() = G * scale.asDiagonal();
+      GGt.noalias() = Gs * Gs.transpose();
+      GGt.diagonal().array() += 1e-12 * std::max(GGt.trace(), 1e-300);
+      y = GGt.ldlt().solve(r);
+      dir.noalias() = Gs.transpose() * y;
+      trial -= dir.cwiseProduct(scale);
+    }
+    before_refine = trial;
     const RefineSummary rs = refiner.Refine(&trial, left);
     out.newton_iterations += rs.solver.iterations;
     bool accepted = false;
@@ -289,6 +348,17 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
       const ObjectiveTerms t = cost.Evaluate(trial, &ws, &trial_grad);
       if (t.cost < current.cost) {
         const double improvement = (current.cost - t.cost) / std::max(current.cost, 1e-12);
+        // the curvature pair of this step (scaled coefficients)
+        Eigen::VectorXd ds = (trial - *lambda).cwiseQuotient(scale);
+        Eigen::VectorXd dg = trial_grad.cwiseProduct(scale) - gs;
+        if (ds.dot(dg) > 1e-12 * ds.norm() * dg.norm()) {
+          memory_s.push_back(std::move(ds));
+          memory_y.push_back(std::move(dg));
+          if (static_cast<int>(memory_s.size()) > kMemory) {
+            memory_s.erase(memory_s.begin());
+            memory_y.erase(memory_y.begin());
+          }
+        }
         *lambda = trial;
         current = t;
         grad.swap(trial_grad);
@@ -301,6 +371,16 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
       }
     }
     if (!accepted) step *= 0.3;
+    // a converged trial that the refiner's Newton had to push back, and that
+    // lost more than it gained: the push is the normal of a limit or an
+    // obstacle in the way, and the next steps keep clear of it
+    if (!accepted && rs.solver.status == SolverStatus::kConverged && rs.solver.iterations > 0) {
+      const Eigen::VectorXd push = (trial - before_refine).cwiseQuotient(scale);
+      if (push.norm() > 0) {
+        blocking.push_back(push.normalized());
+        if (static_cast<int>(blocking.size()) > kMaxBlocking) blocking.erase(blocking.begin());
+      }
+    }
     if (small >= options.patience) {
       out.message = "the cost stopped improving";
       break;

@@ -17,7 +17,9 @@
 //              scenarios with --replay also the MuJoCo replay of the
 //              optimized plan under the schedule
 // Usage: pathwarp_optimizer_bench [--seed S] [--per-family N] [--budget SECONDS]
-//                                 [--scenarios DIR] [--replay] [--output FILE.md]
+//                                 [--objective NAME=W,...] [--scenarios DIR] [--replay]
+//                                 [--output FILE.md]
+// (default objective: length=1,trailer_length=0.5,cusps=0.2,steering_effort=0.05)
 // Prints a Markdown table per problem set and the medians; progress on stderr.
 #include <algorithm>
 #include <cmath>
@@ -52,6 +54,7 @@ struct Row {
   double constant_s = 0, schedule_s = 0, feasible_constant_s = 0;
   double optimize_ms = 0;
   int accepted = 0;
+  std::string stop;    // why the optimization stopped
   std::string replay;  // the replay's verdict (--replay, shipped scenarios)
 };
 
@@ -112,6 +115,7 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay) {
     return row;
   }
   row.accepted = plan.optimization.accepted;
+  row.stop = plan.optimization.message;
   row.optimize_ms = plan.optimization.time_ms;
   row.cusps_before = plan.optimization.before.cusps;
   row.cusps_after = plan.optimization.after.cusps;
@@ -145,9 +149,10 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
   std::ostringstream o;
   o << "### " << title << "\n\n";
   o << "| problem | verdict | search length | length before | after | change | cusps before | "
-       "after | steps | optimize ms | constant s | schedule s | change |"
+       "after | steps | optimize ms | stopped | constant s | schedule s | change |"
     << (replay ? " replay |" : "") << "\n";
-  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|" << (replay ? "---|" : "") << "\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|" << (replay ? "---|" : "")
+    << "\n";
   std::vector<double> length_change, duration_change, before, after, constant, schedule;
   int solved = 0;
   for (const Row& r : rows) {
@@ -159,8 +164,9 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
       o << " | " << Fmt(r.search_length, "%.4g") << " | " << Fmt(r.length_before, "%.4g") << " | "
         << Fmt(r.length_after, "%.4g") << " | " << Fmt(100 * lc, "%+.1f %%") << " | "
         << Fmt(r.cusps_before, "%.2f") << " | " << Fmt(r.cusps_after, "%.2f") << " | " << r.accepted
-        << " | " << Fmt(r.optimize_ms, "%.0f") << " | " << Fmt(r.constant_s, "%.2f") << " | "
-        << Fmt(r.schedule_s, "%.2f") << " | " << Fmt(100 * dc, "%+.1f %%");
+        << " | " << Fmt(r.optimize_ms, "%.0f") << " | " << r.stop << " | "
+        << Fmt(r.constant_s, "%.2f") << " | " << Fmt(r.schedule_s, "%.2f") << " | "
+        << Fmt(100 * dc, "%+.1f %%");
       if (ok) {
         ++solved;
         length_change.push_back(lc);
@@ -171,7 +177,7 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
         schedule.push_back(r.schedule_s);
       }
     } else {
-      o << " | | | | | | | | | | | |";
+      o << " | | | | | | | | | | | | |";
     }
     if (replay) o << " | " << r.replay;
     o << " |\n";
@@ -213,6 +219,31 @@ int Main(int argc, char** argv) {
       per_family = std::stoi(value());
     } else if (a == "--budget") {
       objective.time_budget = std::stod(value());
+    } else if (a == "--objective") {
+      // NAME=WEIGHT,...: replaces the default weights
+      std::istringstream list(value());
+      objective = ObjectiveSettings{0, 0, 0, 0, 0, 0, objective.time_budget};
+      for (std::string item; std::getline(list, item, ',');) {
+        const size_t eq = item.find('=');
+        const std::string name = item.substr(0, eq);
+        const double w = eq == std::string::npos ? 1.0 : std::stod(item.substr(eq + 1));
+        if (name == "length")
+          objective.length = w;
+        else if (name == "trailer_length")
+          objective.trailer_length = w;
+        else if (name == "cusps")
+          objective.cusps = w;
+        else if (name == "cusp_sharpness")
+          objective.cusp_sharpness = w;
+        else if (name == "steering_effort")
+          objective.steering_effort = w;
+        else if (name == "peak_steering_rate")
+          objective.peak_steering_rate = w;
+        else {
+          std::cerr << "--objective: unknown term " << name << "\n";
+          return 1;
+        }
+      }
     } else if (a == "--scenarios") {
       scenarios_dir = value();
     } else if (a == "--replay") {
@@ -221,12 +252,16 @@ int Main(int argc, char** argv) {
       output = value();
     } else {
       std::cerr << "unknown argument " << a
-                << " (expected --seed, --per-family, --budget, --scenarios, --replay, --output)\n";
+                << " (expected --seed, --per-family, --budget, --objective, --scenarios, --replay, "
+                   "--output)\n";
       return 1;
     }
   }
   std::ostringstream out;
-  out << "Objective: length 1, trailer_length 0.5, cusps 0.2, steering_effort 0.05, time_budget "
+  const ObjectiveSettings& w = objective;
+  out << "Objective: length " << w.length << ", trailer_length " << w.trailer_length << ", cusps "
+      << w.cusps << ", cusp_sharpness " << w.cusp_sharpness << ", steering_effort "
+      << w.steering_effort << ", peak_steering_rate " << w.peak_steering_rate << ", time_budget "
       << objective.time_budget << " s; schedule: max_acceleration = max_speed / 1 s, "
       << "max_steering_rate 1 rad/s where the scenario sets none.\n\n";
   if (per_family > 0) {

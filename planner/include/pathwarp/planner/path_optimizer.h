@@ -1,16 +1,21 @@
 // The optimization stage of the planning pipeline (seed -> refine ->
 // optimize -> sample): once the refiner has a converged, dense-checked plan,
 // descend the cost of planner.objective over the plans that still reach the
-// goal. Each step moves along the negative cost gradient projected onto the
-// null space of the equality Jacobian G = d[x(1) - x_f ; E lambda]/dlambda
-// (in the solver's scaled coefficients), and is then projected back onto the
-// constraints by the refiner itself (PathRefiner::Refine: Newton with the
-// penalties, the dense check with the refiner's clearance rule, the
-// exchange method). A step is accepted only when that verdict is converged
-// and the cost decreased; otherwise the step length shrinks. The stage stops
-// when no step length improves the cost, the improvement stalls, or the time
-// budget ends. The plan is never left infeasible: *lambda changes only to an
-// accepted (converged) iterate.
+// goal. Each step moves along a descent direction (L-BFGS on the accepted
+// steps, else the negative gradient) projected onto the null space of the
+// equality Jacobian G = d[x(1) - x_f ; E lambda]/dlambda and of the
+// "blocking" directions (below), in the solver's scaled coefficients; Newton
+// with the minimum-norm step on those equality rows brings the trial back to
+// the end point, and the refiner itself then projects it onto the
+// constraints (PathRefiner::Refine: Newton with the penalties, the dense
+// check with the refiner's clearance rule, the exchange method). A step is
+// accepted only when that verdict is converged and the cost decreased;
+// otherwise the step length shrinks, and when the refiner's Newton had to
+// push the trial back, that push (the normal of a limit or an obstacle in
+// the way) becomes a blocking direction. The stage stops when no step length
+// improves the cost, the improvement stalls, or the time budget ends. The
+// plan is never left infeasible: *lambda changes only to an accepted
+// (converged) iterate.
 //
 // The cost J(lambda) = sum_k w_k T_k(lambda) / n_k, with the terms T_k on the
 // path points t_j of the refiner's integrator (h = 1 / (N - 1)):
