@@ -59,6 +59,13 @@ int RunPlan(const PlanOptions& options) {
     }
     std::cout << "\n";
   }
+  if (plan.optimization.ran) {
+    const OptimizeSummary& o = plan.optimization;
+    std::cout << "  optimized: cost " << Format(o.before.cost) << " -> " << Format(o.after.cost)
+              << ", length " << Format(o.before.length) << " -> " << Format(o.after.length) << ", "
+              << o.accepted << " of " << o.iterations << " steps in " << Format(o.time_ms)
+              << " ms (" << o.message << ")\n";
+  }
   std::cout << "  wrote " << json_path << " and " << csv_path << "\n";
 
   if (options.figures) {
