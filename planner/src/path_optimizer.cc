@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -38,6 +39,43 @@ constexpr int kMaxBlocking = 8;
 constexpr double kCuspFloor = 1, kSharpnessFloor = 0.01, kEffortFloor = 1, kPeakFloor = 1;
 
 double Smooth(double x2, double eps) { return std::sqrt(x2 + eps * eps) - eps; }
+
+// the envelope's headroom below a limit: the refiner's penalty back-off
+// (path_refiner.cc), which the feasibility iteration leaves the plan with
+constexpr double kLimitHeadroom = 0.05;  // rad
+
+// the largest |value| over the states (n x N) of the angles the envelope
+// keeps: the steering angle, each hitch angle, each trailer wheel angle
+Eigen::VectorXd EnvelopePeaks(const TractorTrailerModel& model, const Eigen::MatrixXd& states) {
+  const int T = model.num_trailers();
+  Eigen::VectorXd peaks = Eigen::VectorXd::Zero(1 + 2 * T);
+  for (int j = 0; j < states.cols(); ++j) {
+    peaks[0] = std::max(peaks[0], std::abs(states(TractorTrailerModel::kSteering, j)));
+    for (int k = 1; k <= T; ++k) {
+      peaks[k] = std::max(peaks[k], std::abs(states(model.heading_index(k - 1), j) -
+                                             states(model.heading_index(k), j)));
+      const int a = model.trailer_steering_index(k);
+      if (a >= 0) peaks[T + k] = std::max(peaks[T + k], std::abs(states(a, j)));
+    }
+  }
+  return peaks;
+}
+
+// the envelope of the plan with peaks `peaks`: max(limit - headroom, peak)
+// where the scenario has the limit, else the peak itself
+Eigen::VectorXd EnvelopeCaps(const Scenario& s, const Eigen::VectorXd& peaks) {
+  const int T = static_cast<int>((peaks.size() - 1) / 2);
+  Eigen::VectorXd caps = peaks;
+  const auto cap = [&](const std::optional<double>& limit, int i) {
+    if (limit) caps[i] = std::max(*limit - kLimitHeadroom, peaks[i]);
+  };
+  cap(s.limits.steering, 0);
+  for (int k = 1; k <= T; ++k) {
+    cap(s.limits.jackknife, k);
+    cap(s.limits.trailer_steering, T + k);
+  }
+  return caps;
+}
 
 using Clock = std::chrono::steady_clock;
 double SecondsSince(Clock::time_point t0) {
@@ -265,6 +303,7 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
   for (int i = 0; i < input_scale.size(); ++i) scale.segment(i * M, M).setConstant(input_scale[i]);
 
   out.before = cost.Evaluate(*lambda, &ws, &grad);
+  const Eigen::VectorXd caps = EnvelopeCaps(s, EnvelopePeaks(refiner.model(), ws.path.states));
   ObjectiveTerms current = out.before;
   double step = options.initial_step;
   int small = 0;
@@ -346,7 +385,9 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
     bool accepted = false;
     if (rs.solver.status == SolverStatus::kConverged) {
       const ObjectiveTerms t = cost.Evaluate(trial, &ws, &trial_grad);
-      if (t.cost < current.cost) {
+      const bool within =
+          (EnvelopePeaks(refiner.model(), ws.path.states).array() <= caps.array() + 1e-9).all();
+      if (t.cost < current.cost && within) {
         const double improvement = (current.cost - t.cost) / std::max(current.cost, 1e-12);
         // the curvature pair of this step (scaled coefficients)
         Eigen::VectorXd ds = (trial - *lambda).cwiseQuotient(scale);

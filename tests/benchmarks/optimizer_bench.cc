@@ -15,7 +15,9 @@
 //   feasible   the exact dense check (factor 10) of both plans: no
 //              penetration, limits within the tolerance; for the shipped
 //              scenarios with --replay also the MuJoCo replay of the
-//              optimized plan under the schedule
+//              optimized plan under the schedule (and, to compare, of the
+//              optimized and the feasibility-only plan under the constant
+//              scale)
 // Usage: pathwarp_optimizer_bench [--seed S] [--per-family N] [--budget SECONDS]
 //                                 [--objective NAME=W,...] [--scenarios DIR] [--replay]
 //                                 [--output FILE.md]
@@ -141,7 +143,18 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay) {
   row.schedule_s =
       MakeScenarioReference(map, x0, CoefficientsToSi(plan.coefficients, mpu), sim, sim.timestep)
           .duration;
-  if (replay) row.replay = Replay(s, plan).Verdict();
+  if (replay) {
+    // the optimized plan under the schedule; for comparison the optimized
+    // plan and the feasibility-only plan under the constant scale
+    Scenario constant = s;
+    constant.simulation.max_acceleration = 0;
+    Plan feasible_plan = plan;
+    feasible_plan.coefficients = plan.feasible_coefficients;
+    feasible_plan.states = plan.feasible_states;
+    row.replay = "schedule: " + Replay(s, plan).Verdict() +
+                 "; constant: " + Replay(constant, plan).Verdict() +
+                 "; feasibility-only, constant: " + Replay(constant, feasible_plan).Verdict();
+  }
   return row;
 }
 

@@ -203,6 +203,37 @@ TEST(PathOptimizerTest, PlanScenarioRecordsBothPlans) {
   EXPECT_EQ(plain.feasible_states.size(), 0);
 }
 
+// the largest |steering| at the path points of a plan
+double PeakSteering(const Plan& plan) {
+  return plan.states.col(TractorTrailerModel::kSteering).cwiseAbs().maxCoeff();
+}
+
+TEST(PathOptimizerTest, KeepsTheSteeringEnvelope) {
+  // car-parallel-park: no steering limit, so the envelope is the
+  // feasibility-only plan's own peak steering
+  Scenario s = testing::ParkingCar();
+  s.limits.steering.reset();
+  s.goal << 0, 2.2, 0, 0;
+  s.planner.initial_guess.segments = {{0.5, 8, 0, {}}, {1.0, -8, 0, {}}};
+  s.planner.objective.length = 1;
+  s.planner.objective.time_budget = 2;
+  const Plan plan = PlanScenario(s);
+  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged);
+  ASSERT_TRUE(plan.optimization.ran);
+  EXPECT_GT(plan.optimization.accepted, 0) << plan.optimization.message;
+  EXPECT_LT(plan.optimization.after.length, plan.optimization.before.length);
+  Plan before = plan;
+  before.states = plan.feasible_states;
+  EXPECT_LE(PeakSteering(plan), PeakSteering(before) + 1e-9);
+  // with a limit: within it, less the 0.05 rad headroom (or the seed's peak)
+  s.limits.steering = Deg(35);
+  const Plan limited = PlanScenario(s);
+  ASSERT_EQ(limited.summary.status, SolverStatus::kConverged);
+  Plan limited_before = limited;
+  limited_before.states = limited.feasible_states;
+  EXPECT_LE(PeakSteering(limited), std::max(Deg(35) - 0.05, PeakSteering(limited_before)) + 1e-9);
+}
+
 TEST(PathOptimizerTest, RejectsBadOptions) {
   const Scenario s = PaperDockFree();
   const PathRefiner refiner(s);

@@ -9,13 +9,22 @@
 // the end point, and the refiner itself then projects it onto the
 // constraints (PathRefiner::Refine: Newton with the penalties, the dense
 // check with the refiner's clearance rule, the exchange method). A step is
-// accepted only when that verdict is converged and the cost decreased;
+// accepted only when that verdict is converged, the cost decreased and the
+// plan stays in its envelope (below);
 // otherwise the step length shrinks, and when the refiner's Newton had to
 // push the trial back, that push (the normal of a limit or an obstacle in
 // the way) becomes a blocking direction. The stage stops when no step length
 // improves the cost, the improvement stalls, or the time budget ends. The
 // plan is never left infeasible: *lambda changes only to an accepted
 // (converged) iterate.
+//
+// The envelope: the steering angle, every hitch angle and every trailer
+// wheel angle keep, at every path point, within max(limit - 0.05 rad, the
+// feasibility-only plan's peak |angle|) where the scenario has that limit,
+// and within that peak where it has none. The 0.05 rad is the refiner's
+// penalty back-off, which the feasibility iteration leaves the plan with
+// and the replay's tracking needs; without a limit, the shortest plan of a
+// car would steer as far as the model allows, which a real linkage cannot.
 //
 // The cost J(lambda) = sum_k w_k T_k(lambda) / n_k, with the terms T_k on the
 // path points t_j of the refiner's integrator (h = 1 / (N - 1)):
