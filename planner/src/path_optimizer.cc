@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -40,39 +41,78 @@ constexpr double kCuspFloor = 1, kSharpnessFloor = 0.01, kEffortFloor = 1, kPeak
 
 double Smooth(double x2, double eps) { return std::sqrt(x2 + eps * eps) - eps; }
 
-// the envelope's headroom below a limit: the refiner's penalty back-off
-// (path_refiner.cc), which the feasibility iteration leaves the plan with
-constexpr double kLimitHeadroom = 0.05;  // rad
+// the angles the envelope keeps: i = 0 the steering angle, 1..T the hitch
+// angles, T + 1..2T the trailer wheel angles (0 for a trailer without)
+int NumEnvelopeAngles(const TractorTrailerModel& model) { return 1 + 2 * model.num_trailers(); }
 
-// the largest |value| over the states (n x N) of the angles the envelope
-// keeps: the steering angle, each hitch angle, each trailer wheel angle
-Eigen::VectorXd EnvelopePeaks(const TractorTrailerModel& model, const Eigen::MatrixXd& states) {
+// angle i at path point j of `states` (n x N)
+double EnvelopeAngle(const TractorTrailerModel& model, const Eigen::MatrixXd& states, int i,
+                     int j) {
   const int T = model.num_trailers();
-  Eigen::VectorXd peaks = Eigen::VectorXd::Zero(1 + 2 * T);
-  for (int j = 0; j < states.cols(); ++j) {
-    peaks[0] = std::max(peaks[0], std::abs(states(TractorTrailerModel::kSteering, j)));
-    for (int k = 1; k <= T; ++k) {
-      peaks[k] = std::max(peaks[k], std::abs(states(model.heading_index(k - 1), j) -
-                                             states(model.heading_index(k), j)));
-      const int a = model.trailer_steering_index(k);
-      if (a >= 0) peaks[T + k] = std::max(peaks[T + k], std::abs(states(a, j)));
-    }
-  }
+  if (i == 0) return states(TractorTrailerModel::kSteering, j);
+  if (i <= T) return states(model.heading_index(i - 1), j) - states(model.heading_index(i), j);
+  const int a = model.trailer_steering_index(i - T);
+  return a >= 0 ? states(a, j) : 0.0;
+}
+
+// the largest |angle| over the path points
+Eigen::VectorXd EnvelopePeaks(const TractorTrailerModel& model, const Eigen::MatrixXd& states) {
+  Eigen::VectorXd peaks = Eigen::VectorXd::Zero(NumEnvelopeAngles(model));
+  for (int j = 0; j < states.cols(); ++j)
+    for (int i = 0; i < peaks.size(); ++i)
+      peaks[i] = std::max(peaks[i], std::abs(EnvelopeAngle(model, states, i, j)));
   return peaks;
 }
 
-// the envelope of the plan with peaks `peaks`: max(limit - headroom, peak)
-// where the scenario has the limit, else the peak itself
+// d(angle i)/dlambda (P) at path point j of `path` (with sensitivities), for
+// the angles of EnvelopePeaks
+Eigen::VectorXd EnvelopeGradient(const TractorTrailerModel& model, const PathData& path, int i,
+                                 int j) {
+  const int T = model.num_trailers();
+  const Eigen::MatrixXd& S = path.sensitivity[j];
+  if (i == 0) return S.row(TractorTrailerModel::kSteering).transpose();
+  if (i <= T)
+    return (S.row(model.heading_index(i - 1)) - S.row(model.heading_index(i))).transpose();
+  return S.row(model.trailer_steering_index(i - T)).transpose();
+}
+
+// the angle (index of EnvelopePeaks) and path point where `states` exceed
+// `caps` most; false when they keep within them
+bool WorstEnvelopeExcess(const TractorTrailerModel& model, const Eigen::MatrixXd& states,
+                         const Eigen::VectorXd& caps, int* angle, int* point) {
+  double worst = 1e-9;
+  bool found = false;
+  for (int j = 0; j < states.cols(); ++j) {
+    for (int i = 0; i < caps.size(); ++i) {
+      const double excess = std::abs(EnvelopeAngle(model, states, i, j)) - caps[i];
+      if (excess > worst) {
+        worst = excess;
+        *angle = i;
+        *point = j;
+        found = true;
+      }
+    }
+  }
+  return found;
+}
+
+// the envelope of the plan with peaks `peaks`: no cap where the scenario
+// limits the angle (the refiner's verdict holds the limit), else the larger
+// of the peak and the vehicle's physical range when it gives one
 Eigen::VectorXd EnvelopeCaps(const Scenario& s, const Eigen::VectorXd& peaks) {
-  const int T = static_cast<int>((peaks.size() - 1) / 2);
+  const int T = s.vehicle.num_trailers();
   Eigen::VectorXd caps = peaks;
-  const auto cap = [&](const std::optional<double>& limit, int i) {
-    if (limit) caps[i] = std::max(*limit - kLimitHeadroom, peaks[i]);
+  const auto cap = [&](const std::optional<double>& limit, double physical, int i) {
+    if (limit) {
+      caps[i] = std::numeric_limits<double>::infinity();
+    } else if (physical > 0) {
+      caps[i] = std::max(caps[i], physical);
+    }
   };
-  cap(s.limits.steering, 0);
+  cap(s.limits.steering, s.vehicle.tractor.max_steering, 0);
   for (int k = 1; k <= T; ++k) {
-    cap(s.limits.jackknife, k);
-    cap(s.limits.trailer_steering, T + k);
+    cap(s.limits.jackknife, 0, k);
+    cap(s.limits.trailer_steering, s.vehicle.trailers[k - 1].max_steering, T + k);
   }
   return caps;
 }
@@ -385,9 +425,19 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
     bool accepted = false;
     if (rs.solver.status == SolverStatus::kConverged) {
       const ObjectiveTerms t = cost.Evaluate(trial, &ws, &trial_grad);
-      const bool within =
-          (EnvelopePeaks(refiner.model(), ws.path.states).array() <= caps.array() + 1e-9).all();
-      if (t.cost < current.cost && within) {
+      int angle = 0, point = 0;
+      const bool outside =
+          WorstEnvelopeExcess(refiner.model(), ws.path.states, caps, &angle, &point);
+      if (outside) {
+        // the angle's gradient where it left the envelope blocks the next steps
+        const Eigen::VectorXd normal =
+            EnvelopeGradient(refiner.model(), ws.path, angle, point).cwiseProduct(scale);
+        if (normal.norm() > 0) {
+          blocking.push_back(normal.normalized());
+          if (static_cast<int>(blocking.size()) > kMaxBlocking) blocking.erase(blocking.begin());
+        }
+      }
+      if (t.cost < current.cost && !outside) {
         const double improvement = (current.cost - t.cost) / std::max(current.cost, 1e-12);
         // the curvature pair of this step (scaled coefficients)
         Eigen::VectorXd ds = (trial - *lambda).cwiseQuotient(scale);

@@ -225,13 +225,13 @@ TEST(PathOptimizerTest, KeepsTheSteeringEnvelope) {
   Plan before = plan;
   before.states = plan.feasible_states;
   EXPECT_LE(PeakSteering(plan), PeakSteering(before) + 1e-9);
-  // with a limit: within it, less the 0.05 rad headroom (or the seed's peak)
-  s.limits.steering = Deg(35);
-  const Plan limited = PlanScenario(s);
-  ASSERT_EQ(limited.summary.status, SolverStatus::kConverged);
-  Plan limited_before = limited;
-  limited_before.states = limited.feasible_states;
-  EXPECT_LE(PeakSteering(limited), std::max(Deg(35) - 0.05, PeakSteering(limited_before)) + 1e-9);
+  // a physical range wider than the plan's peak widens the envelope to it
+  s.vehicle.tractor.max_steering = Deg(40);
+  const Plan ranged = PlanScenario(s);
+  ASSERT_EQ(ranged.summary.status, SolverStatus::kConverged);
+  Plan ranged_before = ranged;
+  ranged_before.states = ranged.feasible_states;
+  EXPECT_LE(PeakSteering(ranged), std::max(Deg(40), PeakSteering(ranged_before)) + 1e-9);
 }
 
 TEST(PathOptimizerTest, RejectsBadOptions) {

@@ -18,13 +18,15 @@
 // plan is never left infeasible: *lambda changes only to an accepted
 // (converged) iterate.
 //
-// The envelope: the steering angle, every hitch angle and every trailer
-// wheel angle keep, at every path point, within max(limit - 0.05 rad, the
-// feasibility-only plan's peak |angle|) where the scenario has that limit,
-// and within that peak where it has none. The 0.05 rad is the refiner's
-// penalty back-off, which the feasibility iteration leaves the plan with
-// and the replay's tracking needs; without a limit, the shortest plan of a
-// car would steer as far as the model allows, which a real linkage cannot.
+// The envelope: an angle the scenario does not limit (the steering angle,
+// a hitch angle, a trailer wheel angle) keeps, at every path point, within
+// the larger of the feasibility-only plan's peak |angle| and the vehicle's
+// physical range where it gives one (vehicle.tractor.max_steering,
+// trailers[].max_steering); a limited angle is held by the refiner's verdict.
+// Without it the shortest plan of a car without a steering limit steers as
+// far as the model allows, which no real linkage can (car-parallel-park's
+// replay). When a trial leaves the envelope, the gradient of the angle where
+// it left most becomes a blocking direction.
 //
 // The cost J(lambda) = sum_k w_k T_k(lambda) / n_k, with the terms T_k on the
 // path points t_j of the refiner's integrator (h = 1 / (N - 1)):
