@@ -118,6 +118,37 @@ TEST(PlanIoTest, JsonRoundTrip) {
   EXPECT_EQ(Listing(dir.path() / "out" / "tt"), std::vector<std::string>{"plan.json"});
 }
 
+TEST(PlanIoTest, OptimizationRoundTrip) {
+  TempDir dir;
+  Plan plan = MakePlan();
+  OptimizeSummary& o = plan.optimization;
+  o.ran = true;
+  o.message = "the cost stopped improving";
+  o.iterations = 12;
+  o.accepted = 9;
+  o.time_ms = 87.5;
+  o.before = {262.1, 249.5, 4.7, 0.36, 12.9, 8.8, 1.75};
+  o.after = {231.9, 230.2, 2.1, 0.02, 17.7, 9.2, 1.52};
+  plan.feasible_coefficients = plan.coefficients * 0.5;
+  plan.feasible_states = plan.states * 0.25;
+  const std::string path = (dir.path() / "plan.json").string();
+  WritePlanJson(plan, path);
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(path));
+  EXPECT_EQ(j["optimization"]["before"]["length"], 262.1);
+  EXPECT_EQ(j["optimization"]["after"]["cost"], 1.52);
+  const Plan back = ReadPlanJson(path);
+  ExpectSamePlan(plan, back);
+  EXPECT_TRUE(back.optimization.ran);
+  EXPECT_EQ(back.optimization.message, o.message);
+  EXPECT_EQ(back.optimization.accepted, 9);
+  EXPECT_EQ(back.optimization.before.trailer_length, 249.5);
+  EXPECT_EQ(back.optimization.after.peak_steering_rate, 9.2);
+  EXPECT_EQ(back.feasible_coefficients, plan.feasible_coefficients);
+  EXPECT_EQ(back.feasible_states, plan.feasible_states);
+  // without the stage: no key
+  EXPECT_FALSE(nlohmann::json::parse(PlanToJson(MakePlan())).contains("optimization"));
+}
+
 TEST(PlanIoTest, JsonHasTheContractFields) {
   const nlohmann::json j = nlohmann::json::parse(PlanToJson(MakePlan()));
   EXPECT_EQ(j["format"], "pathwarp-plan/1");
