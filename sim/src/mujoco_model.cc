@@ -1,6 +1,9 @@
 #include "pathwarp/sim/mujoco_model.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -38,8 +41,82 @@ class Vfs {
   std::unique_ptr<mjVFS> vfs_;
 };
 
+// half sizes of a box about the geom's origin, in its frame, that holds the
+// geom; false for planes and height fields (unbounded, left to MuJoCo's own
+// plane test)
+bool LocalBox(const mjModel* m, int g, mjtNum half[3]) {
+  const mjtNum* size = m->geom_size + 3 * g;
+  switch (m->geom_type[g]) {
+    case mjGEOM_SPHERE:
+      half[0] = half[1] = half[2] = size[0];
+      return true;
+    case mjGEOM_CAPSULE:
+      half[0] = half[1] = size[0];
+      half[2] = size[0] + size[1];
+      return true;
+    case mjGEOM_CYLINDER:
+      half[0] = half[1] = size[0];
+      half[2] = size[1];
+      return true;
+    case mjGEOM_ELLIPSOID:
+    case mjGEOM_BOX:
+    // the compiler sizes a mesh geom by the largest |coordinate| of its
+    // vertices along each axis of the geom frame, so that this box holds the
+    // mesh (MujocoModel.MeshGeomSizeBoundsItsVertices checks it)
+    case mjGEOM_MESH:
+      std::copy(size, size + 3, half);
+      return true;
+    default:
+      return false;
+  }
+}
+
+// true when the two geoms' oriented bounding boxes, each grown by `grow`,
+// have a separating axis (Gottschalk et al.: the 3 + 3 face normals and the
+// 9 edge cross products)
+bool BoxesApart(const mjModel* m, const mjData* d, int g1, int g2, mjtNum grow) {
+  mjtNum h1[3], h2[3];
+  if (!LocalBox(m, g1, h1) || !LocalBox(m, g2, h2)) return false;
+  for (int k = 0; k < 3; ++k) {
+    h1[k] += grow;
+    h2[k] += grow;
+  }
+  const mjtNum* R1 = d->geom_xmat + 9 * g1;  // row-major; column k = local axis k
+  const mjtNum* R2 = d->geom_xmat + 9 * g2;
+  mjtNum dw[3];
+  for (int k = 0; k < 3; ++k) dw[k] = d->geom_xpos[3 * g2 + k] - d->geom_xpos[3 * g1 + k];
+  // R[i][j] = axis i of box 1 . axis j of box 2; t = centre offset in box 1's axes
+  mjtNum R[3][3], A[3][3], t[3];
+  for (int i = 0; i < 3; ++i) {
+    t[i] = dw[0] * R1[i] + dw[1] * R1[3 + i] + dw[2] * R1[6 + i];
+    for (int j = 0; j < 3; ++j) {
+      R[i][j] = R1[i] * R2[j] + R1[3 + i] * R2[3 + j] + R1[6 + i] * R2[6 + j];
+      A[i][j] = std::abs(R[i][j]) + 1e-9;  // parallel edges: no false separation
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(t[i]) > h1[i] + h2[0] * A[i][0] + h2[1] * A[i][1] + h2[2] * A[i][2]) return true;
+  }
+  for (int j = 0; j < 3; ++j) {
+    const mjtNum proj = t[0] * R[0][j] + t[1] * R[1][j] + t[2] * R[2][j];
+    if (std::abs(proj) > h1[0] * A[0][j] + h1[1] * A[1][j] + h1[2] * A[2][j] + h2[j]) return true;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const mjtNum dist = std::abs(t[i2] * R[i1][j] - t[i1] * R[i2][j]);
+      const mjtNum r1 = h1[i1] * A[i2][j] + h1[i2] * A[i1][j];
+      const mjtNum r2 = h2[j1] * A[i][j2] + h2[j2] * A[i][j1];
+      if (dist > r1 + r2) return true;
+    }
+  }
+  return false;
+}
+
 MjModelPtr Load(const char* filename, const mjVFS* vfs, const std::string& what,
                 std::string* warning) {
+  InstallContactFilter();
   char error[1024] = "";
   MjModelPtr m(mj_loadXML(filename, vfs, error, sizeof(error)));
   if (!m) {
@@ -55,6 +132,32 @@ MjModelPtr Load(const char* filename, const mjVFS* vfs, const std::string& what,
 }
 
 }  // namespace
+
+int ExactBoxContactFilter(const mjModel* m, mjData* d, int g1, int g2) {
+  // MuJoCo's built-in filter (mj_contactFilter): bitmasks, weld, parent
+  if (!(m->geom_contype[g1] & m->geom_conaffinity[g2]) &&
+      !(m->geom_contype[g2] & m->geom_conaffinity[g1])) {
+    return 1;
+  }
+  const int weld1 = m->body_weldid[m->geom_bodyid[g1]];
+  const int weld2 = m->body_weldid[m->geom_bodyid[g2]];
+  if (weld1 == weld2) return 1;
+  const int parent1 = m->body_weldid[m->body_parentid[weld1]];
+  const int parent2 = m->body_weldid[m->body_parentid[weld2]];
+  const bool filterparent = !(m->opt.disableflags & mjDSBL_FILTERPARENT) && weld1 && weld2;
+  if (filterparent && (weld1 == parent2 || weld2 == parent1)) return 1;
+  // the margin MuJoCo will use (mj_assignMargin), plus rounding slack
+  mjtNum margin = std::max(m->geom_margin[g1], m->geom_margin[g2]);
+  if (m->opt.enableflags & mjENBL_OVERRIDE) margin = std::max(margin, m->opt.o_margin);
+  return BoxesApart(m, d, g1, g2, margin + 1e-6) ? 1 : 0;
+}
+
+void InstallContactFilter() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (!mjcb_contactfilter) mjcb_contactfilter = ExactBoxContactFilter;
+  });
+}
 
 MjModelPtr LoadModelFromString(const std::string& xml,
                                const std::map<std::string, std::string>& assets,

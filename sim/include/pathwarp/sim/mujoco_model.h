@@ -39,6 +39,19 @@ MjModelPtr LoadModelFromFile(const std::string& path, std::string* warning = nul
 // A fresh mjData for m (never null); throws std::runtime_error on failure.
 MjDataPtr MakeData(const mjModel* m);
 
+// MuJoCo's contact filter (mjcb_contactfilter) with an exact cull in front of
+// the narrow phase: MuJoCo 2.2.2 tests geom pairs by bounding spheres only,
+// which for long obstacle walls passes nearly every vehicle geom on to the
+// convex (MPR) solver every step. This filter applies MuJoCo's own rules
+// (contype/conaffinity, same weld body, parent filter) and then rejects a
+// pair whose oriented bounding boxes, grown by the contact margin, are
+// apart: such a pair cannot touch, so the contacts, and the simulation, are
+// bit for bit those without the filter, only found faster. Returns 1 to drop
+// the pair. Installed process-wide once by InstallContactFilter (every model
+// loaded by LoadModelFromString / LoadModelFromFile installs it).
+int ExactBoxContactFilter(const mjModel* m, mjData* d, int geom1, int geom2);
+void InstallContactFilter();
+
 // Id of the named object of type `type` (mjOBJ_BODY, mjOBJ_JOINT, ...);
 // throws std::invalid_argument naming the object when the model has none.
 int RequireId(const mjModel* m, mjtObj type, const std::string& name);
