@@ -30,6 +30,10 @@ int OtherBody(const mjModel* m, const mjContact& c, int wheel_body) {
 
 // velocity (world) of body b's material point at p
 void PointVelocity(const mjModel* m, const mjData* d, int b, const mjtNum p[3], mjtNum v[3]) {
+  if (b == 0) {  // the world (the ground) does not move: the same zero, cheaper
+    mju_zero3(v);
+    return;
+  }
   mjtNum vel[6], arm[3];
   mj_objectVelocity(m, d, mjOBJ_BODY, b, vel, 0);  // world frame, at the body origin
   mju_sub3(arm, p, d->xpos + 3 * b);
