@@ -41,11 +41,17 @@ class Vfs {
   std::unique_ptr<mjVFS> vfs_;
 };
 
-// half sizes of a box about the geom's origin, in its frame, that holds the
-// geom; false for planes and height fields (unbounded, left to MuJoCo's own
-// plane test)
-bool LocalBox(const mjModel* m, int g, mjtNum half[3]) {
+// a box that holds a geom, in the geom's frame: centre and half sizes
+struct Box {
+  mjtNum center[3] = {0, 0, 0};
+  mjtNum half[3] = {0, 0, 0};
+};
+
+// a box about the geom's origin that holds the geom (`tight`: a mesh's box
+// from its vertices instead); false for planes and height fields
+bool LocalBox(const mjModel* m, int g, bool tight, Box* box) {
   const mjtNum* size = m->geom_size + 3 * g;
+  mjtNum* half = box->half;
   switch (m->geom_type[g]) {
     case mjGEOM_SPHERE:
       half[0] = half[1] = half[2] = size[0];
@@ -58,12 +64,30 @@ bool LocalBox(const mjModel* m, int g, mjtNum half[3]) {
       half[0] = half[1] = size[0];
       half[2] = size[1];
       return true;
+    case mjGEOM_MESH:
+      // MuJoCo collides the convex hull of the vertices (geom frame)
+      if (tight && m->geom_dataid[g] >= 0 && m->mesh_vertnum[m->geom_dataid[g]] > 0) {
+        const int mesh = m->geom_dataid[g];
+        const float* v = m->mesh_vert + 3 * m->mesh_vertadr[mesh];
+        mjtNum lo[3] = {v[0], v[1], v[2]}, hi[3] = {v[0], v[1], v[2]};
+        for (int i = 1; i < m->mesh_vertnum[mesh]; ++i) {
+          for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min<mjtNum>(lo[k], v[3 * i + k]);
+            hi[k] = std::max<mjtNum>(hi[k], v[3 * i + k]);
+          }
+        }
+        for (int k = 0; k < 3; ++k) {
+          box->center[k] = 0.5 * (lo[k] + hi[k]);
+          half[k] = 0.5 * (hi[k] - lo[k]);
+        }
+        return true;
+      }
+      // otherwise its size: the compiler sizes a mesh geom by the largest
+      // |coordinate| of its vertices along each axis of the geom frame
+      // (ContactFilter.MeshGeomSizeBoundsItsVertices checks it)
+      [[fallthrough]];
     case mjGEOM_ELLIPSOID:
     case mjGEOM_BOX:
-    // the compiler sizes a mesh geom by the largest |coordinate| of its
-    // vertices along each axis of the geom frame, so that this box holds the
-    // mesh (MujocoModel.MeshGeomSizeBoundsItsVertices checks it)
-    case mjGEOM_MESH:
       std::copy(size, size + 3, half);
       return true;
     default:
@@ -71,20 +95,23 @@ bool LocalBox(const mjModel* m, int g, mjtNum half[3]) {
   }
 }
 
-// true when the two geoms' oriented bounding boxes, each grown by `grow`,
-// have a separating axis (Gottschalk et al.: the 3 + 3 face normals and the
-// 9 edge cross products)
-bool BoxesApart(const mjModel* m, const mjData* d, int g1, int g2, mjtNum grow) {
+// true when the boxes b1 of geom g1 and b2 of g2, each grown by `grow`, have
+// a separating axis (Gottschalk et al.: the 3 + 3 face normals and the 9 edge
+// cross products)
+bool Apart(const mjData* d, int g1, const Box& b1, int g2, const Box& b2, mjtNum grow) {
   mjtNum h1[3], h2[3];
-  if (!LocalBox(m, g1, h1) || !LocalBox(m, g2, h2)) return false;
   for (int k = 0; k < 3; ++k) {
-    h1[k] += grow;
-    h2[k] += grow;
+    h1[k] = b1.half[k] + grow;
+    h2[k] = b2.half[k] + grow;
   }
   const mjtNum* R1 = d->geom_xmat + 9 * g1;  // row-major; column k = local axis k
   const mjtNum* R2 = d->geom_xmat + 9 * g2;
-  mjtNum dw[3];
-  for (int k = 0; k < 3; ++k) dw[k] = d->geom_xpos[3 * g2 + k] - d->geom_xpos[3 * g1 + k];
+  mjtNum c1[3], c2[3], dw[3];
+  mju_rotVecMat(c1, b1.center, R1);
+  mju_rotVecMat(c2, b2.center, R2);
+  for (int k = 0; k < 3; ++k) {
+    dw[k] = d->geom_xpos[3 * g2 + k] + c2[k] - d->geom_xpos[3 * g1 + k] - c1[k];
+  }
   // R[i][j] = axis i of box 1 . axis j of box 2; t = centre offset in box 1's axes
   mjtNum R[3][3], A[3][3], t[3];
   for (int i = 0; i < 3; ++i) {
@@ -112,6 +139,36 @@ bool BoxesApart(const mjModel* m, const mjData* d, int g1, int g2, mjtNum grow) 
     }
   }
   return false;
+}
+
+// true when geom g's box lies above the plane geom p by more than `grow`
+bool AbovePlane(const mjModel* m, const mjData* d, int p, int g, mjtNum grow) {
+  Box box;
+  if (!LocalBox(m, g, false, &box)) return false;
+  const mjtNum* P = d->geom_xmat + 9 * p;
+  const mjtNum normal[3] = {P[2], P[5], P[8]};  // the plane's local z
+  const mjtNum* R = d->geom_xmat + 9 * g;
+  mjtNum height = 0, reach = 0;
+  for (int k = 0; k < 3; ++k) {
+    height += normal[k] * (d->geom_xpos[3 * g + k] - d->geom_xpos[3 * p + k]);
+    reach += box.half[k] * std::abs(normal[0] * R[k] + normal[1] * R[3 + k] + normal[2] * R[6 + k]);
+  }
+  return height - reach > grow;
+}
+
+// true when the two geoms cannot be within `grow` of each other
+bool GeomsApart(const mjModel* m, const mjData* d, int g1, int g2, mjtNum grow) {
+  if (m->geom_type[g1] == mjGEOM_PLANE) return AbovePlane(m, d, g1, g2, grow);
+  if (m->geom_type[g2] == mjGEOM_PLANE) return AbovePlane(m, d, g2, g1, grow);
+  Box b1, b2;
+  if (!LocalBox(m, g1, false, &b1) || !LocalBox(m, g2, false, &b2)) return false;
+  if (Apart(d, g1, b1, g2, b2, grow)) return true;
+  // a mesh's box about its origin can be loose: retry with its vertices' box
+  const bool mesh1 = m->geom_type[g1] == mjGEOM_MESH, mesh2 = m->geom_type[g2] == mjGEOM_MESH;
+  if (!mesh1 && !mesh2) return false;
+  if (mesh1) LocalBox(m, g1, true, &b1);
+  if (mesh2) LocalBox(m, g2, true, &b2);
+  return Apart(d, g1, b1, g2, b2, grow);
 }
 
 MjModelPtr Load(const char* filename, const mjVFS* vfs, const std::string& what,
@@ -149,7 +206,7 @@ int ExactBoxContactFilter(const mjModel* m, mjData* d, int g1, int g2) {
   // the margin MuJoCo will use (mj_assignMargin), plus rounding slack
   mjtNum margin = std::max(m->geom_margin[g1], m->geom_margin[g2]);
   if (m->opt.enableflags & mjENBL_OVERRIDE) margin = std::max(margin, m->opt.o_margin);
-  return BoxesApart(m, d, g1, g2, margin + 1e-6) ? 1 : 0;
+  return GeomsApart(m, d, g1, g2, margin + 1e-6) ? 1 : 0;
 }
 
 void InstallContactFilter() {

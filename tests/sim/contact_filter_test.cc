@@ -145,6 +145,31 @@ TEST(ContactFilter, RejectsANearMissTheBoundingSpheresKeep) {
   EXPECT_GT(d->ncon, 0);
 }
 
+TEST(ContactFilter, RejectsABoxAboveThePlaneKeepsOneOnIt) {
+  MjModelPtr m = LoadModelFromString(R"(
+<mujoco><compiler angle="radian"/><worldbody>
+  <geom name="ground" type="plane" size="1 1 0.1"/>
+  <body pos="0 0 0.09" euler="0.3 0.2 0"><freejoint/><geom name="above" type="box" size="0.1 0.05 0.02"/></body>
+  <body pos="1 0 0.04" euler="0.3 0.2 0"><freejoint/><geom name="on" type="box" size="0.1 0.05 0.02"/></body>
+</worldbody></mujoco>)");
+  MjDataPtr d = MakeData(m.get());
+  mjcb_contactfilter = nullptr;  // MuJoCo's own verdict first
+  mj_forward(m.get(), d.get());
+  mjcb_contactfilter = ExactBoxContactFilter;
+  const int ground = RequireId(m.get(), mjOBJ_GEOM, "ground");
+  const int above = RequireId(m.get(), mjOBJ_GEOM, "above");
+  const int on = RequireId(m.get(), mjOBJ_GEOM, "on");
+  ASSERT_GT(d->ncon, 0);
+  for (int c = 0; c < d->ncon; ++c) {
+    ASSERT_TRUE(d->contact[c].geom1 == on || d->contact[c].geom2 == on);
+  }
+  // the bounding sphere reaches the plane, the tilted box does not
+  EXPECT_LT(d->geom_xpos[3 * above + 2], m->geom_rbound[above]);
+  EXPECT_EQ(ExactBoxContactFilter(m.get(), d.get(), ground, above), 1);
+  EXPECT_EQ(ExactBoxContactFilter(m.get(), d.get(), above, ground), 1);
+  EXPECT_EQ(ExactBoxContactFilter(m.get(), d.get(), ground, on), 0);
+}
+
 TEST(ContactFilter, MeshGeomSizeBoundsItsVertices) {
   // the dock of tt-dock-collision (convex parts as meshes) and the pile's meshes
   const Scenario s =

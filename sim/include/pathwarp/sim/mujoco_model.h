@@ -44,10 +44,10 @@ MjDataPtr MakeData(const mjModel* m);
 // which for long obstacle walls passes nearly every vehicle geom on to the
 // convex (MPR) solver every step. This filter applies MuJoCo's own rules
 // (contype/conaffinity, same weld body, parent filter) and then rejects a
-// pair whose oriented bounding boxes, grown by the contact margin, are
-// apart: such a pair cannot touch, so the contacts, and the simulation, are
-// bit for bit those without the filter, only found faster. Returns 1 to drop
-// the pair. Installed process-wide once by InstallContactFilter (every model
+// pair whose oriented bounding boxes, grown by the contact margin, are apart
+// (or whose box lies above a plane it is paired with): such a pair cannot
+// touch, so the contacts, and the simulation, are bit for bit those without
+// the filter, only found faster. Returns 1 to drop the pair. Installed process-wide once by InstallContactFilter (every model
 // loaded by LoadModelFromString / LoadModelFromFile installs it).
 int ExactBoxContactFilter(const mjModel* m, mjData* d, int geom1, int geom2);
 void InstallContactFilter();
