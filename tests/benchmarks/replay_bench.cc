@@ -1,10 +1,14 @@
 // Replay speed without rendering (docs/performance.md): model generation,
 // and the collision-constrained docking replayed with the tracking
 // controller at a 2 ms and a 1 ms step. Counters: realtime_factor (simulated
-// time / wall time of the stepping loop), and the figures, to show that they
-// do not change materially when the step is halved.
+// time / wall time of the stepping loop), cpu_realtime_factor (simulated time
+// / CPU time of the whole run: model data, loop, report; on a shared machine
+// wall time counts the time other processes held the core, CPU time does
+// not), and the figures, to show that they do not change materially when the
+// step is halved.
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -36,6 +40,13 @@ const Docking& GetDocking() {
   return docking;
 }
 
+// CPU time of the calling thread, or of the whole process (all threads)
+double CpuSeconds(clockid_t clock) {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 void BM_ModelGeneration(benchmark::State& state) {
   const Docking& d = GetDocking();
   for (auto _ : state) {
@@ -53,13 +64,17 @@ void BM_ReplayDocking(benchmark::State& state) {
   options.timestep = state.range(0) * 1e-6;
   options.compare_open_loop = false;
   ReplayReport report;
-  double simulated = 0, stepping = 0;
+  double simulated = 0, stepping = 0, cpu = 0;
   for (auto _ : state) {
-    report = Replay(d.scenario, d.plan, options);
+    const Replayer replayer(d.scenario, d.plan, options);
+    const double begin = CpuSeconds(CLOCK_THREAD_CPUTIME_ID);
+    report = replayer.Run();
+    cpu += CpuSeconds(CLOCK_THREAD_CPUTIME_ID) - begin;
     simulated += report.duration_s;
     stepping += report.wall_time_s;
   }
   state.counters["realtime_factor"] = stepping > 0 ? simulated / stepping : 0;
+  state.counters["cpu_realtime_factor"] = cpu > 0 ? simulated / cpu : 0;
   state.counters["simulated_s"] = report.duration_s;
   state.counters["feasible"] = report.feasible ? 1 : 0;
   state.counters["max_position_error_mm"] = 1e3 * report.tracking.max_position_error_m;
@@ -69,28 +84,47 @@ void BM_ReplayDocking(benchmark::State& state) {
 }
 BENCHMARK(BM_ReplayDocking)->Arg(2000)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// the bare simulator on the same model and duration: mj_step with the
-// vehicle held at rest, for the replay's overhead
+// the bare simulator on the same model: mj_step with the vehicle held at
+// rest, for the replay's overhead and for what MuJoCo's step costs by itself.
+// state.range(0): 0 the model as the replay runs it (pathwarp's contact
+// filter), 1 MuJoCo's built-in filter only (bounding spheres), 2 contacts
+// disabled (the step without its six wheel contacts: the floor no contact
+// handling can go below). Counters: realtime_factor (per CPU second), and
+// the shares of MuJoCo's step in collision detection and the constraint
+// solver (its timers, through mjcb_time)
+double SteadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 void BM_BareSteps(benchmark::State& state) {
   const Docking& d = GetDocking();
   MjModelPtr m = LoadModelFromString(BuildMjcf(d.scenario));
   MjDataPtr data = MakeData(m.get());
+  if (state.range(0) == 2) m->opt.disableflags |= mjDSBL_CONTACT;
+  const mjfConFilt filter = mjcb_contactfilter;
+  if (state.range(0) == 1) mjcb_contactfilter = nullptr;
+  mjcb_time = SteadySeconds;
+  constexpr int kSteps = 10000;
   for (auto _ : state) {
-    for (int i = 0; i < 10000; ++i) mj_step(m.get(), data.get());
+    for (int i = 0; i < kSteps; ++i) mj_step(m.get(), data.get());
   }
+  mjcb_time = nullptr;
+  mjcb_contactfilter = filter;
+  const double steps = static_cast<double>(kSteps) * static_cast<double>(state.iterations());
   state.counters["realtime_factor"] =
-      benchmark::Counter(10000 * m->opt.timestep * state.iterations(), benchmark::Counter::kIsRate);
+      benchmark::Counter(steps * m->opt.timestep, benchmark::Counter::kIsRate);
+  const double step = std::max(1e-12, data->timer[mjTIMER_STEP].duration);
+  state.counters["collision_pct"] = 100 * data->timer[mjTIMER_POS_COLLISION].duration / step;
+  state.counters["constraint_pct"] = 100 * data->timer[mjTIMER_CONSTRAINT].duration / step;
+  state.counters["contacts_per_step"] = data->ncon;
 }
-BENCHMARK(BM_BareSteps)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BareSteps)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // the docking replay (tracking, 2 ms, no open-loop comparison) with its
 // profile: the share of the stepping loop in mj_step1 (collision), mj_step2
 // (constraint solver, integration), the commands and the monitors, and
 // MuJoCo's own collision and constraint timers, solver iterations and
 // contacts per step
-double SteadySeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 void BM_ReplayProfile(benchmark::State& state) {
   const Docking& d = GetDocking();
@@ -123,19 +157,26 @@ BENCHMARK(BM_ReplayProfile)->Unit(benchmark::kMillisecond)->Iterations(1);
 // validation of the docking plan under its scenario's perturbations:
 // state.range(0) samples with state.range(1) threads. Counters: wall time
 // per sample and the projection to 1000 samples (the goal: within
-// 2 minutes on 2 cores)
+// 2 minutes on 2 cores), CPU time per sample (all threads) and the
+// projection from it to 1000 samples on two cores nobody else uses
 void BM_ValidationDocking(benchmark::State& state) {
   const Docking& d = GetDocking();
   ValidationOptions options;
   options.samples = static_cast<int>(state.range(0));
   options.jobs = static_cast<int>(state.range(1));
   options.seed = 1;
-  double success = 0;
+  double success = 0, cpu = 0;
   for (auto _ : state) {
+    const double begin = CpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
     const ValidationRun run = RunValidation(d.scenario, d.plan, "plan.json", options);
+    cpu += CpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - begin;
     success = Summarize(run).success_probability;
   }
+  const double samples = static_cast<double>(options.samples) * state.iterations();
   state.counters["success_probability"] = success;
+  // CPU time per sample over all threads, and 1000 samples on 2 free cores
+  state.counters["cpu_s_per_sample"] = cpu / samples;
+  state.counters["projected_1000_2_cores_s"] = 1000 * cpu / samples / 2;
   state.counters["s_per_sample"] =
       benchmark::Counter(static_cast<double>(options.samples * state.iterations()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
