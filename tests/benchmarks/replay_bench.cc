@@ -154,6 +154,47 @@ void BM_ReplayProfile(benchmark::State& state) {
 }
 BENCHMARK(BM_ReplayProfile)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// how many geom pairs of the docking replay reach pathwarp's contact filter
+// per step and how many it lets through to MuJoCo's narrow phase: pairs
+// with an obstacle, and pairs with the ground plane
+struct PairCounts {
+  long obstacle = 0, obstacle_kept = 0, plane = 0, plane_kept = 0;
+};
+PairCounts pair_counts;
+
+int CountingFilter(const mjModel* m, mjData* d, int g1, int g2) {
+  const int reject = ExactBoxContactFilter(m, d, g1, g2);
+  const bool plane = m->geom_type[g1] == mjGEOM_PLANE || m->geom_type[g2] == mjGEOM_PLANE;
+  if (!(m->geom_contype[g1] & m->geom_conaffinity[g2]) &&
+      !(m->geom_contype[g2] & m->geom_conaffinity[g1])) {
+    return reject;  // never a candidate
+  }
+  (plane ? pair_counts.plane : pair_counts.obstacle) += 1;
+  (plane ? pair_counts.plane_kept : pair_counts.obstacle_kept) += reject ? 0 : 1;
+  return reject;
+}
+
+void BM_ReplayContactPairs(benchmark::State& state) {
+  const Docking& d = GetDocking();
+  ReplayOptions options;
+  options.controller = "tracking";
+  options.timestep = 0.002;
+  options.compare_open_loop = false;
+  InstallContactFilter();
+  const mjfConFilt filter = mjcb_contactfilter;
+  mjcb_contactfilter = CountingFilter;
+  pair_counts = {};
+  ReplayReport report;
+  for (auto _ : state) report = Replay(d.scenario, d.plan, options);
+  mjcb_contactfilter = filter;
+  const double steps = report.duration_s / 0.002 * static_cast<double>(state.iterations());
+  state.counters["obstacle_pairs_per_step"] = pair_counts.obstacle / steps;
+  state.counters["obstacle_pairs_kept_per_step"] = pair_counts.obstacle_kept / steps;
+  state.counters["plane_pairs_per_step"] = pair_counts.plane / steps;
+  state.counters["plane_pairs_kept_per_step"] = pair_counts.plane_kept / steps;
+}
+BENCHMARK(BM_ReplayContactPairs)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 // validation of the docking plan under its scenario's perturbations:
 // state.range(0) samples with state.range(1) threads. Counters: wall time
 // per sample and the projection to 1000 samples (the goal: within
