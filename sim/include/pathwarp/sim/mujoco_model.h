@@ -47,8 +47,8 @@ MjDataPtr MakeData(const mjModel* m);
 // pair whose oriented bounding boxes, grown by the contact margin, are apart
 // (or whose box lies above a plane it is paired with): such a pair cannot
 // touch, so the contacts, and the simulation, are bit for bit those without
-// the filter, only found faster. Returns 1 to drop the pair. Installed process-wide once by InstallContactFilter (every model
-// loaded by LoadModelFromString / LoadModelFromFile installs it).
+// the filter, only found faster. Returns 1 to drop the pair. Installed process-wide once by
+// InstallContactFilter (every model loaded by LoadModelFromString / LoadModelFromFile installs it).
 int ExactBoxContactFilter(const mjModel* m, mjData* d, int geom1, int geom2);
 void InstallContactFilter();
 
