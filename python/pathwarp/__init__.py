@@ -5,9 +5,11 @@
     plan = pathwarp.plan(scenario)            # numpy arrays: plan.t, plan.states, ...
     report = pathwarp.replay(plan)            # report.json's fields as attributes
     print(plan.status, report.verdict, report.tracking.max_position_error_m)
+    v = pathwarp.validate(plan, samples=50, jobs=2)   # validation.json's fields
+    print(v.success_probability, v.passed)
 
 Bad input raises ValueError with the command line's one-line message
-("FILE: KEY: problem"). plan(), replay(), render() and batch() release the GIL,
+("FILE: KEY: problem"). plan(), replay(), render(), validate() and batch() release the GIL,
 so threads run them in parallel. Units and fields: docs/interfaces.md.
 """
 
@@ -47,7 +49,8 @@ from . import _core  # noqa: E402
 Scenario = _core.Scenario
 Plan = _core.Plan
 
-__all__ = ["Scenario", "Plan", "Report", "plan", "replay", "render", "batch", "report"]
+__all__ = ["Scenario", "Plan", "Report", "Validation", "plan", "replay", "render", "validate",
+           "batch", "report"]
 
 
 def _to_plain(value):
@@ -146,14 +149,31 @@ class Report(_Record):
         return f"<pathwarp.Report {self._data.get('verdict', '?')!r}>"
 
 
+class Validation(_Record):
+    """The result of validate(): the fields of validation.json (docs/scenario-format.md,
+    "validation") as attributes, e.g. v.passed, v.success_probability,
+    v.success_interval_95, v.failures, v.percentiles.max_position_error_m.p95,
+    v.results[0].feasible. to_dict() gives the JSON object."""
+
+    __slots__ = ()
+
+    def __repr__(self):
+        d = self._data
+        return (f"<pathwarp.Validation {d.get('successes', '?')}/{d.get('evaluated', '?')} "
+                f"feasible, passed={d.get('passed', '?')}>")
+
+
 def plan(scenario):
     """Plans `scenario` (a Scenario). Returns a Plan: numpy arrays t (N), states (N x n),
     inputs (N x m), coefficients (m x (2K+1)); status, iterations, history, ...
-    Non-convergence is not an error: see plan.status / plan.converged."""
+    Non-convergence is not an error: see plan.status / plan.converged.
+    plan.solve_interval is the (start, end) of the solve in seconds of time.monotonic(),
+    the span during which the GIL was released."""
     if not isinstance(scenario, _core.Scenario):
         raise TypeError(f"plan(): expected a pathwarp.Scenario, got {type(scenario).__name__}")
-    p = _core.plan(scenario)
+    p, start, end = _core.plan(scenario)
     p._scenario = scenario  # replay() and render() use it
+    p.solve_interval = (start, end)
     return p
 
 
@@ -193,6 +213,40 @@ def render(plan, video, camera="top", size=(640, 480), fps=30, snapshots=(), sce
     text = _core.render(plan, s, str(video), camera, (int(w), int(h)), int(fps),
                         [float(t) for t in snapshots], controller, timestep, _plan_path(plan))
     return Report(_json.loads(text))
+
+
+def validate(plan, samples=None, seed=None, jobs=1, output=None, shard=None, scenario=None,
+             figures=True):
+    """Monte Carlo validation of `plan` (a Plan or a plan.json path) under the scenario's
+    validation.perturbations, as `pathwarp validate PLAN --samples N --seed S -j J -o DIR
+    --shard I/N --scenario FILE [--no-figures]`: `samples` and `seed` default to the
+    scenario's validation.samples and validation.seed; `jobs` threads (the results do not
+    depend on them); `shard` "I/N" runs only that block of samples; `scenario` (a
+    Scenario or a path) defaults to the one the plan was made for, or its scenario_file.
+    With `output` (a folder), writes validation.json, validation_traces.csv and (with
+    `figures`) the figures there; without it, writes nothing. Returns a Validation; a
+    failed validation is not an error (see .passed). Bad input raises ValueError."""
+    if isinstance(plan, (str, _os.PathLike)):
+        plan = Plan.load(plan)
+    if not isinstance(plan, _core.Plan):
+        raise TypeError(f"validate(): expected a pathwarp.Plan or a path, got "
+                        f"{type(plan).__name__}")
+    if isinstance(scenario, (str, _os.PathLike)):
+        scenario = Scenario.load(str(scenario))
+    s = _plan_scenario(plan, scenario)
+    for name, value in (("samples", samples), ("seed", seed), ("jobs", jobs)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, int)):
+            raise ValueError(f"{name}: expected an integer, got {value!r}")
+    if seed is not None and seed >= 2**63:
+        raise ValueError(f"seed: expected an integer below 2^63, got {seed}")
+    if samples is not None and not -2**31 <= samples < 2**31:
+        raise ValueError(f"samples: expected an integer from 1 to 100000000, got {samples}")
+    if not -2**31 <= jobs < 2**31:
+        raise ValueError(f"jobs: expected an integer from 1 to 1024, got {jobs}")
+    text = _core.validate(plan, s, _plan_path(plan), samples, seed, jobs,
+                          "" if shard is None else str(shard),
+                          "" if output is None else str(output), bool(figures))
+    return Validation(_json.loads(text))
 
 
 def batch(paths, jobs=0, output=None, baseline=None, report=True):

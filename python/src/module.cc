@@ -6,12 +6,15 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -33,6 +36,8 @@
 #include "pathwarp/tools/plan_io.h"
 #include "pathwarp/tools/report_io.h"
 #include "pathwarp/tools/scenario_loader.h"
+#include "pathwarp/tools/shard.h"
+#include "pathwarp/tools/validation.h"
 
 namespace py = pybind11;
 
@@ -70,8 +75,15 @@ std::optional<Eigen::MatrixXd> ResolveInitialGuess(const Scenario& s) {
   return std::nullopt;
 }
 
-Plan PlanWithoutGil(const Scenario& s) {
+// seconds on CLOCK_MONOTONIC, the clock of Python's time.monotonic()
+double MonotonicSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// the plan, and the (start, end) of the section run without the GIL
+std::tuple<Plan, double, double> PlanWithoutGil(const Scenario& s) {
   py::gil_scoped_release release;
+  const double start = MonotonicSeconds();
   const std::optional<Eigen::MatrixXd> guess = ResolveInitialGuess(s);
   Plan plan;
   try {
@@ -92,7 +104,52 @@ Plan PlanWithoutGil(const Scenario& s) {
   if (!s.source_path.empty() && std::filesystem::is_regular_file(s.source_path, ec)) {
     plan.scenario_file = std::filesystem::absolute(s.source_path).lexically_normal().string();
   }
-  return plan;
+  return {std::move(plan), start, MonotonicSeconds()};
+}
+
+// pathwarp validate: validation.json's text; with `output`, the files of the
+// command line there (validation.json, validation_traces.csv, figures)
+std::string ValidateToJson(const Plan& plan, const Scenario& scenario, const std::string& plan_path,
+                           std::optional<int> samples, std::optional<int64_t> seed, int jobs,
+                           const std::string& shard, const std::string& output, bool figures) {
+  const std::string name = plan_path.empty() ? "<plan>" : plan_path;
+  // the command line's ranges (tools/src/cmd_validate.cc)
+  if (samples && (*samples < 1 || *samples > 100000000)) {
+    throw InputError("samples", "",
+                     "expected an integer from 1 to 100000000, got " + std::to_string(*samples));
+  }
+  if (seed && *seed < 0) {
+    throw InputError("seed", "", "expected an integer >= 0, got " + std::to_string(*seed));
+  }
+  if (jobs < 1 || jobs > 1024) {
+    throw InputError("jobs", "", "expected an integer from 1 to 1024, got " + std::to_string(jobs));
+  }
+  ValidationOptions vo;
+  vo.samples = samples.value_or(scenario.validation.samples);
+  vo.seed = seed ? static_cast<uint64_t>(*seed) : scenario.validation.seed;
+  vo.jobs = jobs;
+  if (!shard.empty()) {
+    try {
+      vo.shard = ParseShard(shard);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("shard", "", e.what());
+    }
+  }
+  py::gil_scoped_release release;
+  ValidationRun run;
+  try {
+    run = RunValidation(scenario, plan, name, vo);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(name, "", e.what());
+  }
+  std::string json = ValidationToJson(run);
+  if (!output.empty()) {
+    const std::filesystem::path dir(output);
+    WriteFileAtomically((dir / "validation.json").string(), json);
+    WriteTracesCsv(run, (dir / "validation_traces.csv").string());
+    if (figures) WriteValidationFigures(scenario, plan, run, dir.string());
+  }
+  return json;
 }
 
 ReplayOptions MakeReplayOptions(const std::optional<std::string>& controller,
@@ -327,6 +384,10 @@ PYBIND11_MODULE(_core, m) {
         return std::make_pair(summary, regressions);
       },
       py::arg("paths"), py::arg("jobs"), py::arg("output"), py::arg("baseline"), py::arg("report"));
+
+  m.def("validate", &ValidateToJson, py::arg("plan"), py::arg("scenario"), py::arg("plan_path"),
+        py::arg("samples"), py::arg("seed"), py::arg("jobs"), py::arg("shard"), py::arg("output"),
+        py::arg("figures"));
 
   m.def(
       "report", [](const std::string& dir) { return WriteBatchReport(dir); }, py::arg("dir"));

@@ -28,3 +28,12 @@ def test_sweep_tabulates_one_row_per_value():
     assert len(lines) == 3
     assert lines[1].split()[0] == "0.50" and lines[2].split()[0] == "1.00"
     assert all("converged" in line and "feasible" in line for line in lines[1:])
+
+
+def test_validate_prints_the_success_rate():
+    text = run_example("validate.py", "scenarios/tt-dock-collision.yaml", "--samples", "3",
+                       "-j", "2")
+    lines = text.strip().splitlines()
+    assert lines[0].startswith("tt-dock-collision: converged")
+    assert "/3 samples feasible: success" in lines[1]
+    assert "tracking error (m): p50" in lines[-1]

@@ -1,6 +1,7 @@
-"""plan(), replay() and render() release the GIL, shown by wall time against CPU time.
+"""plan(), replay(), render() and validate() release the GIL, shown by wall time against CPU
+time and by overlapping solves.
 
-Two measurements:
+Three measurements:
   - Another thread's CPU time during the calls, against the calling thread's (independent
     of the machine's load): while one thread is inside plan(), a second thread spins in
     pure Python and reads its own CPU clock. If the call held the GIL, the spinning
@@ -9,8 +10,14 @@ Two measurements:
     cores between the two threads, so the spinner gets about as much CPU time as the
     caller, even on one busy core. The same measurement on a C call that holds the GIL
     (sorting a list) shows that the detector sees a held GIL.
-  - A thread pool (the issue's case): two threads run plans, and the process's CPU time
-    exceeds the wall time. This needs a second core free for a moment; a known
+  - A thread pool, by overlap (independent of the machine's load): two threads run plans,
+    and the solves overlap in time. Each plan carries solve_interval, the (start, end) the
+    C++ side reads from the monotonic clock after releasing the GIL and before taking it
+    back. Were the GIL held there, the intervals of two threads could never overlap; as
+    it is released, the OS runs both solves at once (on two cores, or time-sliced on one),
+    so the intervals of the two threads overlap by most of their length.
+  - A thread pool, by CPU time (the issue's case): two threads run plans, and the process's
+    CPU time exceeds the wall time. This needs a second core free for a moment; a known
     GIL-free workload (hashlib) measured alongside tells whether the machine had one.
 """
 import bisect
@@ -104,12 +111,46 @@ def test_python_runs_while_a_render_runs(tmp_path):
                          f"{share:.2f} times the calling thread's CPU time")
 
 
+def test_python_runs_while_a_validation_runs():
+    plan = pathwarp.plan(pathwarp.Scenario.load(CAR))
+    share, mean = spinner_cpu_share(lambda: pathwarp.validate(plan, samples=2), 1)
+    assert share > 0.3, (f"during validate() calls ({1e3 * mean:.0f} ms each) another thread "
+                         f"got {share:.2f} times the calling thread's CPU time")
+
+
 def test_the_detector_sees_a_held_gil():
     # sorting a list in C holds the GIL throughout: the spinner gets (almost) nothing
     data = [random.random() for _ in range(400_000)]
     share, mean = spinner_cpu_share(lambda: sorted(data), 10)
     assert mean > 0.02, f"the sort takes {1e3 * mean:.1f} ms, too short to tell"
     assert share < 0.1, f"the spinner got {share:.2f} times the CPU time of a GIL-holding call"
+
+
+def overlap_s(a, b):
+    """Total time (s) during which an interval of `a` and one of `b` both run."""
+    return sum(max(0.0, min(e1, e2) - max(s1, s2)) for s1, e1 in a for s2, e2 in b)
+
+
+def test_a_thread_pool_overlaps_the_solves():
+    scenario = pathwarp.Scenario.load(DOCK)  # some 50 ms a plan
+    start = threading.Barrier(2)
+
+    def worker():
+        start.wait()
+        return [pathwarp.plan(scenario).solve_interval for _ in range(6)]
+
+    with concurrent.futures.ThreadPoolExecutor(2) as pool:
+        a, b = pool.map(lambda _: worker(), range(2))
+    for s, e in a + b:
+        assert s < e
+    # intervals of one thread follow each other
+    assert all(e1 <= s2 for (_, e1), (s2, _) in zip(a, a[1:]))
+    both = overlap_s(a, b)
+    shorter = min(sum(e - s for s, e in a), sum(e - s for s, e in b))
+    # held GIL: 0 exactly; released: the threads' solves share the wall clock. The bound
+    # leaves room for the ends, where one thread's solves may run alone
+    assert both > 0.25 * shorter, (f"the two threads' solves overlapped {1e3 * both:.0f} ms of "
+                                   f"{1e3 * shorter:.0f} ms")
 
 
 def cpu_over_wall(job, count, workers=2):
