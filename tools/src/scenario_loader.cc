@@ -428,7 +428,14 @@ void Loader::LoadPlanner(const YAML::Node& node, const VehicleGeometry& vehicle,
     p.max_iterations = Integer(m.Get("max_iterations"), "planner.max_iterations", 0);
   }
   if (m.Has("rest_to_rest")) p.rest_to_rest = Bool(m.Get("rest_to_rest"), "planner.rest_to_rest");
-  if (m.Has("time_limit")) p.time_limit = Positive(m.Get("time_limit"), "planner.time_limit");
+  if (m.Has("time_limit")) {
+    p.time_limit = Positive(m.Get("time_limit"), "planner.time_limit");
+    if (p.time_limit > kMaxTimeLimitS) {
+      Fail(m.Get("time_limit"), "planner.time_limit",
+           Describe(m.Get("time_limit")) + " s, more than the maximum of " +
+               FormatNumber(kMaxTimeLimitS) + " s");
+    }
+  }
   if (m.Has("initial_guess")) LoadInitialGuess(m.Get("initial_guess"), vehicle, scenario);
 }
 

@@ -17,6 +17,10 @@ class SimRequiredError : public InputError {
   using InputError::InputError;
 };
 
+// The largest planner.time_limit (s, wall clock of one plan): an hour. The
+// loader rejects more (exit 1, naming the key and the maximum).
+inline constexpr double kMaxTimeLimitS = 3600;
+
 // Reads the scenario file at `path` into a Scenario: lengths stay in the
 // file's units; angles in the file are degrees and are stored in radians
 // (except simulation.max_heading_error_deg, which stays in degrees); start
