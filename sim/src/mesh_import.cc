@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +16,8 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "ply_reader.h"
 
 // Debian's assimp 5.2 is built with ASSIMP_BUILD_DEBUG: a failed internal
 // assertion calls Assimp::aiAssertViolation, which aborts the process (for
@@ -170,26 +174,47 @@ Eigen::AlignedBox3d TriangleMesh::Bounds() const {
   return box;
 }
 
-// A PLY file (starting "ply") whose header does not end with an
-// "end_header" line within its first 64 KiB: assimp 5.2's PLY reader loops
-// forever on such a file (found by tests/fuzz/fuzz_mesh_ply), so it is
-// rejected before assimp sees it. Empty when the file is not PLY or fine.
 namespace {
-std::string PlyHeaderProblem(const std::string& path) {
+
+std::string ReadBytes(const std::string& path, size_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
-  std::string head(64 << 10, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<size_t>(in.gcount()));
-  if (head.rfind("ply", 0) != 0) return "";
-  for (size_t at = head.find("end_header"); at != std::string::npos;
-       at = head.find("end_header", at + 1)) {
-    const bool line_start = at > 0 && head[at - 1] == '\n';
-    const size_t end = at + std::strlen("end_header");
-    const bool line_end = end < head.size() && (head[end] == '\n' || head[end] == '\r');
-    if (line_start && line_end) return "";
-  }
-  return "PLY header without an end_header line in its first 64 KiB";
+  std::string bytes(max_bytes, '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<size_t>(in.gcount()));
+  return bytes;
 }
+
+// assimp's binary STL: a face count at byte 80 and 50 bytes per face, which
+// assimp recognizes when 84 + 50 x count equals the file size in 32-bit
+// arithmetic, and then allocates by the count: a count that wraps around
+// (e.g. 2^31 + 1 faces in a file of 134 bytes) must not reach it. Empty when
+// the file is not such a binary STL or its count is right.
+std::string BinaryStlProblem(const std::string& path, std::uintmax_t file_bytes,
+                             const MeshImportOptions& options) {
+  if (file_bytes < 84) return "";
+  const std::string head = ReadBytes(path, 84);
+  if (head.size() < 84) return "";
+  uint32_t count = 0;
+  std::memcpy(&count, head.data() + 80, sizeof(count));  // little endian, as assimp reads it
+  const uint32_t wrapped = count * 50u + 84u;
+  if (wrapped != file_bytes) return "";  // assimp reads it as ASCII (or not at all)
+  if (84 + 50 * static_cast<std::uintmax_t>(count) != file_bytes) {
+    return "binary STL: the face count " + std::to_string(count) +
+           " does not match the file size of " + std::to_string(file_bytes) + " bytes";
+  }
+  if (count > static_cast<uint32_t>(std::max(options.max_triangles, 0))) {
+    return std::to_string(count) + " triangles, more than the limit of " +
+           std::to_string(options.max_triangles);
+  }
+  return "";
+}
+
+std::string LowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
 }  // namespace
 
 bool IsMeshUpAxis(const std::string& up) {
@@ -210,13 +235,12 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   if (!std::filesystem::is_regular_file(path, ec)) throw fail("no such file");
   if (!std::ifstream(path, std::ios::binary)) throw fail("cannot open file for reading");
   const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-  if (!ec && bytes == 0) throw fail("empty file");
-  if (!ec && bytes > options.max_file_bytes) {
+  if (ec) throw fail("cannot read the file size: " + ec.message());
+  if (bytes == 0) throw fail("empty file");
+  if (bytes > options.max_file_bytes) {
     throw fail(std::to_string(bytes) + " bytes, larger than the maximum of " +
                std::to_string(options.max_file_bytes >> 20) + " MiB");
   }
-
-  if (const std::string problem = PlyHeaderProblem(path); !problem.empty()) throw fail(problem);
 
   Assimp::Importer importer;
   // the file's coordinates as stored: `up` and `scale` describe them
@@ -227,8 +251,30 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   // points and lines are dropped; polygons become triangles
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  const unsigned flags =
+      aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
+
+  // assimp picks its reader by the extension, else by the content: PLY files
+  // are read by ply_reader.h, and assimp gets the checked geometry from memory
+  const std::string ext = LowerExtension(path);
+  const bool known = !ext.empty() && importer.IsExtensionSupported(ext);
+  const aiScene* scene = nullptr;
+  if (ext == ".ply" || (!known && LooksLikePly(ReadBytes(path, 3)))) {
+    std::string ply;
+    try {
+      ply = NormalizePly(ReadBytes(path, static_cast<size_t>(bytes)), options);
+    } catch (const MeshError& e) {
+      throw fail(e.what());
+    }
+    scene = importer.ReadFileFromMemory(ply.data(), ply.size(), flags, "ply");
+  } else {
+    if (ext == ".stl" || !known) {
+      if (const std::string problem = BinaryStlProblem(path, bytes, options); !problem.empty()) {
+        throw fail(problem);
+      }
+    }
+    scene = importer.ReadFile(path, flags);
+  }
   if (!scene || !scene->mRootNode) {
     throw fail(std::string("cannot read mesh: ") + importer.GetErrorString());
   }

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -258,17 +261,18 @@ TEST(MeshImportTest, BadMeshesAreClearErrors) {
   expect_error((dir.path() / "missing.obj").string(), "no such file");
   expect_error(dir.Write("empty.obj", ""), "empty file");
   expect_error(dir.Write("garbage.stl", "this is not a mesh"), "cannot read mesh");
-  // assimp's PLY reader never returns on a header without end_header (found by fuzzing)
+  // assimp's PLY reader never returned on a header without end_header (found by fuzzing)
   expect_error(dir.Write("noend.ply",
                          "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                          "end_head\n0\n1\n2\n"),
+               "PLY header line 5: unknown keyword \"end_head\"");
+  expect_error(dir.Write("short.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"),
                "PLY header without an end_header line");
-  // a PLY on which assimp's triangulation fails an internal assertion (found by
-  // fuzzing): an error, not an abort
+  // a PLY on which assimp's triangulation failed an internal assertion (found
+  // by fuzzing): its face list holds words, which the PLY reader rejects
   const std::string assert_ply =
       std::string(PATHWARP_SOURCE_DIR) + "/tests/fuzz/corpus/mesh_ply/regress-assimp-assert.ply";
-  expect_error(assert_ply, "cannot read mesh");
-  expect_error(assert_ply, "internal check failed");
+  expect_error(assert_ply, "PLY element face 7, vertex_indices: expected an integer int");
   expect_error(dir.Write("nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "contains no faces");
   expect_error(dir.Write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n"),
                "degenerate geometry: all 2 triangles have zero area");
@@ -287,6 +291,147 @@ TEST(MeshImportTest, BadMeshesAreClearErrors) {
   MeshImportOptions bad_scale;
   bad_scale.scale = 0;
   expect_error(dock, "scale: expected a positive number", bad_scale);
+}
+
+// PLY files are read by our own reader (sim/src/ply_reader.h), which checks
+// every count before anything grows with it (assimp allocates by the counts)
+const char* kPlyBoxHeader =
+    "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+    "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
+const char* kPlyBoxBody = "0 0 0\n2 0 0\n2 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n";
+
+TEST(MeshImportTest, PlyCountsAreChecked) {
+  TempDir dir;
+  const auto expect_error = [&dir](const std::string& text, const std::string& problem) {
+    const std::string path = dir.Write("bad.ply", text);
+    try {
+      ImportMesh(path);
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const MeshError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(path + ": ", 0), 0u) << what;
+      EXPECT_NE(what.find(problem), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << "one line: " << what;
+    }
+  };
+  const std::string ascii = std::string("ply\nformat ascii 1.0\n");
+  // the fine file first
+  EXPECT_EQ(ImportMesh(dir.Write("box.ply", ascii + kPlyBoxHeader + kPlyBoxBody)).num_triangles(),
+            2);
+  // an element count the file cannot hold (assimp: an allocation of that many)
+  expect_error(ascii + "element color 2000000000\nproperty uchar red\n" + kPlyBoxHeader + "255\n" +
+                   kPlyBoxBody,
+               "PLY element color: 2000000000 declared, more than the rest of the file can hold");
+  expect_error(ascii + "element vertex 2000000000\nproperty float x\nproperty float y\n" +
+                   "property float z\nend_header\n0 0 0\n",
+               "PLY element vertex: 2000000000 vertices, more than the limit of 3000000 (3 x "
+               "the limit of 1000000 triangles)");
+  // a face whose list length is 4 billion (found by fuzzing: assimp asked for 33 GB)
+  expect_error(ascii + kPlyBoxHeader + "0 0 0\n2 0 0\n2 1 0\n0 1 0\n4294967295 0 1 2\n",
+               "expected an integer uchar (0 to 255), got \"4294967295\"");
+  expect_error(ascii +
+                   "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                   "element face 2\nproperty list uint int vertex_indices\nend_header\n"
+                   "0 0 0\n2 0 0\n2 1 0\n0 1 0\n4000000000 0 1 2\n3 0 2 3\n",
+               "PLY element face 0, vertex_indices: a list of 4000000000 values, more than the "
+               "rest of the file holds");
+  // the mesh-size limit, before reading the body
+  MeshImportOptions small;
+  small.max_triangles = 1;
+  try {
+    ImportMesh(dir.Write("two.ply", ascii + "element vertex 3\nproperty float x\nproperty float y\n"
+                                            "property float z\nelement face 2\nproperty list uchar "
+                                            "int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+                                            "3 0 1 2\n3 0 2 1\n"),
+               small);
+    ADD_FAILURE() << "no error";
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("2 faces, more than the limit of 1 triangles"),
+              std::string::npos)
+        << e.what();
+  }
+  expect_error(ascii + kPlyBoxHeader + "0 0 0\n2 0 0\n2 1 0\n0 1 0\n3 0 1 2\n3 0 2 4\n",
+               "PLY element face 1, vertex_indices: vertex index 4 out of range (4 vertices)");
+  expect_error(ascii + kPlyBoxHeader + "0 0 0\n2 0 0\n2 1 0\n0 1 1e39\n3 0 1 2\n3 0 2 3\n",
+               "PLY element vertex 3, z: 1e+39, not a finite float");
+  expect_error(ascii + kPlyBoxHeader + "0 0 0\n2 0 0\n2 1 0\n0 1 0\n3 0 1 2\n3 0\n",
+               "PLY element face 1, vertex_indices: a list of 3 values, more than the rest of the "
+               "file holds");
+  expect_error(ascii + kPlyBoxHeader + "0 0 0\n2 0 0\n2 1 0\n0 1 0\n3 0 1 2\n",
+               "PLY element face 1, vertex_indices: the file ends before this value");
+  expect_error(ascii + "element vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n",
+               "PLY element vertex: no scalar property z");
+  expect_error(ascii + "element vertex 1\nproperty lst float x\nend_header\n",
+               "PLY header line 4: expected \"property TYPE NAME\"");
+  expect_error(ascii + "element vertex 1\nproperty float128 x\nend_header\n",
+               "PLY header line 4: unknown type");
+  expect_error(ascii + "element vertex -1\nend_header\n", "PLY header line 3: expected");
+  expect_error("ply\nformat ascii 2.0\nend_header\n", "PLY header line 2: expected \"format");
+  expect_error("plyx\nformat ascii 1.0\nend_header\n", "PLY header line 1: expected \"ply\"");
+  expect_error(ascii + "end_header\n", "no triangles (empty geometry)");
+  // binary: the counts against the bytes
+  expect_error(
+      std::string("ply\nformat binary_little_endian 1.0\n") + kPlyBoxHeader + std::string(47, '\0'),
+      "PLY element vertex: 4 declared, more than the rest of the file can hold");
+}
+
+// a binary PLY (either byte order) imports like its ASCII twin, whatever the
+// order of its properties; quads are triangulated
+TEST(MeshImportTest, BinaryPlyMatchesAscii) {
+  TempDir dir;
+  const auto binary = [](bool big) {
+    std::string out = std::string("ply\nformat binary_") + (big ? "big" : "little") +
+                      "_endian 1.0\nelement vertex 4\nproperty double z\nproperty float y\n"
+                      "property float x\nelement face 1\nproperty list uchar uint "
+                      "vertex_indices\nend_header\n";
+    const auto put = [&out, big](auto value) {
+      char b[sizeof(value)];
+      std::memcpy(b, &value, sizeof(value));
+      if (big) std::reverse(b, b + sizeof(value));
+      out.append(b, sizeof(value));
+    };
+    const double xyz[4][3] = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0.5}, {0, 1, 0.5}};
+    for (const auto& v : xyz) {
+      put(v[2]);
+      put(static_cast<float>(v[1]));
+      put(static_cast<float>(v[0]));
+    }
+    put(uint8_t{4});
+    for (const uint32_t i : {0u, 1u, 2u, 3u}) put(i);
+    return out;
+  };
+  const TriangleMesh ascii =
+      ImportMesh(dir.Write("a.ply",
+                           "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
+                           "property float y\nproperty float z\nelement face 1\nproperty "
+                           "list uchar int vertex_indices\nend_header\n0 0 0\n2 0 0\n"
+                           "2 1 0.5\n0 1 0.5\n4 0 1 2 3\n"));
+  ASSERT_EQ(ascii.num_triangles(), 2);
+  for (const bool big : {false, true}) {
+    const TriangleMesh mesh = ImportMesh(dir.Write(big ? "be.ply" : "le.ply", binary(big)));
+    ASSERT_EQ(mesh.num_triangles(), 2) << big;
+    EXPECT_TRUE(mesh.Bounds().min().isApprox(ascii.Bounds().min())) << big;
+    EXPECT_TRUE(mesh.Bounds().max().isApprox(Eigen::Vector3d(2, 1, 0.5))) << big;
+  }
+}
+
+// a binary STL whose face count wraps around in assimp's 32-bit size check
+// (2^31 + 1 faces "fit" 134 bytes): rejected before assimp allocates by it
+TEST(MeshImportTest, BinaryStlCountMustMatchTheSize) {
+  TempDir dir;
+  std::string stl(134, '\0');
+  const uint32_t count = (1u << 31) + 1;
+  std::memcpy(stl.data() + 80, &count, sizeof(count));
+  const std::string path = dir.Write("wrap.stl", stl);
+  try {
+    ImportMesh(path);
+    ADD_FAILURE() << "no error";
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("binary STL: the face count 2147483649 does not match "
+                                         "the file size of 134 bytes"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
