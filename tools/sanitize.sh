@@ -3,8 +3,8 @@
 # AddressSanitizer, UndefinedBehaviorSanitizer (any report fails) and
 # libFuzzer's instrumentation into build-sanitize/ (RelWithDebInfo), then the
 # tests run there: by default every label but regression, install and
-# open-problem (the PLY fuzz target, docs/reliability.md), which includes
-# `fuzz` (each other fuzz target for PATHWARP_FUZZ_SECONDS, 25 s).
+# open-problem (a test of a known, documented problem: none at present),
+# which includes `fuzz` (each fuzz target for PATHWARP_FUZZ_SECONDS, 25 s).
 # Extra arguments go to ctest instead of the default label selection
 # (e.g. -L fuzz, or -L planner). The Python module is not built here: a
 # sanitized extension cannot load into Debian's unsanitized interpreter

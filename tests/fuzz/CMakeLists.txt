@@ -3,7 +3,10 @@
 # footprint. Seeds: tests/fuzz/corpus/<target>/. CTest label `fuzz` runs
 # each target for PATHWARP_FUZZ_SECONDS (new inputs go to the build folder,
 # never into the committed seeds; a crash is written there as crash-*).
+# Inputs are at most 4 KiB (-max_len): enough for every format's structure,
+# small enough for thousands of executions a second (docs/reliability.md).
 set(PATHWARP_FUZZ_SECONDS 25 CACHE STRING "Seconds per fuzz target in the CTest label fuzz")
+set(PATHWARP_FUZZ_MAX_LEN 4096 CACHE STRING "Largest fuzz input (bytes), libFuzzer -max_len")
 
 function(pathwarp_add_fuzzer name source lib corpus)
   add_executable(${name} ${source})
@@ -20,7 +23,7 @@ function(pathwarp_add_fuzzer name source lib corpus)
   endif()
   add_test(NAME ${name}
     COMMAND ${name} -max_total_time=${PATHWARP_FUZZ_SECONDS} -timeout=20 -rss_limit_mb=2560
-            -print_final_stats=1 -artifact_prefix=${work}/ ${dict_args}
+            -max_len=${PATHWARP_FUZZ_MAX_LEN} -print_final_stats=1 -artifact_prefix=${work}/ ${dict_args}
             ${work}/corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
   set_tests_properties(${name} PROPERTIES LABELS fuzz
     TIMEOUT 300 ENVIRONMENT
@@ -36,10 +39,4 @@ if(PATHWARP_BUILD_SIM)
     target_compile_definitions(fuzz_mesh_${format} PRIVATE
       PATHWARP_FUZZ_MESH_EXTENSION=".${format}")
   endforeach()
-  # open problem (docs/reliability.md): assimp's PLY reader allocates by the
-  # counts in the file, and the fuzzer stops within seconds on an out-of-memory
-  # report (in the normal build, std::bad_alloc caught by assimp: exit 1). Until
-  # a PLY pre-reader bounds the counts, the PLY target has a label of its own,
-  # which tools/sanitize.sh leaves out: ctest -L open-problem runs it.
-  set_tests_properties(fuzz_mesh_ply PROPERTIES LABELS open-problem)
 endif()
