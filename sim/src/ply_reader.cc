@@ -112,8 +112,7 @@ Header ReadHeader(const std::string& bytes) {
     const std::vector<std::string_view> w = Words(line);
     const std::string where = "PLY header line " + std::to_string(line_number) + ": ";
     if (line_number == 1) {
-      if (w.size() != 1 || w[0].size() != 3 || std::tolower(w[0][0]) != 'p' ||
-          std::tolower(w[0][1]) != 'l' || std::tolower(w[0][2]) != 'y') {
+      if (w.size() != 1 || w[0].size() != 3 || !LooksLikePly(std::string(w[0]))) {
         throw MeshError(where + "expected \"ply\", got " + Quote(line));
       }
       continue;
@@ -275,8 +274,10 @@ bool IsFaceList(const Property& p) {
 }  // namespace
 
 bool LooksLikePly(const std::string& bytes) {
-  return bytes.size() >= 3 && std::tolower(bytes[0]) == 'p' && std::tolower(bytes[1]) == 'l' &&
-         std::tolower(bytes[2]) == 'y';
+  const auto lower = [&bytes](size_t i) {
+    return std::tolower(static_cast<unsigned char>(bytes[i]));
+  };
+  return bytes.size() >= 3 && lower(0) == 'p' && lower(1) == 'l' && lower(2) == 'y';
 }
 
 std::string NormalizePly(const std::string& bytes, const MeshImportOptions& options) {
@@ -360,10 +361,11 @@ std::string NormalizePly(const std::string& bytes, const MeshImportOptions& opti
           if (&e != vertex) continue;
           for (int axis = 0; axis < 3; ++axis) {
             if (xyz[axis] != static_cast<int>(k)) continue;
-            p_V[axis] = static_cast<float>(value);
-            if (!std::isfinite(p_V[axis])) {
+            // (a double beyond the float range must not be converted)
+            if (!(std::abs(value) <= std::numeric_limits<float>::max())) {
               throw MeshError(where.ToString() + ": " + Number(value) + ", not a finite float");
             }
+            p_V[axis] = static_cast<float>(value);
           }
           continue;
         }
