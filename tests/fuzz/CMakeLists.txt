@@ -8,6 +8,7 @@
 set(PATHWARP_FUZZ_SECONDS 25 CACHE STRING "Seconds per fuzz target in the CTest label fuzz")
 set(PATHWARP_FUZZ_MAX_LEN 4096 CACHE STRING "Largest fuzz input (bytes), libFuzzer -max_len")
 
+# pathwarp_add_fuzzer(name source lib corpus [libFuzzer flags...])
 function(pathwarp_add_fuzzer name source lib corpus)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${lib})
@@ -24,6 +25,7 @@ function(pathwarp_add_fuzzer name source lib corpus)
   add_test(NAME ${name}
     COMMAND ${name} -max_total_time=${PATHWARP_FUZZ_SECONDS} -timeout=20 -rss_limit_mb=2560
             -max_len=${PATHWARP_FUZZ_MAX_LEN} -print_final_stats=1 -artifact_prefix=${work}/ ${dict_args}
+            ${ARGN}
             ${work}/corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
   set_tests_properties(${name} PROPERTIES LABELS fuzz
     TIMEOUT 300 ENVIRONMENT
@@ -35,7 +37,14 @@ pathwarp_add_fuzzer(fuzz_plan_json fuzz_plan_json.cc pathwarp::tools plan_json)
 pathwarp_add_fuzzer(fuzz_baseline_json fuzz_baseline_json.cc pathwarp::tools baseline_json)
 if(PATHWARP_BUILD_SIM)
   foreach(format obj stl ply)
-    pathwarp_add_fuzzer(fuzz_mesh_${format} fuzz_mesh.cc pathwarp::sim mesh_${format})
+    # assimp's STL reader leaks on malformed files (suppressed,
+    # tools/sanitizers/lsan.supp): libFuzzer's leak check after every such
+    # input scanned the heap for a suppressed leak, 75 % of the target's time
+    set(flags)
+    if(format STREQUAL "stl")
+      set(flags -detect_leaks=0)
+    endif()
+    pathwarp_add_fuzzer(fuzz_mesh_${format} fuzz_mesh.cc pathwarp::sim mesh_${format} ${flags})
     target_compile_definitions(fuzz_mesh_${format} PRIVATE
       PATHWARP_FUZZ_MESH_EXTENSION=".${format}")
   endforeach()
