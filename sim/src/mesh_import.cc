@@ -186,8 +186,8 @@ std::string ReadBytes(const std::string& path, size_t max_bytes) {
 
 // assimp's binary STL: a face count at byte 80 and 50 bytes per face, which
 // assimp recognizes when 84 + 50 x count equals the file size in 32-bit
-// arithmetic, and then allocates by the count: a count that wraps around
-// (e.g. 2^31 + 1 faces in a file of 134 bytes) must not reach it. Empty when
+// arithmetic (a count of 2^31 + 1 "fits" 134 bytes). Debian's assimp 5.2.5
+// then rejects such a file itself; this check does not rely on it. Empty when
 // the file is not such a binary STL or its count is right.
 std::string BinaryStlProblem(const std::string& path, std::uintmax_t file_bytes,
                              const MeshImportOptions& options) {

@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "pathwarp/planner/format_number.h"
+
 namespace pathwarp {
 namespace {
 
@@ -89,11 +91,8 @@ std::string Quote(std::string_view text) {
   return out + (text.size() > 40 ? "...\"" : "\"");
 }
 
-std::string Number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.10g", value);
-  return text;
-}
+// an integer value of a PLY integer type (|value| < 2^32), in full
+std::string Integer(double value) { return std::to_string(static_cast<int64_t>(value)); }
 
 Header ReadHeader(const std::string& bytes) {
   Header h;
@@ -244,7 +243,7 @@ class BodyReader {
       const auto [end, ec] = std::from_chars(first, last, value);
       if (ec != std::errc() || end != last || value < type.min || value > type.max) {
         throw MeshError(where.ToString() + ": expected an integer " + type.name + " (" +
-                        Number(type.min) + " to " + Number(type.max) + "), got " + Quote(token));
+                        Integer(type.min) + " to " + Integer(type.max) + "), got " + Quote(token));
       }
       return static_cast<double>(value);
     }
@@ -363,7 +362,8 @@ std::string NormalizePly(const std::string& bytes, const MeshImportOptions& opti
             if (xyz[axis] != static_cast<int>(k)) continue;
             // (a double beyond the float range must not be converted)
             if (!(std::abs(value) <= std::numeric_limits<float>::max())) {
-              throw MeshError(where.ToString() + ": " + Number(value) + ", not a finite float");
+              throw MeshError(where.ToString() + ": " + FormatNumber(value) +
+                              ", not a finite float");
             }
             p_V[axis] = static_cast<float>(value);
           }
@@ -371,7 +371,7 @@ std::string NormalizePly(const std::string& bytes, const MeshImportOptions& opti
         }
         const double length = body.Read(*p.count_type, where);
         if (length < 0 || static_cast<uint64_t>(length) > body.Fits(p.type->bytes)) {
-          throw MeshError(where.ToString() + ": a list of " + Number(length) +
+          throw MeshError(where.ToString() + ": a list of " + Integer(length) +
                           " values, more than the rest of the file holds");
         }
         const auto n = static_cast<uint32_t>(length);
@@ -388,7 +388,7 @@ std::string NormalizePly(const std::string& bytes, const MeshImportOptions& opti
           const double value = body.Read(*p.type, where);
           if (!polygon) continue;
           if (value < 0 || value >= static_cast<double>(num_vertices)) {
-            throw MeshError(where.ToString() + ": vertex index " + Number(value) +
+            throw MeshError(where.ToString() + ": vertex index " + Integer(value) +
                             " out of range (" + std::to_string(num_vertices) + " vertices)");
           }
           polygon_indices.push_back(static_cast<uint32_t>(value));
