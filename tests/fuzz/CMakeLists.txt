@@ -3,8 +3,12 @@
 # footprint. Seeds: tests/fuzz/corpus/<target>/. CTest label `fuzz` runs
 # each target for PATHWARP_FUZZ_SECONDS (new inputs go to the build folder,
 # never into the committed seeds; a crash is written there as crash-*).
+# Inputs are at most 4 KiB (-max_len): enough for every format's structure,
+# small enough for thousands of executions a second (docs/reliability.md).
 set(PATHWARP_FUZZ_SECONDS 25 CACHE STRING "Seconds per fuzz target in the CTest label fuzz")
+set(PATHWARP_FUZZ_MAX_LEN 4096 CACHE STRING "Largest fuzz input (bytes), libFuzzer -max_len")
 
+# pathwarp_add_fuzzer(name source lib corpus [libFuzzer flags...])
 function(pathwarp_add_fuzzer name source lib corpus)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${lib})
@@ -20,7 +24,8 @@ function(pathwarp_add_fuzzer name source lib corpus)
   endif()
   add_test(NAME ${name}
     COMMAND ${name} -max_total_time=${PATHWARP_FUZZ_SECONDS} -timeout=20 -rss_limit_mb=2560
-            -print_final_stats=1 -artifact_prefix=${work}/ ${dict_args}
+            -max_len=${PATHWARP_FUZZ_MAX_LEN} -print_final_stats=1 -artifact_prefix=${work}/ ${dict_args}
+            ${ARGN}
             ${work}/corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
   set_tests_properties(${name} PROPERTIES LABELS fuzz
     TIMEOUT 300 ENVIRONMENT
@@ -32,14 +37,15 @@ pathwarp_add_fuzzer(fuzz_plan_json fuzz_plan_json.cc pathwarp::tools plan_json)
 pathwarp_add_fuzzer(fuzz_baseline_json fuzz_baseline_json.cc pathwarp::tools baseline_json)
 if(PATHWARP_BUILD_SIM)
   foreach(format obj stl ply)
-    pathwarp_add_fuzzer(fuzz_mesh_${format} fuzz_mesh.cc pathwarp::sim mesh_${format})
+    # assimp's STL reader leaks on malformed files (suppressed,
+    # tools/sanitizers/lsan.supp): libFuzzer's leak check after every such
+    # input scanned the heap for a suppressed leak, 75 % of the target's time
+    set(flags)
+    if(format STREQUAL "stl")
+      set(flags -detect_leaks=0)
+    endif()
+    pathwarp_add_fuzzer(fuzz_mesh_${format} fuzz_mesh.cc pathwarp::sim mesh_${format} ${flags})
     target_compile_definitions(fuzz_mesh_${format} PRIVATE
       PATHWARP_FUZZ_MESH_EXTENSION=".${format}")
   endforeach()
-  # open problem (docs/reliability.md): assimp's PLY reader allocates by the
-  # counts in the file, and the fuzzer stops within seconds on an out-of-memory
-  # report (in the normal build, std::bad_alloc caught by assimp: exit 1). Until
-  # a PLY pre-reader bounds the counts, the PLY target has a label of its own,
-  # which tools/sanitize.sh leaves out: ctest -L open-problem runs it.
-  set_tests_properties(fuzz_mesh_ply PROPERTIES LABELS open-problem)
 endif()
