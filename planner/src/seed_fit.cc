@@ -265,10 +265,18 @@ Eigen::VectorXd FitSearchSeed(const std::vector<SearchSegment>& segments,
       }
       reference.col(j) = x;
     }
-    // the last point is the goal (headings taken the same way round as the
-    // reference's)
-    for (int i = 0; i < n; ++i)
-      reference(i, N - 1) += WrappedDifference(model, i, goal[i], reference(i, N - 1));
+    // the reference ends at the goal: the search stops within its goal
+    // region, and the miss (headings taken the same way round as the
+    // reference's) is blended in over the last run, smoothly from its start
+    const double t0 = run_start[R - 1], t1 = run_end(R - 1);
+    Eigen::VectorXd miss(n);
+    for (int i = 0; i < n; ++i) miss[i] = WrappedDifference(model, i, goal[i], reference(i, N - 1));
+    for (int j = 0; j < N; ++j) {
+      const double t = integrator.path_time(j);
+      if (t <= t0) continue;
+      const double z = std::min(1.0, (t - t0) / std::max(1e-9, t1 - t0));
+      reference.col(j) += (0.5 - 0.5 * std::cos(M_PI * z)) * miss;
+    }
   }
 
   // Levenberg-Marquardt on sum_j |D (x_j(lambda) - reference_j)|^2, the goal

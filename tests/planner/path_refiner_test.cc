@@ -209,7 +209,7 @@ TEST(SeedPortfolio, NoSeedConvergedSaysWhatEachDid) {
   const PortfolioResult r = RunPortfolio(refiner, SeedRanks(s, false), nullptr, o);
   EXPECT_NE(r.refine.solver.status, SolverStatus::kConverged);
   EXPECT_EQ(r.attempts.size(), 5u);
-  EXPECT_EQ(r.refine.solver.message.rfind("no seed converged: search: ", 0), 0u)
+  EXPECT_EQ(r.refine.solver.message.rfind("no seed converged: search-greedy: ", 0), 0u)
       << r.refine.solver.message;
   EXPECT_EQ(r.refine.solver.message.find('\n'), std::string::npos);
 }

@@ -10,7 +10,9 @@
 // Levenberg-Marquardt fit then pulls the integrated path itself onto the
 // reference the time law drives (open-loop errors of the input fit grow along
 // the path: a heading error of a few degrees is metres at the end of a long
-// maneuver), with the goal as the weighted last point.
+// maneuver), with the goal as the weighted last point: the reference's miss
+// of the goal (the search stops within its goal region) is blended in over
+// the last run.
 #ifndef PATHWARP_PLANNER_SEED_FIT_H_
 #define PATHWARP_PLANNER_SEED_FIT_H_
 
