@@ -3,8 +3,10 @@
 // planner uses follows the vehicle's size, so the units do not change the
 // method, and every converged plan is free of overlap in the dense check.
 // Not yet met (reported on issue 10): iteration counts within 2. Measured
-// 17 (inch), 12 (metre), 8 (mirrored): the search's lattice breaks ties in
-// a fixed order, so mirrored and rescaled problems can get different seeds.
+// 6 (inch), 29 (metre), 7 (mirrored) at bb71187 (17, 12, 8 before the path
+// fit): the search's lattice breaks ties in a fixed order and rounds
+// differently in other units, so mirrored and rescaled problems can get
+// different searched paths and so different seeds.
 #include <gtest/gtest.h>
 
 #include <cmath>
