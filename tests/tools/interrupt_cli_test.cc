@@ -165,6 +165,33 @@ TEST(Interrupt, BatchStopsOnSigtermKeepingWhatWasComplete) {
   EXPECT_FALSE(fs::exists(out / "summary.csv")) << "the batch did not finish";
 }
 
+TEST(Interrupt, ValidateStopsOnSigtermAndWritesNoValidation) {
+  testing::TempDir tmp;
+  const fs::path dir = tmp.path() / "plan";
+  {
+    const pid_t pid =
+        Start({"plan", kScenarios + "tt-dock-free.yaml", "-o", dir.string()}, tmp.path());
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << Slurp(tmp.path() / "stderr.txt");
+  }
+  // 1000 samples: minutes of work; signalled after a second
+  const fs::path out = tmp.path() / "validation";
+  const pid_t pid = Start({"validate", (dir / "plan.json").string(), "--samples", "1000", "-j", "2",
+                           "-o", out.string()},
+                          tmp.path());
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ASSERT_TRUE(WaitWhileRunning(
+      pid, [] { return true; }, std::chrono::seconds(5)));
+  const auto sent = Clock::now();
+  const Stopped s = Signal(pid, SIGTERM);
+  EXPECT_EQ(s.code, 143) << Slurp(tmp.path() / "stderr.txt");
+  EXPECT_LT(Clock::now() - sent, std::chrono::seconds(10)) << "stops promptly";
+  EXPECT_FALSE(fs::exists(out / "validation.json"));
+  EXPECT_TRUE(TemporaryFiles(tmp.path()).empty());
+}
+
 TEST(Interrupt, VideoRenderStopsOnSigintAndRemovesThePartialVideo) {
   testing::TempDir tmp;
   const fs::path dir = tmp.path() / "plan";
