@@ -1,6 +1,7 @@
 #include "pathwarp/planner/path_refiner.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -26,10 +27,6 @@ constexpr double kLimitMargin = 0.05;  // rad
 // collision rows weigh less than the end-point rows in the line search (the
 // min-norm step does not depend on row weights while G has full row rank)
 constexpr double kCollisionWeight = 0.3;
-// collision depths enter the penalty in units of the tractor width: deep
-// penetrations (a trailer half through a wall) stay out of the flat,
-// saturated part of g, where its slope vanishes
-constexpr double kCollisionScalePerWidth = 1.0;
 // trust region of the Newton step in the scaled coefficients (speed per
 // wheelbase, angle rates in rad): SolverOptions::max_step
 constexpr double kMaxStep = 5.0;
@@ -71,6 +68,8 @@ std::string RefineOptions::Validate() const {
     return "exchange_rounds: expected >= 0, got " + std::to_string(exchange_rounds);
   if (!(exchange_limit_share > 0 && exchange_limit_share <= 1))
     return "exchange_limit_share: expected a share in (0, 1]";
+  if (!(collision_scale_per_width > 0) || !std::isfinite(collision_scale_per_width))
+    return "collision_scale_per_width: expected a positive number";
   return "";
 }
 
@@ -116,7 +115,7 @@ PathRefiner::PathRefiner(const Scenario& s, RefineOptions options)
     const std::vector<BodyRectangle> rects = BodyRectangles(s.vehicle);
     collision_ = std::make_unique<CollisionConstraint>(
         model_, map_, OutlinePoints(rects, s.collision_points), rects, std::move(vertices),
-        kCollisionWeight, mo.margin, kCollisionScalePerWidth * s.vehicle.tractor.width);
+        kCollisionWeight, mo.margin, options_.collision_scale_per_width * s.vehicle.tractor.width);
     constraints_.push_back(collision_.get());
   }
   problem_ = MakeProblem(integrator_);

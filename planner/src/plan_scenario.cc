@@ -171,8 +171,12 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
   } else {
     PortfolioOptions po;
     po.time_limit_s = s.planner.time_limit;
+    // the search seeds are refined with the narrow collision scale
+    RefineOptions near;
+    near.collision_scale_per_width = kSearchSeedCollisionScale;
+    const PathRefiner search_refiner(s, near);
     PortfolioResult r = RunPortfolio(refiner, SeedRanks(s, initial_coefficients != nullptr),
-                                     initial_coefficients ? &given : nullptr, po);
+                                     initial_coefficients ? &given : nullptr, po, &search_refiner);
     plan.summary = std::move(r.refine.solver);
     plan.seed = r.seed;
     plan.search = std::move(r.search);

@@ -197,7 +197,15 @@ std::vector<SeedKind> SeedRanks(const Scenario& s, bool given) {
 }
 
 PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedKind>& ranks,
-                             const Eigen::VectorXd* given, const PortfolioOptions& options) {
+                             const Eigen::VectorXd* given, const PortfolioOptions& options,
+                             const PathRefiner* search_refiner) {
+  if (search_refiner &&
+      search_refiner->integrator().num_parameters() != refiner.integrator().num_parameters())
+    throw std::invalid_argument("RunPortfolio: the search refiner has another basis");
+  auto refiner_for = [&](SeedKind k) -> const PathRefiner& {
+    const bool search = k == SeedKind::kSearch || k == SeedKind::kSearchGreedy;
+    return search && search_refiner ? *search_refiner : refiner;
+  };
   if (std::string e = options.Validate(); !e.empty())
     throw std::invalid_argument("PortfolioOptions: " + e);
   if (ranks.empty()) throw std::invalid_argument("RunPortfolio: no seeds");
@@ -212,7 +220,7 @@ PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedK
 
   // rank 0 alone, then the rest on the pool; a worker skips ranks above the
   // best success so far (they could not win)
-  outcomes[0] = RunSeed(refiner, ranks[0], given, left());
+  outcomes[0] = RunSeed(refiner_for(ranks[0]), ranks[0], given, left());
   std::atomic<int> best(outcomes[0].attempt.status == SolverStatus::kConverged ? 0 : R);
   if (best.load() == R && R > 1) {
     std::atomic<int> next(1);
@@ -225,7 +233,7 @@ PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedK
         if (r > best.load() || left() <= 0) continue;
         Outcome o;
         try {
-          o = RunSeed(refiner, ranks[r], given, left());
+          o = RunSeed(refiner_for(ranks[r]), ranks[r], given, left());
         } catch (...) {
           const std::lock_guard<std::mutex> lock(error_mutex);
           if (!error) error = std::current_exception();

@@ -161,6 +161,42 @@ TEST(PathRefiner, ConvergedPlansKeepTheRequiredClearanceAtTheSamples) {
   EXPECT_LT(r.solver.history.back().max_hard_value, 0);
 }
 
+TEST(RefineOptions, CollisionScaleMustBePositive) {
+  RefineOptions o;
+  EXPECT_EQ(o.Validate(), "");
+  o.collision_scale_per_width = 0;
+  EXPECT_NE(o.Validate().find("collision_scale_per_width"), std::string::npos);
+  o.collision_scale_per_width = NAN;
+  EXPECT_NE(o.Validate().find("collision_scale_per_width"), std::string::npos);
+}
+
+// The search seeds go to the search refiner: with one that cannot refine
+// (no iterations), the search seeds fail and the others still converge;
+// a search refiner of another basis is refused.
+TEST(SeedPortfolio, SearchSeedsUseTheSearchRefiner) {
+  Scenario s = Car();
+  s.goal << 8, 0, 0, 0;
+  const PathRefiner refiner(s);
+  Scenario stopped = s;
+  stopped.planner.max_iterations = 0;
+  stopped.planner.tolerance = 1e-12;  // not converged at iteration 0 either
+  const PathRefiner search_refiner(stopped);
+  PortfolioOptions o;
+  o.threads = 1;
+  const std::vector<SeedKind> ranks = {SeedKind::kSearchGreedy, SeedKind::kForwardBack,
+                                       SeedKind::kZero};
+  const PortfolioResult with = RunPortfolio(refiner, ranks, nullptr, o, &search_refiner);
+  const PortfolioResult without = RunPortfolio(refiner, ranks, nullptr, o);
+  EXPECT_EQ(without.seed, "search-greedy");
+  ASSERT_FALSE(with.attempts.empty());
+  EXPECT_NE(with.attempts[0].status, SolverStatus::kConverged);
+  EXPECT_EQ(with.attempts[0].iterations, 0);
+  Scenario other = s;
+  other.planner.harmonics = s.planner.harmonics + 1;
+  const PathRefiner wrong(other);
+  EXPECT_THROW(RunPortfolio(refiner, ranks, nullptr, o, &wrong), std::invalid_argument);
+}
+
 TEST(SeedPortfolio, RanksPutTheGivenGuessFirst) {
   Scenario s = Car();
   std::vector<SeedKind> r = SeedRanks(s, false);

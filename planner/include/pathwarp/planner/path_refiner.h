@@ -35,6 +35,13 @@ struct RefineOptions {
   // a limit is sampled between the path points where the dense check finds
   // it beyond this share of the tolerance
   double exchange_limit_share = 0.5;
+  // collision depths enter the exterior penalty in units of this many
+  // tractor widths. Wide (1): deep penetrations of a rough guess (a trailer
+  // half through a wall) stay out of the penalty's flat, saturated part.
+  // Narrow (0.1, the search seeds'): a near-feasible seed's last centimetres
+  // of clearance keep a steep penalty, where a wide scale leaves its slope
+  // nearly flat and Newton creeps (docs/method.md)
+  double collision_scale_per_width = 1.0;
 
   std::string Validate() const;
 };

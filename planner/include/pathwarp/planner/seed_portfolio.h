@@ -57,8 +57,16 @@ struct PortfolioResult {
 std::vector<SeedKind> SeedRanks(const Scenario& scenario, bool given);
 
 // Runs the portfolio of `ranks` on `refiner`. `given` is the kGiven seed.
+// `search_refiner`, when not null, refines the search seeds (kSearch,
+// kSearchGreedy) instead: the same scenario with the narrow collision scale
+// that suits their near-feasible paths (RefineOptions); it must integrate
+// with the same basis and path points as `refiner`.
 PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedKind>& ranks,
-                             const Eigen::VectorXd* given, const PortfolioOptions& options);
+                             const Eigen::VectorXd* given, const PortfolioOptions& options,
+                             const PathRefiner* search_refiner = nullptr);
+
+// The collision scale of the search seeds' refiner (RefineOptions).
+constexpr double kSearchSeedCollisionScale = 0.1;
 
 }  // namespace pathwarp
 
