@@ -7,7 +7,9 @@
 #include <cmath>
 #include <string>
 
+#include "pathwarp/planner/dense_check.h"
 #include "pathwarp/planner/plan_scenario.h"
+#include "pathwarp/planner/vehicle_model.h"
 #include "pathwarp/tools/plan_chain.h"
 #include "pathwarp/tools/plan_io.h"
 #include "pathwarp/tools/scenario_loader.h"
@@ -35,6 +37,26 @@ INSTANTIATE_TEST_SUITE_P(Paper, DockingScenario,
                          ::testing::Values("tt-dock-free", "tt-dock-limits", "tt-dock-collision",
                                            "stt-dock-limits", "stt-dock-collision",
                                            "car-parallel-park", "tt2-turn", "tt-dock-mesh"));
+
+// Issue 10, item 5: the steerable-trailer docking converges whatever +-10 %
+// of its guess's speed, every time (the planner is deterministic), and the
+// plan keeps the obstacles at a distance in the exact dense check.
+TEST(DockingScenario, SteerableTrailerGuessSpeedPerturbedTenPercentConverges) {
+  for (const double factor : {0.9, 1.1}) {
+    Scenario s = LoadScenario(Path("stt-dock-collision"));
+    ASSERT_FALSE(s.planner.initial_guess.segments.empty());
+    for (GuessSegment& g : s.planner.initial_guess.segments) g.speed *= factor;
+    const Plan plan = PlanScenario(s);
+    EXPECT_EQ(plan.summary.status, SolverStatus::kConverged)
+        << "speed x" << factor << ": " << plan.summary.message;
+    Eigen::VectorXd lambda(plan.coefficients.size());
+    for (int i = 0; i < plan.coefficients.rows(); ++i)
+      lambda.segment(i * plan.coefficients.cols(), plan.coefficients.cols()) =
+          plan.coefficients.row(i).transpose();
+    const DenseCheckResult d = DenseCheck(s, TractorTrailerModel(s.vehicle), lambda, 10);
+    EXPECT_EQ(d.max_penetration, 0) << "speed x" << factor << ": " << d.worst;
+  }
+}
 
 // Independent integration of the paper's closed-form one-trailer model
 // (paper-notes section 5) from the coefficients in plan.json.
