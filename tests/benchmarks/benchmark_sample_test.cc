@@ -7,12 +7,14 @@
 //     every scenario, a converged plan is within tolerance in the dense check,
 //     and every converged plan replays in MuJoCo with the tracking controller
 //     with zero collisions.
-// kRequireSolved (below) also requires every sample problem to be solved
-// (converged, dense check within tolerance, zero penetration): off until the
-// global search of issue 10 lands (with today's zero default guess about one
-// problem in three is solved).
+// Every sample problem must also be solved (converged, dense check within
+// tolerance, zero penetration) and its replay feasible: every check of the
+// report passes (tracking, slip, collisions, limits). The sample size is
+// PATHWARP_BENCHMARK_SAMPLE problems per family (default 3; 34 is the whole
+// benchmark, a measurement of minutes rather than a test).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <iostream>
 #include <set>
 #include <string>
@@ -32,12 +34,13 @@
 namespace pathwarp::bench {
 namespace {
 
-// issue 10: switch to true when `initial_guess: auto` is the default
-constexpr bool kRequireSolved = false;
-
 constexpr uint64_t kSeed = 1;
 constexpr int kBenchmarkPerFamily = 34;  // as tools/bench.sh runs it
-constexpr int kSamplePerFamily = 3;
+int SamplePerFamily() {
+  const char* v = std::getenv("PATHWARP_BENCHMARK_SAMPLE");
+  const int n = v ? std::atoi(v) : 3;
+  return n >= 1 && n <= kBenchmarkPerFamily ? n : 3;
+}
 
 bool SameScenario(const Scenario& a, const Scenario& b) {
   if (a.name != b.name || a.start != b.start || a.goal != b.goal ||
@@ -99,18 +102,16 @@ TEST(ProblemGenerator, EveryBenchmarkProblemIsValid) {
 
 class BenchmarkSample : public ::testing::TestWithParam<std::string> {};
 
-// the first kSamplePerFamily problems of the family
+// the first SamplePerFamily() problems of the family
 TEST_P(BenchmarkSample, PlansAndConvergedPlansReplayWithoutCollision) {
   int solved = 0;
-  for (int index = 0; index < kSamplePerFamily; ++index) {
+  for (int index = 0; index < SamplePerFamily(); ++index) {
     const GeneratedProblem p = GenerateProblem(kSeed, GetParam(), index);
     const Scenario& s = p.scenario;
     SCOPED_TRACE(s.name);
     const SolveOutcome o = SolveProblem(s);
     ASSERT_EQ(o.invalid, "") << "the planner rejected a generated scenario";
-    if (kRequireSolved) {
-      EXPECT_TRUE(o.solved) << o.verdict << ": " << o.plan.summary.message;
-    }
+    EXPECT_TRUE(o.solved) << o.verdict << ": " << o.plan.summary.message;
     // the benchmark's verdict agrees with the planner's own summary
     if (o.plan.summary.status == SolverStatus::kConverged) {
       EXPECT_LE(o.plan.summary.end_point_error, s.planner.tolerance);
@@ -133,6 +134,7 @@ TEST_P(BenchmarkSample, PlansAndConvergedPlansReplayWithoutCollision) {
     EXPECT_TRUE(warnings.empty()) << "MuJoCo warning: " << warnings.front();
     EXPECT_TRUE(r.completed) << r.warnings;
     EXPECT_EQ(r.collisions.count, 0) << r.Verdict();
+    EXPECT_TRUE(r.feasible) << r.Verdict();
     std::cout << s.name << ": replay " << r.Verdict() << ", " << r.collisions.count
               << " collisions\n";
 #endif
