@@ -115,6 +115,14 @@ std::vector<std::string> TemporaryFiles(const fs::path& dir) {
   return found;
 }
 
+// plans tt-dock-free into `dir` (a second), its output in `log_dir`
+void PlanFreeDock(const fs::path& log_dir, const fs::path& dir) {
+  const pid_t pid = Start({"plan", kScenarios + "tt-dock-free.yaml", "-o", dir.string()}, log_dir);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << Slurp(log_dir / "stderr.txt");
+}
+
 // a solve of seconds (about 7 s, Release build): many path points and
 // harmonics, an unreachable tolerance
 constexpr const char* kSlowScenario =
@@ -168,13 +176,8 @@ TEST(Interrupt, BatchStopsOnSigtermKeepingWhatWasComplete) {
 TEST(Interrupt, ValidateStopsOnSigtermAndWritesNoValidation) {
   testing::TempDir tmp;
   const fs::path dir = tmp.path() / "plan";
-  {
-    const pid_t pid =
-        Start({"plan", kScenarios + "tt-dock-free.yaml", "-o", dir.string()}, tmp.path());
-    int status = 0;
-    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << Slurp(tmp.path() / "stderr.txt");
-  }
+  PlanFreeDock(tmp.path(), dir);
+  if (HasFatalFailure()) return;
   // 1000 samples: minutes of work; signalled after a second
   const fs::path out = tmp.path() / "validation";
   const pid_t pid = Start({"validate", (dir / "plan.json").string(), "--samples", "1000", "-j", "2",
@@ -195,13 +198,8 @@ TEST(Interrupt, ValidateStopsOnSigtermAndWritesNoValidation) {
 TEST(Interrupt, VideoRenderStopsOnSigintAndRemovesThePartialVideo) {
   testing::TempDir tmp;
   const fs::path dir = tmp.path() / "plan";
-  {
-    const pid_t pid =
-        Start({"plan", kScenarios + "tt-dock-free.yaml", "-o", dir.string()}, tmp.path());
-    int status = 0;
-    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << Slurp(tmp.path() / "stderr.txt");
-  }
+  PlanFreeDock(tmp.path(), dir);
+  if (HasFatalFailure()) return;
   const fs::path video = tmp.path() / "video" / "replay.mp4";
   const pid_t pid = Start({"replay", (dir / "plan.json").string(), "--no-open-loop", "--video",
                            video.string(), "--size", "1280x720"},
