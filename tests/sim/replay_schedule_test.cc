@@ -14,37 +14,24 @@
 #include "pathwarp/sim/wheel_commands.h"
 #include "pathwarp/tools/scenario_loader.h"
 #include "sim/mujoco_fixture.h"
+#include "sim/test_plans.h"
 
 namespace pathwarp {
 namespace {
 
 using ReplayScheduleTest = ::pathwarp::testing::MuJoCoTest;
 
-// the paper's docking vehicle with no limits or obstacles
-Scenario PaperVehicle() {
-  Scenario s = LoadScenario(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/tt-dock-free.yaml");
-  s.obstacles.clear();
-  s.limits = Limits();
-  return s;
-}
-
 // forward and back (a cusp at t = 1/2): speed a sin 2 pi t, steering rate
 // c cos 2 pi t
 Plan ForwardBackPlan(const Scenario& s, double a, double c) {
-  Plan p;
-  p.scenario = s.name;
-  p.units = s.units;
-  p.state_names = StateNames(s.vehicle);
-  p.input_names = InputNames(s.vehicle);
-  p.harmonics = 2;
-  p.coefficients = Eigen::MatrixXd::Zero(s.vehicle.num_inputs(), 5);
+  Plan p = testing::TwoHarmonicPlan(s);
   p.coefficients(0, 2) = a;
   p.coefficients(1, 1) = c;
   return p;
 }
 
 TEST_F(ReplayScheduleTest, ReferenceRespectsTheLimits) {
-  Scenario s = PaperVehicle();
+  Scenario s = testing::PaperVehicle();
   const VehicleLayout layout = MakeVehicleLayout(s);
   const WheelCommandMap map(layout);
   const double mpu = layout.meters_per_unit;
@@ -89,7 +76,7 @@ TEST_F(ReplayScheduleTest, ReferenceRespectsTheLimits) {
 }
 
 TEST_F(ReplayScheduleTest, ReplayUsesTheSchedule) {
-  Scenario s = PaperVehicle();
+  Scenario s = testing::PaperVehicle();
   const Plan plan = ForwardBackPlan(s, 100, 0.5);
   const ReplayReport constant = Replay(s, plan);
   EXPECT_EQ(constant.schedule, "constant");

@@ -18,6 +18,7 @@
 #include "pathwarp/tools/plan_chain.h"
 #include "pathwarp/tools/scenario_loader.h"
 #include "sim/mujoco_fixture.h"
+#include "sim/test_plans.h"
 
 namespace pathwarp {
 namespace {
@@ -30,23 +31,9 @@ std::string ScenarioPath(const std::string& name) {
   return std::string(PATHWARP_SOURCE_DIR) + "/scenarios/" + name + ".yaml";
 }
 
-// the paper's docking vehicle (tt-dock-free.yaml) with no limits or obstacles
-Scenario PaperVehicle() {
-  Scenario s = LoadScenario(ScenarioPath("tt-dock-free"));
-  s.obstacles.clear();
-  s.limits = Limits();
-  return s;
-}
-
 // a rest-to-rest plan: speed a (1 - cos 2 pi t), steering rate c sin 2 pi t
 Plan SmoothPlan(const Scenario& s, double a, double c) {
-  Plan p;
-  p.scenario = s.name;
-  p.units = s.units;
-  p.state_names = StateNames(s.vehicle);
-  p.input_names = InputNames(s.vehicle);
-  p.harmonics = 2;
-  p.coefficients = Eigen::MatrixXd::Zero(s.vehicle.num_inputs(), 5);
+  Plan p = testing::TwoHarmonicPlan(s);
   p.coefficients(0, 0) = a;
   p.coefficients(0, 1) = -a;
   p.coefficients(1, 2) = c;
@@ -105,7 +92,7 @@ void ExpectTracksBetterThanOpenLoop(const ReplayReport& r, double factor = 0.3) 
 
 // a steerable-trailer version of the paper's vehicle
 Scenario SteerableTrailerVehicle() {
-  Scenario s = PaperVehicle();
+  Scenario s = testing::PaperVehicle();
   s.vehicle.trailers[0].steerable = true;
   s.start = Eigen::VectorXd::Zero(s.vehicle.num_states());
   s.goal = s.start;
@@ -115,7 +102,7 @@ Scenario SteerableTrailerVehicle() {
 // ---------------------------------------------------------------- commands
 
 TEST(WheelCommands, InnerAndOuterWheelsOfAKnownTurn) {
-  const Scenario s = PaperVehicle();
+  const Scenario s = testing::PaperVehicle();
   const VehicleLayout layout = MakeVehicleLayout(s);
   const WheelCommandMap map(layout);
   WheelCommandData data = map.CreateData();
@@ -190,7 +177,7 @@ TEST(WheelCommands, SteerableTrailerWheelsShareOneCentre) {
 // ---------------------------------------------------------------- replays
 
 TEST_F(ReplayTest, StraightLineTracksClosely) {
-  const Scenario s = PaperVehicle();
+  const Scenario s = testing::PaperVehicle();
   const ReplayReport r = Replay(s, SmoothPlan(s, 60, 0));
   Print("straight", r);
   EXPECT_TRUE(r.feasible) << r.Verdict();
@@ -207,7 +194,7 @@ TEST_F(ReplayTest, StraightLineTracksClosely) {
 }
 
 TEST_F(ReplayTest, GentleTurnTracksClosely) {
-  const Scenario s = PaperVehicle();
+  const Scenario s = testing::PaperVehicle();
   ReplayRecording rec;
   const ReplayReport r = Replay(s, SmoothPlan(s, 100, 0.6), {}, &rec);
   Print("turn", r);
@@ -289,7 +276,7 @@ TEST_F(ReplayTest, InconsistentCommandsAreCaughtBySlip) {
 }
 
 TEST_F(ReplayTest, PlanMustFitTheScenario) {
-  const Scenario s = PaperVehicle();
+  const Scenario s = testing::PaperVehicle();
   Plan plan = SmoothPlan(s, 60, 0);
   plan.units = LengthUnit::kMeter;
   EXPECT_THROW(Replay(s, plan), std::invalid_argument);
