@@ -56,13 +56,19 @@ void BM_ModelGeneration(benchmark::State& state) {
 }
 BENCHMARK(BM_ModelGeneration)->Unit(benchmark::kMillisecond);
 
+// the measured replay: tracking controller, no open-loop comparison
+ReplayOptions TrackingOptions(double timestep) {
+  ReplayOptions options;
+  options.controller = "tracking";
+  options.timestep = timestep;
+  options.compare_open_loop = false;
+  return options;
+}
+
 // state.range(0): timestep in microseconds
 void BM_ReplayDocking(benchmark::State& state) {
   const Docking& d = GetDocking();
-  ReplayOptions options;
-  options.controller = "tracking";
-  options.timestep = state.range(0) * 1e-6;
-  options.compare_open_loop = false;
+  const ReplayOptions options = TrackingOptions(state.range(0) * 1e-6);
   ReplayReport report;
   double simulated = 0, stepping = 0, cpu = 0;
   for (auto _ : state) {
@@ -128,10 +134,7 @@ BENCHMARK(BM_BareSteps)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_ReplayProfile(benchmark::State& state) {
   const Docking& d = GetDocking();
-  ReplayOptions options;
-  options.controller = "tracking";
-  options.timestep = 0.002;
-  options.compare_open_loop = false;
+  ReplayOptions options = TrackingOptions(0.002);
   options.profile = true;
   mjcb_time = SteadySeconds;
   ReplayReport report;
@@ -176,10 +179,7 @@ int CountingFilter(const mjModel* m, mjData* d, int g1, int g2) {
 
 void BM_ReplayContactPairs(benchmark::State& state) {
   const Docking& d = GetDocking();
-  ReplayOptions options;
-  options.controller = "tracking";
-  options.timestep = 0.002;
-  options.compare_open_loop = false;
+  ReplayOptions options = TrackingOptions(0.002);
   InstallContactFilter();
   const mjfConFilt filter = mjcb_contactfilter;
   mjcb_contactfilter = CountingFilter;
