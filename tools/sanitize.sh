@@ -4,7 +4,8 @@
 # libFuzzer's instrumentation into build-sanitize/ (RelWithDebInfo), then the
 # tests run there: by default every label but regression, install and
 # open-problem (a test of a known, documented problem: none at present),
-# which includes `fuzz` (each fuzz target for PATHWARP_FUZZ_SECONDS, 25 s).
+# which includes `fuzz` (each fuzz target for a fixed number of inputs from
+# a fixed seed, about 25 s each; tests/fuzz/CMakeLists.txt).
 # Extra arguments go to ctest instead of the default label selection
 # (e.g. -L fuzz, or -L planner). The Python module is not built here: a
 # sanitized extension cannot load into Debian's unsanitized interpreter

@@ -49,6 +49,11 @@ std::string DenseFinding(const DenseCheckResult& d, double clearance) {
     return d.worst + (d.max_penetration > 0 ? " overlapping by " : " violated by ") +
            FormatNumber(d.max_violation) + " at t = " + FormatNumber(d.worst_time);
   }
+  if (d.max_clearance_shortfall <= 0 && d.min_clearance_bound < 0) {
+    return d.bound_body + " possibly overlapping between samples (clearance bound " +
+           FormatNumber(d.min_clearance_bound) + " at t = " + FormatNumber(d.bound_time) +
+           " with " + std::to_string(d.finest_factor) + " samples per path interval)";
+  }
   return d.shortfall_body + " closer than the required clearance " + FormatNumber(clearance) +
          " by " + FormatNumber(d.max_clearance_shortfall) +
          " at t = " + FormatNumber(d.shortfall_time);
@@ -171,20 +176,31 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) 
   out.dense =
       DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold, clearance);
   auto dense_ok = [&] {
-    return out.dense.max_penetration <= 0 && out.dense.max_clearance_shortfall <= 0 &&
+    return out.dense.CollisionFree() && out.dense.max_clearance_shortfall <= 0 &&
            out.dense.max_limit_excursion <= tol;
   };
   if (out.solver.status == SolverStatus::kConverged && !dense_ok() &&
       options_.exchange_rounds > 0) {
-    const PathIntegrator fine(model_, s.planner.harmonics, s.planner.path_points,
-                              options_.dense_factor);
-    std::unique_ptr<PathProblem> problem = MakeProblem(fine);
+    // the exchange problem integrates on the grid of the samples it must
+    // meet (its step k is the dense sample k); the grid only grows finer
+    // (a finer pass of the certificate), and the samples follow it
+    int grid = 0;
+    std::unique_ptr<PathIntegrator> fine;
+    std::unique_ptr<PathProblem> problem;
     std::vector<int> samples;
     int iterations = out.solver.iterations;
     std::vector<IterationRecord> history = out.solver.history;
     for (int round = 0; round < options_.exchange_rounds; ++round) {
+      const int found_grid = out.dense.finest_factor;
+      if (found_grid > grid) {
+        for (int& k : samples) k *= found_grid / std::max(grid, 1);
+        grid = found_grid;
+        fine = std::make_unique<PathIntegrator>(model_, s.planner.harmonics, s.planner.path_points,
+                                                grid);
+        problem = MakeProblem(*fine);
+      }
       for (int k : violating)
-        if (k > 0) samples.push_back(k);
+        if (k > 0) samples.push_back(k * (grid / found_grid));
       problem->SetExtraSamples(samples);
       samples = problem->extra_samples();
       ++out.exchange_rounds;

@@ -391,4 +391,14 @@ double PenetrationDepth(const Polygon& convex_a, const Polygon& convex_b) {
   return std::isfinite(depth) ? depth : 0;
 }
 
+double ConvexSeparation(const Polygon& convex_a, const Polygon& convex_b) {
+  if (convex_a.empty() || convex_b.empty()) return std::numeric_limits<double>::infinity();
+  const double depth = PenetrationDepth(convex_a, convex_b);
+  if (depth > 0) return -depth;
+  double d = std::numeric_limits<double>::infinity();
+  for (const Vector2d& v : convex_a) d = std::min(d, std::abs(SignedDistance(convex_b, v)));
+  for (const Vector2d& v : convex_b) d = std::min(d, std::abs(SignedDistance(convex_a, v)));
+  return d;
+}
+
 }  // namespace pathwarp

@@ -95,7 +95,7 @@ double Length(const Scenario& s, const Eigen::MatrixXd& coefficients) {
 
 bool DenseFeasible(const Scenario& s, const Eigen::MatrixXd& coefficients) {
   const DenseCheckResult d = DenseCheck(s, TractorTrailerModel(s.vehicle), Stacked(coefficients));
-  return d.max_penetration <= 0 && d.max_limit_excursion <= s.planner.tolerance;
+  return d.CollisionFree() && d.max_limit_excursion <= s.planner.tolerance;
 }
 
 // the schedule's limits of the benchmark where the scenario has none

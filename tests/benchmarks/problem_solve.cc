@@ -46,7 +46,7 @@ SolveOutcome SolveProblem(const Scenario& scenario) {
   const bool converged = out.plan.summary.status == SolverStatus::kConverged;
   if (!converged) {
     out.verdict = SolverStatusName(out.plan.summary.status);
-  } else if (out.dense.max_penetration > 0) {
+  } else if (!out.dense.CollisionFree()) {
     out.verdict = "penetration";
   } else if (out.dense.max_violation > scenario.planner.tolerance) {
     out.verdict = "dense";

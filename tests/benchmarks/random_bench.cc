@@ -35,7 +35,8 @@ struct Record {
   std::string family, name, verdict, message, seed, attempts;
   int index = 0, iterations = 0, search_expansions = 0;
   double search_ms = 0;
-  double time_ms = 0, cpu_ms = 0, end_point_error = 0, max_violation = 0, max_penetration = 0;
+  double time_ms = 0, cpu_ms = 0, end_point_error = 0, max_violation = 0, max_penetration = 0,
+         min_clearance_bound = 0;
   bool solved = false;
 };
 
@@ -131,6 +132,7 @@ nlohmann::json Json(const std::vector<Record>& records, uint64_t seed, int per_f
                         {"end_point_error", r.end_point_error},
                         {"max_violation", r.max_violation},
                         {"max_penetration", r.max_penetration},
+                        {"min_clearance_bound", r.min_clearance_bound},
                         {"seed", r.seed},
                         {"attempts", r.attempts},
                         {"search_ms", r.search_ms},
@@ -235,6 +237,8 @@ int main(int argc, char** argv) {
         r.end_point_error = o.plan.summary.end_point_error;
         r.max_violation = o.dense.max_violation;
         r.max_penetration = o.dense.max_penetration;
+        r.min_clearance_bound =
+            std::isfinite(o.dense.min_clearance_bound) ? o.dense.min_clearance_bound : 0.0;
         r.message = o.plan.summary.message;
         r.seed = o.plan.seed;
         r.search_ms = o.plan.search.time_ms;

@@ -1,15 +1,21 @@
 # libFuzzer targets (PATHWARP_BUILD_FUZZERS, clang): the readers of
 # scenarios, plans and baselines, and mesh import (OBJ, STL, PLY) with the
 # footprint. Seeds: tests/fuzz/corpus/<target>/. CTest label `fuzz` runs
-# each target for PATHWARP_FUZZ_SECONDS (new inputs go to the build folder,
-# never into the committed seeds; a crash is written there as crash-*).
+# each target for a fixed number of inputs from a fixed seed
+# (PATHWARP_FUZZ_SEED): the same inputs on every machine, so that CI's
+# verdict is the one measured here, about 25 s each on a loaded 2-core
+# machine, with PATHWARP_FUZZ_SECONDS as a cap on slower ones. The long,
+# randomly seeded runs that look for new crashes are tools/fuzz_long.sh's
+# (docs/reliability.md). New inputs go to the build folder, never into the
+# committed seeds; a crash is written there as crash-*.
 # Inputs are at most 4 KiB (-max_len): enough for every format's structure,
 # small enough for thousands of executions a second (docs/reliability.md).
-set(PATHWARP_FUZZ_SECONDS 25 CACHE STRING "Seconds per fuzz target in the CTest label fuzz")
+set(PATHWARP_FUZZ_SECONDS 60 CACHE STRING "Most seconds per fuzz target in the CTest label fuzz")
+set(PATHWARP_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the CTest label fuzz")
 set(PATHWARP_FUZZ_MAX_LEN 4096 CACHE STRING "Largest fuzz input (bytes), libFuzzer -max_len")
 
-# pathwarp_add_fuzzer(name source lib corpus [libFuzzer flags...])
-function(pathwarp_add_fuzzer name source lib corpus)
+# pathwarp_add_fuzzer(name source lib corpus runs [libFuzzer flags...])
+function(pathwarp_add_fuzzer name source lib corpus runs)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${lib})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
@@ -23,7 +29,8 @@ function(pathwarp_add_fuzzer name source lib corpus)
     set(dict_args -dict=${CMAKE_CURRENT_SOURCE_DIR}/${corpus}.dict)
   endif()
   add_test(NAME ${name}
-    COMMAND ${name} -max_total_time=${PATHWARP_FUZZ_SECONDS} -timeout=20 -rss_limit_mb=2560
+    COMMAND ${name} -seed=${PATHWARP_FUZZ_SEED} -runs=${runs}
+            -max_total_time=${PATHWARP_FUZZ_SECONDS} -timeout=20 -rss_limit_mb=2560
             -max_len=${PATHWARP_FUZZ_MAX_LEN} -print_final_stats=1 -artifact_prefix=${work}/ ${dict_args}
             ${ARGN}
             ${work}/corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
@@ -32,19 +39,27 @@ function(pathwarp_add_fuzzer name source lib corpus)
     "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tools/sanitizers/lsan.supp;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endfunction()
 
-pathwarp_add_fuzzer(fuzz_scenario fuzz_scenario.cc pathwarp::tools scenario)
-pathwarp_add_fuzzer(fuzz_plan_json fuzz_plan_json.cc pathwarp::tools plan_json)
-pathwarp_add_fuzzer(fuzz_baseline_json fuzz_baseline_json.cc pathwarp::tools baseline_json)
+# runs: inputs per target, about 25 s each with the whole suite running
+# beside it on 2 cores (10 s measured: scenario 20 000, plan_json 50 000,
+# baseline_json 59 000, mesh_obj 650, mesh_stl 28 000, mesh_ply 38 000)
+pathwarp_add_fuzzer(fuzz_scenario fuzz_scenario.cc pathwarp::tools scenario 50000)
+pathwarp_add_fuzzer(fuzz_plan_json fuzz_plan_json.cc pathwarp::tools plan_json 120000)
+pathwarp_add_fuzzer(fuzz_baseline_json fuzz_baseline_json.cc pathwarp::tools baseline_json 140000)
 if(PATHWARP_BUILD_SIM)
   foreach(format obj stl ply)
     # assimp's STL reader leaks on malformed files (suppressed,
     # tools/sanitizers/lsan.supp): libFuzzer's leak check after every such
     # input scanned the heap for a suppressed leak, 75 % of the target's time
     set(flags)
+    set(runs 90000)
     if(format STREQUAL "stl")
       set(flags -detect_leaks=0)
+      set(runs 70000)
+    elseif(format STREQUAL "obj")
+      set(runs 1600)
     endif()
-    pathwarp_add_fuzzer(fuzz_mesh_${format} fuzz_mesh.cc pathwarp::sim mesh_${format} ${flags})
+    pathwarp_add_fuzzer(fuzz_mesh_${format} fuzz_mesh.cc pathwarp::sim mesh_${format} ${runs}
+                        ${flags})
     target_compile_definitions(fuzz_mesh_${format} PRIVATE
       PATHWARP_FUZZ_MESH_EXTENSION=".${format}")
   endforeach()

@@ -157,5 +157,41 @@ TEST(DenseCheckBetweenPoints, ThinObstacleBetweenPathPointsIsFoundOnlyByTheDense
   EXPECT_NE(plan.attempts[0].status, SolverStatus::kConverged);
 }
 
+// The same thin wall with the dense check on the path points alone (factor
+// 1): the samples miss it, but the certificate cannot clear the 100 in
+// intervals and samples them again, finer, until the overlap is found.
+TEST(DenseCheckBetweenPoints, TheCertificateFindsTheWallTheSamplesMiss) {
+  Scenario s = Car(4, 11);
+  s.collision_points = 16;
+  s.planner.rest_to_rest = false;
+  s.obstacles = {{{560, -30}, {562, -30}, {562, 30}, {560, 30}}};
+  const TractorTrailerModel model(s.vehicle);
+  const int M = 2 * s.planner.harmonics + 1;
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(M * model.num_inputs());
+  lambda[0] = 1000;
+  std::vector<int> violating;
+  const DenseCheckResult r = DenseCheck(s, model, lambda, 1, &violating);
+  EXPECT_GT(r.max_penetration, 1.0);
+  EXPECT_FALSE(r.CollisionFree());
+  EXPECT_GT(r.finest_factor, 1);
+  EXPECT_LT(r.min_clearance_bound, 0);
+  // reported on the finest grid, around the times the body spans the wall
+  // (axle from x = 523 to 573: t from 0.523 to 0.573)
+  ASSERT_FALSE(violating.empty());
+  for (int j : violating) {
+    const double t = static_cast<double>(j) / (r.finest_factor * 10);
+    EXPECT_GE(t, 0.5) << j;
+    EXPECT_LE(t, 0.6) << j;
+  }
+
+  // moved 5 in beside the lane the same samples certify a clearance
+  s.obstacles = {{{560, 16}, {562, 16}, {562, 40}, {560, 40}}};
+  const DenseCheckResult beside = DenseCheck(s, model, lambda, 1, &violating);
+  EXPECT_TRUE(beside.CollisionFree()) << beside.min_clearance_bound;
+  EXPECT_TRUE(violating.empty());
+  EXPECT_GT(beside.min_clearance_bound, 0);
+  EXPECT_LE(beside.min_clearance_bound, 5.0 + 1e-9);
+}
+
 }  // namespace
 }  // namespace pathwarp

@@ -1,10 +1,17 @@
 // Verification of a plan between its path points: the same controls are
 // integrated at `factor` times as many points, and every limit and the exact
 // body rectangles against the exact obstacle polygons are checked at each.
+// Between those samples the check certifies the clearance: the distance of a
+// body to an obstacle is 1-Lipschitz in the body's motion, so over an
+// interval whose body points move at most M the clearance stays above
+// (c_j + c_j+1 - M) / 2 (c_j, c_j+1 at its ends). Where that bound is not
+// positive the interval is sampled again on grids 2, 4, 8, ... times finer,
+// until it is or the sample budget ends.
 #ifndef PATHWARP_PLANNER_DENSE_CHECK_H_
 #define PATHWARP_PLANNER_DENSE_CHECK_H_
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,17 +33,40 @@ struct DenseCheckResult {
   std::string shortfall_body;  // e.g. "tractor x obstacles[4]"
   double worst_time = 0;       // normalized time of the worst violation
   std::string worst;           // e.g. "steering", "jackknife1", "trailer1 x obstacles[0]"
+
+  // The certificate between samples: a lower bound on the distance of every
+  // body to every obstacle over the whole path, in continuous time (negative
+  // where an overlap was measured or could not be excluded); +infinity when
+  // obstacles are not checked.
+  double min_clearance_bound = std::numeric_limits<double>::infinity();
+  double bound_time = 0;       // normalized time of the interval with the least bound
+  std::string bound_body;      // e.g. "trailer1 x obstacles[2]"
+  int finest_factor = 0;       // samples per path interval of the finest pass run
+  double max_step_motion = 0;  // largest motion of a body point between two samples
+                               // of the first pass (M above)
+  // no overlap at any sample, and none possible between them
+  bool CollisionFree() const { return max_penetration <= 0 && min_clearance_bound >= 0; }
 };
+
+// Finer passes of the certificate, each twice as fine as the one before: as
+// many as keep a pass within kMaxDenseSamples samples (for the default 101
+// path points and factor 10: 4 passes, 160 samples per path interval), and
+// at most kMaxDenseRefinements.
+constexpr int kMaxDenseRefinements = 12;
+constexpr int kMaxDenseSamples = 20000;
 
 // lambda (m (2K+1)) in the PathIntegrator layout. Obstacles are checked
 // through their convex decomposition, and only when the scenario has
 // collision_points > 0 (with 0 the planner ignores them: they are scenery
 // for the replay).
-// When `violating` is not null it receives the indices k of the dense
-// samples (time k / (factor (N - 1))) where a body overlaps an obstacle or a
-// limit is exceeded by more than `limit_threshold` (radians): the times at
-// which the exchange method adds constraint samples (with `clearance` > 0,
-// also where a body comes closer than that to an obstacle).
+// When `violating` is not null it receives the indices k of the samples
+// (time k / (finest_factor (N - 1)): on the grid of the finest pass run)
+// where a body overlaps an obstacle or a limit is exceeded by more than
+// `limit_threshold` (radians): the times at which the exchange method adds
+// constraint samples. With `clearance` > 0, also where a body comes closer
+// than that to an obstacle (judged on the first grid); and both ends of each
+// interval the certificate could not clear on the finest grid. Sorted, no
+// duplicates.
 DenseCheckResult DenseCheck(const Scenario& scenario, const TractorTrailerModel& model,
                             const Eigen::VectorXd& lambda, int factor = 10,
                             std::vector<int>* violating = nullptr, double limit_threshold = 0,

@@ -96,6 +96,12 @@ bool PolygonsIntersect(const Polygon& a, const Polygon& b);
 // ConvexDecomposition is a lower bound on the depth into the whole obstacle.
 double PenetrationDepth(const Polygon& convex_a, const Polygon& convex_b);
 
+// Signed distance between two convex polygons: the Euclidean distance
+// between them when they are disjoint (attained between a vertex of one and
+// an edge of the other), minus the PenetrationDepth when they overlap, 0 when
+// they touch. No allocation.
+double ConvexSeparation(const Polygon& convex_a, const Polygon& convex_b);
+
 }  // namespace pathwarp
 
 #endif  // PATHWARP_PLANNER_POLYGON_H_
