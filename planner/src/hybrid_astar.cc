@@ -154,6 +154,9 @@ HybridAStar::HybridAStar(const Scenario& scenario, const TractorTrailerModel& mo
   region.max().array() += pad;
   ObstacleGridOptions go;
   go.resolution = std::max(width_ / 4, std::sqrt(region.volume() / 2.5e5));
+  // grid corners at multiples of the resolution (symmetric about the origin)
+  region.min() = (region.min().array() / go.resolution).floor() * go.resolution;
+  region.max() = (region.max().array() / go.resolution).ceil() * go.resolution;
   grid_ = ObstacleGrid(collide ? s.obstacles : std::vector<Polygon>{}, region, go);
   // heuristic around the obstacles: the tractor's axle midpoint stays half a
   // width from every obstacle (less the grid's own error)
@@ -292,14 +295,20 @@ bool HybridAStar::AtGoal(const Eigen::Ref<const Eigen::VectorXd>& x, double* err
 }
 
 std::uint64_t HybridAStar::Key(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  // cells and angle bins centred on the origin (round, not floor): a
+  // problem mirrored in y, or given in other units, gets the same lattice
   const TractorTrailerModel& m = *model_;
-  const double bin = kTwoPi / options_.heading_bins;
-  std::uint64_t h = Mix(0, static_cast<std::int64_t>(std::floor(x[0] / cell_)));
-  h = Mix(h, static_cast<std::int64_t>(std::floor(x[1] / cell_)));
-  h = Mix(h, static_cast<std::int64_t>(std::floor((Wrap(x[m.heading_index(0)]) + M_PI) / bin)));
+  const int bins = options_.heading_bins;
+  const double bin = kTwoPi / bins;
+  auto angle_bin = [&](double a) {
+    const long b = std::lround(Wrap(a) / bin) % bins;
+    return static_cast<std::int64_t>(b < 0 ? b + bins : b);
+  };
+  std::uint64_t h = Mix(0, std::llround(x[0] / cell_));
+  h = Mix(h, std::llround(x[1] / cell_));
+  h = Mix(h, angle_bin(x[m.heading_index(0)]));
   for (int k = 1; k <= m.num_trailers(); ++k) {
-    h = Mix(h, static_cast<std::int64_t>(std::floor(
-                   (Wrap(x[m.heading_index(k - 1)] - x[m.heading_index(k)]) + M_PI) / bin)));
+    h = Mix(h, angle_bin(x[m.heading_index(k - 1)] - x[m.heading_index(k)]));
     if (m.trailer_steering_index(k) >= 0)
       h = Mix(h, std::lround(x[m.trailer_steering_index(k)] * 1000));
   }
@@ -354,8 +363,12 @@ HybridAStarResult HybridAStar::Search() {
     while (table_node_[i] != 0 && table_key_[i] != key) i = (i + 1) & table_mask_;
     return i;
   };
+  // costs on a grid of 1e-9 tractor widths, equal costs to the node made
+  // first: the order of expansion does not depend on the unit's rounding
+  const double quantum = 1e-9 * width_;
+  auto quantize = [&](double c) { return std::round(c / quantum) * quantum; };
   auto push = [&](double f, int node) {
-    heap_.push_back({-f, node});
+    heap_.push_back({-quantize(f), -node});
     std::push_heap(heap_.begin(), heap_.end());
   };
   auto finish = [&](const std::string& message) {
@@ -396,7 +409,7 @@ HybridAStarResult HybridAStar::Search() {
   bool budget = false, timeout = false;
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end());
-    const int node = heap_.back().second;
+    const int node = -heap_.back().second;
     heap_.pop_back();
     if (node_closed_[node]) continue;
     node_closed_[node] = 1;
@@ -432,6 +445,7 @@ HybridAStarResult HybridAStar::Search() {
         if (q.direction != p.direction) g += switch_cost;
         if (q.steering_index != p.steering_index) g += change_cost;
       }
+      g = quantize(g);
       const std::uint64_t key = Key(child_);
       const std::uint64_t slot = find_slot(key);
       int target = table_node_[slot] - 1;

@@ -107,7 +107,9 @@ std::string Table(const std::vector<Record>& records, const std::vector<std::str
   }
   out << Row("**total**", all);
   out << "\nSolved: status converged, and the exact dense check (10 times the path points) "
-         "finds max violation <= tolerance and zero penetration. Times: wall and CPU time "
+         "finds max violation <= tolerance, zero penetration at its samples and a positive "
+         "clearance bound between them (`DenseCheckResult::CollisionFree`). Times: wall and CPU "
+         "time "
          "of `PlanScenario` (set-up, Newton, dense check, sampling) over all problems, solved or "
          "not, one problem at a time (95th percentile: nearest rank); CPU time is the measure on "
          "a shared machine. "

@@ -1,12 +1,12 @@
 // The same problem in inches and in metres, and mirrored (y -> -y), gets
 // the same verdict with no initial guess (issue 10, item 4): every length the
 // planner uses follows the vehicle's size, so the units do not change the
-// method, and every converged plan is free of overlap in the dense check.
-// Not yet met (reported on issue 10): iteration counts within 2. Measured
-// 6 (inch), 29 (metre), 7 (mirrored) at bb71187 (17, 12, 8 before the path
-// fit): the search's lattice breaks ties in a fixed order and rounds
-// differently in other units, so mirrored and rescaled problems can get
-// different searched paths and so different seeds.
+// method, and every converged plan is free of overlap in the dense check;
+// the iteration counts agree within 2. Before the search's lattice was
+// centred on the origin, with its costs on a grid of 1e-9 widths and ties to
+// the node made first (2026-12-19), they were 6 (inch), 29 (metre) and 7
+// (mirrored): rounding in other units and floor() bins changed the searched
+// path. Now 3, 3 and 1; the metric search expands the same nodes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -86,6 +86,13 @@ TEST(ScaleAndMirror, InchesMetresAndMirroredAgree) {
   std::printf("iterations: inch %d, metre %d, mirrored %d; seeds %s, %s, %s\n",
               a.summary.iterations, b.summary.iterations, c.summary.iterations, a.seed.c_str(),
               b.seed.c_str(), c.seed.c_str());
+  EXPECT_LE(std::abs(a.summary.iterations - b.summary.iterations), 2);
+  EXPECT_LE(std::abs(a.summary.iterations - c.summary.iterations), 2);
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.seed, c.seed);
+  // the same search in either unit
+  EXPECT_EQ(a.search.expansions, b.search.expansions);
+  EXPECT_NEAR(b.search.length, 0.0254 * a.search.length, 1e-6 * b.search.length);
 }
 
 }  // namespace

@@ -41,8 +41,10 @@ std::string Slurp(const fs::path& path) {
   return ss.str();
 }
 
-// pathwarp with `args`, stdout and stderr to files in `dir`
-pid_t Start(const std::vector<std::string>& args, const fs::path& dir) {
+// pathwarp with `args`, stdout and stderr to files in `dir`; with
+// `signals_blocked`, started with SIGINT and SIGTERM blocked
+pid_t Start(const std::vector<std::string>& args, const fs::path& dir,
+            bool signals_blocked = false) {
   std::vector<std::string> argv_strings = {std::string(PATHWARP_BINARY_DIR) + "/bin/pathwarp"};
   argv_strings.insert(argv_strings.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -54,8 +56,19 @@ pid_t Start(const std::vector<std::string>& args, const fs::path& dir) {
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&actions, 2, (dir / "stderr.txt").c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  if (signals_blocked) {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    posix_spawnattr_setsigmask(&attributes, &set);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
+  }
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &actions, &attributes, argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   EXPECT_EQ(rc, 0) << "cannot start " << argv[0];
   return rc == 0 ? pid : -1;
@@ -192,6 +205,42 @@ TEST(Interrupt, ValidateStopsOnSigtermAndWritesNoValidation) {
   EXPECT_EQ(s.code, 143) << Slurp(tmp.path() / "stderr.txt");
   EXPECT_LT(Clock::now() - sent, std::chrono::seconds(10)) << "stops promptly";
   EXPECT_FALSE(fs::exists(out / "validation.json"));
+  EXPECT_TRUE(TemporaryFiles(tmp.path()).empty());
+}
+
+// A signal sent while the command starts (here: before it can have a
+// handler, since it starts with the signals blocked, as `pathwarp` blocks
+// them across its exec into pathwarp-full) waits and is handled as soon as
+// the handlers are installed: exit 143, nothing written. Were it left
+// blocked, the validation would run its minutes and the test would fail
+// after 60 s.
+TEST(Interrupt, SignalWhileTheFullToolStartsIsHandled) {
+  testing::TempDir tmp;
+  const fs::path dir = tmp.path() / "plan";
+  PlanFreeDock(tmp.path(), dir);
+  if (HasFatalFailure()) return;
+  const fs::path out = tmp.path() / "validation";
+  const pid_t pid = Start({"validate", (dir / "plan.json").string(), "--samples", "1000", "-j", "2",
+                           "-o", out.string()},
+                          tmp.path(), /*signals_blocked=*/true);
+  ASSERT_GT(pid, 0);
+  const Stopped s = Signal(pid, SIGTERM);
+  EXPECT_EQ(s.code, 143) << Slurp(tmp.path() / "stderr.txt");
+  EXPECT_FALSE(fs::exists(out / "validation.json"));
+  EXPECT_TRUE(TemporaryFiles(tmp.path()).empty());
+}
+
+// The same for `pathwarp plan`, which the light front end runs itself.
+TEST(Interrupt, SignalWhilePlanStartsIsHandled) {
+  testing::TempDir tmp;
+  const std::string scenario = tmp.Write("slow.yaml", kSlowScenario);
+  const fs::path out = tmp.path() / "out";
+  const pid_t pid = Start({"plan", scenario, "-o", out.string()}, tmp.path(),
+                          /*signals_blocked=*/true);
+  ASSERT_GT(pid, 0);
+  const Stopped s = Signal(pid, SIGINT);
+  EXPECT_EQ(s.code, 130) << Slurp(tmp.path() / "stderr.txt");
+  EXPECT_FALSE(fs::exists(out / "plan.json"));
   EXPECT_TRUE(TemporaryFiles(tmp.path()).empty());
 }
 

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <sstream>
 #include <string>
 
+#include "pathwarp/planner/dense_check.h"
 #include "pathwarp/planner/solver.h"
+#include "pathwarp/planner/vehicle_model.h"
 #include "pathwarp/tools/input_error.h"
 #include "tools/car_scenario.h"
 #include "tools/temp_dir.h"
@@ -76,6 +79,58 @@ TEST(PlanChainTest, BadFileInTheChainNamesThatFile) {
   const std::string message = ChainError(path);
   EXPECT_EQ(message.rfind(base + ":", 0), 0u) << message;
   EXPECT_NE(message.find("planner.initial_guess[0].until"), std::string::npos) << message;
+}
+
+// The shipped scenario NAME with its initial guess replaced by `guess`.
+std::string WithGuess(const std::string& name, const std::string& guess) {
+  std::istringstream in(
+      testing::ReadAll(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/" + name + ".yaml"));
+  std::string out, line;
+  bool in_guess = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("  initial_guess:", 0) == 0) {
+      out += "  initial_guess: " + guess + "\n";
+      in_guess = true;
+      continue;
+    }
+    if (in_guess && line.rfind("    - ", 0) == 0) continue;
+    in_guess = false;
+    out += line + "\n";
+  }
+  return out;
+}
+
+// The paper's chain (section 5): the collision case started from the
+// limits case's result, for the tractor-trailer and the steerable trailer.
+// The plan converges, and is certified free of overlap between its samples.
+void ExpectPaperChainConverges(const std::string& limits, const std::string& collision) {
+  TempDir dir;
+  dir.Write(limits + ".yaml",
+            testing::ReadAll(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/" + limits + ".yaml"));
+  const std::string path =
+      dir.Write(collision + ".yaml", WithGuess(collision, "{from: " + limits + "}"));
+  Scenario scenario;
+  const Plan plan = PlanScenarioFile(path, &scenario);
+  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
+  std::printf("%s from %s: seed %s, %d iterations\n", collision.c_str(), limits.c_str(),
+              plan.seed.c_str(), plan.summary.iterations);
+  ASSERT_FALSE(plan.attempts.empty());
+  EXPECT_EQ(plan.attempts[0].seed, "from:" + limits);  // the limits result was tried first
+  std::printf("  first attempt: %s\n", plan.attempts[0].message.c_str());
+  const Eigen::MatrixXd& c = plan.coefficients;
+  Eigen::VectorXd lambda(c.size());
+  for (int i = 0; i < c.rows(); ++i) lambda.segment(i * c.cols(), c.cols()) = c.row(i).transpose();
+  const DenseCheckResult d = DenseCheck(scenario, TractorTrailerModel(scenario.vehicle), lambda);
+  EXPECT_TRUE(d.CollisionFree()) << d.worst << " / bound " << d.min_clearance_bound;
+  EXPECT_LE(d.max_limit_excursion, scenario.planner.tolerance);
+}
+
+TEST(PlanChainTest, PaperChainTractorTrailer) {
+  ExpectPaperChainConverges("tt-dock-limits", "tt-dock-collision");
+}
+
+TEST(PlanChainTest, PaperChainSteerableTrailer) {
+  ExpectPaperChainConverges("stt-dock-limits", "stt-dock-collision");
 }
 
 }  // namespace

@@ -31,6 +31,9 @@ constexpr const char* kFullHelp =
   const std::string full =
       ((ec ? std::filesystem::path(argv[0]) : self).parent_path() / "pathwarp-full").string();
   argv[0] = const_cast<char*>(full.c_str());
+  // a SIGINT/SIGTERM from here until pathwarp-full installs its handlers
+  // waits for them (exit 130/143 there) instead of killing the process
+  pathwarp::BlockInterruptSignals();
   ::execv(full.c_str(), argv);
   std::cerr << "pathwarp: cannot run " << full << ": " << std::strerror(errno) << "\n";
   std::exit(pathwarp::cli::kExitInternal);

@@ -1,5 +1,6 @@
 #include "pathwarp/output_file.h"
 
+#include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -43,6 +44,20 @@ void InstallInterruptHandlers() {
   action.sa_handler = HandleInterrupt;
   sigfillset(&action.sa_mask);  // no second signal inside the handler
   for (int signal_number : {SIGINT, SIGTERM}) ::sigaction(signal_number, &action, nullptr);
+  // a signal that waited (blocked across an exec) is delivered here
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  ::pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+}
+
+void BlockInterruptSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  ::pthread_sigmask(SIG_BLOCK, &set, nullptr);
 }
 
 TemporaryFileGuard::TemporaryFileGuard(const std::string& path) {

@@ -23,10 +23,18 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Installs the SIGINT and SIGTERM handlers described above (idempotent).
-// Without it, the signals keep their default action (temporary files may
-// then be left behind).
+// Installs the SIGINT and SIGTERM handlers described above (idempotent),
+// then unblocks the two signals: one that arrived while they were blocked
+// (BlockInterruptSignals before an exec, or a parent that started the process
+// with them blocked) is handled now, with exit code 130 or 143. Without it,
+// the signals keep their default action (temporary files may then be left
+// behind).
 void InstallInterruptHandlers();
+
+// Blocks SIGINT and SIGTERM in the calling thread; the mask survives execv,
+// so a signal sent while the next program starts stays pending until its
+// InstallInterruptHandlers instead of killing it by the default action.
+void BlockInterruptSignals();
 
 // Registers `path` as a temporary file to remove on interruption, for the
 // guard's lifetime. Best effort: at most 256 files are registered at once
