@@ -1,5 +1,6 @@
 #include "pathwarp/planner/format_number.h"
 
+#include <cstdio>
 #include <sstream>
 
 namespace pathwarp {
@@ -8,6 +9,12 @@ std::string FormatNumber(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
+}
+
+std::string FormatNumber(double v, const char* format) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, v);
+  return buffer;
 }
 
 }  // namespace pathwarp

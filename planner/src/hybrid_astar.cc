@@ -11,6 +11,7 @@
 
 #include "pathwarp/planner/body_geometry.h"
 #include "pathwarp/planner/format_number.h"
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/polygon.h"
 #include "pathwarp/planner/reeds_shepp.h"
 
@@ -18,9 +19,6 @@ namespace pathwarp {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kTwoPi = 2 * M_PI;
-
-double Wrap(double a) { return std::remainder(a, kTwoPi); }
 
 std::uint64_t Mix(std::uint64_t h, std::int64_t v) {
   // splitmix64 step over the running hash and the next field
@@ -36,7 +34,7 @@ std::uint64_t Mix(std::uint64_t h, std::int64_t v) {
 double SteeringLimit(const Scenario& s) {
   if (s.limits.steering) return *s.limits.steering;
   if (s.vehicle.tractor.max_steering > 0) return s.vehicle.tractor.max_steering;
-  return 35.0 * M_PI / 180.0;
+  return 35.0 * kPi / 180.0;
 }
 
 }  // namespace
@@ -98,7 +96,7 @@ HybridAStar::HybridAStar(const Scenario& scenario, const TractorTrailerModel& mo
   jackknife_max_ = s.limits.jackknife ? *s.limits.jackknife - options_.limit_backoff : 0;
   trailer_steering_max_ = s.limits.trailer_steering
                               ? *s.limits.trailer_steering - options_.limit_backoff
-                              : 30.0 * M_PI / 180.0;
+                              : 30.0 * kPi / 180.0;
 
   // primitives: both directions x steering values x trailer wheel angles
   const int half = options_.steering_values / 2;
@@ -203,7 +201,7 @@ bool HybridAStar::StateValid(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   const TractorTrailerModel& m = *model_;
   if (jackknife_max_ > 0) {
     for (int k = 1; k <= m.num_trailers(); ++k) {
-      if (std::abs(Wrap(x[m.heading_index(k - 1)] - x[m.heading_index(k)])) > jackknife_max_)
+      if (std::abs(WrapAngle(x[m.heading_index(k - 1)] - x[m.heading_index(k)])) > jackknife_max_)
         return false;
     }
   }
@@ -285,7 +283,7 @@ bool HybridAStar::AtGoal(const Eigen::Ref<const Eigen::VectorXd>& x, double* err
   const double dp = (x.head<2>() - g.head<2>()).norm();
   double da = 0;
   for (int b = 0; b < m.num_bodies(); ++b)
-    da = std::max(da, std::abs(Wrap(x[m.heading_index(b)] - g[m.heading_index(b)])));
+    da = std::max(da, std::abs(WrapAngle(x[m.heading_index(b)] - g[m.heading_index(b)])));
   for (int k = 1; k <= m.num_trailers(); ++k) {
     const int i = m.trailer_steering_index(k);
     if (i >= 0) da = std::max(da, std::abs(x[i] - g[i]));
@@ -301,7 +299,7 @@ std::uint64_t HybridAStar::Key(const Eigen::Ref<const Eigen::VectorXd>& x) const
   const int bins = options_.heading_bins;
   const double bin = kTwoPi / bins;
   auto angle_bin = [&](double a) {
-    const long b = std::lround(Wrap(a) / bin) % bins;
+    const long b = std::lround(WrapAngle(a) / bin) % bins;
     return static_cast<std::int64_t>(b < 0 ? b + bins : b);
   };
   std::uint64_t h = Mix(0, std::llround(x[0] / cell_));

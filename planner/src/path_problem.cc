@@ -4,13 +4,14 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "pathwarp/planner/math_util.h"
+
 namespace pathwarp {
 
 double WrappedDifference(const KinematicModel& model, int i, double x, double y) {
   double d = x - y;
   if (model.IsPeriodic(i)) {
-    constexpr double kTwoPi = 2 * std::numbers::pi;
-    d = std::remainder(d, kTwoPi);  // in [-pi, pi]
+    d = WrapAngle(d);  // in [-pi, pi]
   }
   return d;
 }

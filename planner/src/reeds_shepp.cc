@@ -26,10 +26,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "pathwarp/planner/math_util.h"
+
 namespace pathwarp {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kHalfPi = 0.5 * kPi;
 // segments shorter than this (unit radius) are dropped from a path
 constexpr double kZeroLength = 1e-12;
@@ -46,7 +47,6 @@ constexpr Type kS = Type::kStraight;
 constexpr Type kR = Type::kRight;
 
 // angle wrapped to [-pi, pi]
-double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 
 // The lengths of one base word (unit radius), written into l[0..n-1];
 // false when the goal is out of the word's reach or the lengths do not have
@@ -63,7 +63,7 @@ bool SolveLSL(double x, double y, double phi, double sphi, double cphi, double* 
   const double t = std::atan2(cy, cx);
   l[0] = t;
   l[1] = std::hypot(cx, cy);
-  l[2] = Wrap(phi - t);
+  l[2] = WrapAngle(phi - t);
   return NonNegative(l[0]) && NonNegative(l[2]);  // L+ S+ L+
 }
 
@@ -74,10 +74,10 @@ bool SolveLSR(double x, double y, double phi, double sphi, double cphi, double* 
   const double d2 = cx * cx + cy * cy;
   if (d2 < 4.0) return false;
   const double u = std::sqrt(d2 - 4.0);
-  const double t = Wrap(std::atan2(cy, cx) + std::atan2(2.0, u));
+  const double t = WrapAngle(std::atan2(cy, cx) + std::atan2(2.0, u));
   l[0] = t;
   l[1] = u;
-  l[2] = Wrap(t - phi);
+  l[2] = WrapAngle(t - phi);
   return NonNegative(l[0]) && NonNegative(l[2]);  // L+ S+ R+
 }
 
@@ -88,10 +88,10 @@ bool SolveLRL(double x, double y, double phi, double sphi, double cphi, double* 
   const double d = std::hypot(cx, cy);
   if (d > 4.0) return false;
   const double u = -2.0 * std::asin(0.25 * d);
-  const double t = Wrap(std::atan2(cy, cx) + 0.5 * u + kPi);
+  const double t = WrapAngle(std::atan2(cy, cx) + 0.5 * u + kPi);
   l[0] = t;
   l[1] = u;
-  l[2] = Wrap(phi - t + u);
+  l[2] = WrapAngle(phi - t + u);
   return NonNegative(l[0]);  // L+ R- L+ or L+ R- L-
 }
 
@@ -102,11 +102,11 @@ bool SolveLRLRa(double x, double y, double phi, double sphi, double cphi, double
   const double cos_u = 0.25 * (std::hypot(cx, cy) + 2.0);
   if (cos_u > 1.0) return false;
   const double u = std::acos(cos_u);
-  const double t = Wrap(std::atan2(cy, cx) + u + kHalfPi);
+  const double t = WrapAngle(std::atan2(cy, cx) + u + kHalfPi);
   l[0] = t;
   l[1] = u;
   l[2] = -u;
-  l[3] = Wrap(t - 2.0 * u - phi);
+  l[3] = WrapAngle(t - 2.0 * u - phi);
   return NonNegative(l[0]) && NonPositive(l[3]);  // L+ R+ L- R-
 }
 
@@ -118,11 +118,11 @@ bool SolveLRLRb(double x, double y, double phi, double sphi, double cphi, double
   if (cos_u > 1.0 || cos_u < -1.0) return false;
   const double u = -std::acos(cos_u);
   const double sin_u = -std::sqrt(std::max(0.0, 1.0 - cos_u * cos_u));  // u in [-pi, 0]
-  const double t = Wrap(std::atan2(cy, cx) + kHalfPi - std::atan2(sin_u, 2.0 - cos_u));
+  const double t = WrapAngle(std::atan2(cy, cx) + kHalfPi - std::atan2(sin_u, 2.0 - cos_u));
   l[0] = t;
   l[1] = u;
   l[2] = u;
-  l[3] = Wrap(t - phi);
+  l[3] = WrapAngle(t - phi);
   return NonNegative(l[0]) && NonNegative(l[3]);  // L+ R- L- R+
 }
 
@@ -133,22 +133,22 @@ bool SolveLRSL(double x, double y, double phi, double sphi, double cphi, double*
   const double d2 = cx * cx + cy * cy;
   if (d2 < 4.0) return false;
   const double r = std::sqrt(d2 - 4.0);
-  const double t = Wrap(std::atan2(cy, cx) + std::atan2(r, -2.0));
+  const double t = WrapAngle(std::atan2(cy, cx) + std::atan2(r, -2.0));
   l[0] = t;
   l[1] = -kHalfPi;
   l[2] = 2.0 - r;
-  l[3] = Wrap(phi - t - kHalfPi);
+  l[3] = WrapAngle(phi - t - kHalfPi);
   return NonNegative(l[0]) && NonPositive(l[2]) && NonPositive(l[3]);  // L+ R- S- L-
 }
 
 // CCSC: L t, R -pi/2, S u, R v. c = (2 - u) (sin t, -cos t).
 bool SolveLRSR(double x, double y, double phi, double sphi, double cphi, double* l) {
   const double cx = x + sphi, cy = y - 1.0 - cphi;
-  const double t = Wrap(std::atan2(cy, cx) + kHalfPi);
+  const double t = WrapAngle(std::atan2(cy, cx) + kHalfPi);
   l[0] = t;
   l[1] = -kHalfPi;
   l[2] = 2.0 - std::hypot(cx, cy);
-  l[3] = Wrap(t + kHalfPi - phi);
+  l[3] = WrapAngle(t + kHalfPi - phi);
   return NonNegative(l[0]) && NonPositive(l[2]) && NonPositive(l[3]);  // L+ R- S- R-
 }
 
@@ -158,12 +158,12 @@ bool SolveLRSLR(double x, double y, double phi, double sphi, double cphi, double
   const double d2 = cx * cx + cy * cy;
   if (d2 < 4.0) return false;
   const double r = std::sqrt(d2 - 4.0);
-  const double t = Wrap(std::atan2(cy, cx) + std::atan2(r, -2.0));
+  const double t = WrapAngle(std::atan2(cy, cx) + std::atan2(r, -2.0));
   l[0] = t;
   l[1] = -kHalfPi;
   l[2] = 4.0 - r;
   l[3] = -kHalfPi;
-  l[4] = Wrap(t - phi);
+  l[4] = WrapAngle(t - phi);
   return NonNegative(l[0]) && NonPositive(l[2]) && NonNegative(l[4]);  // L+ R- S- L- R+
 }
 
@@ -252,7 +252,7 @@ void Normalize(const Pose2& from, const Pose2& to, double radius, double* x, dou
   const double c = std::cos(from.heading), s = std::sin(from.heading);
   *x = c * dx + s * dy;
   *y = -s * dx + c * dy;
-  *phi = Wrap(to.heading - from.heading);
+  *phi = WrapAngle(to.heading - from.heading);
 }
 
 // world units; zero-length segments dropped, neighbours of the same type and

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <string>
 
+#include "pathwarp/planner/math_util.h"
+
 namespace pathwarp {
 namespace {
 
-constexpr double kDeg = 180 / 3.14159265358979323846;
+constexpr double kDeg = kDegPerRad;
 
 }  // namespace
 

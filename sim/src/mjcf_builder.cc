@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/polygon.h"
 #include "pathwarp/sim/mesh_footprint.h"
 #include "pathwarp/sim/mesh_import.h"
@@ -20,7 +21,6 @@
 namespace pathwarp {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // largest steering joint range: short of a wheel turned sideways
 constexpr double kMaxSteerRange = 0.5 * kPi - 0.01;
 

@@ -9,10 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/math_util.h"
+
 namespace pathwarp {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kMinSize = 16;
 constexpr int kMaxSize = 4096;
 

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/sim/clearance_monitor.h"
 #include "pathwarp/sim/collision_monitor.h"
 #include "pathwarp/sim/frame_recorder.h"
@@ -26,10 +27,6 @@
 
 namespace pathwarp {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-double Wrap(double a) { return std::remainder(a, 2 * kPi); }
 
 bool Positive(const std::optional<double>& v) { return !v || (*v > 0 && std::isfinite(*v)); }
 
@@ -60,7 +57,7 @@ void CheckPlan(const Scenario& s, const Plan& plan, const TractorTrailerModel& m
   if (plan.states.rows() > 0 && plan.states.cols() == model.num_states()) {
     const Eigen::VectorXd x0 = plan.states.row(0).transpose();
     for (int i = 0; i < model.num_states(); ++i) {
-      const double diff = model.IsPeriodic(i) ? Wrap(x0[i] - s.start[i]) : x0[i] - s.start[i];
+      const double diff = model.IsPeriodic(i) ? WrapAngle(x0[i] - s.start[i]) : x0[i] - s.start[i];
       if (std::abs(diff) > 1e-6 * (1 + std::abs(s.start[i]))) {
         fail("the plan starts at state component " + std::to_string(i) + " = " +
              std::to_string(x0[i]) + ", the scenario at " + std::to_string(s.start[i]));

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/format_number.h"
 #include "pathwarp/sim/image_io.h"
 #include "pathwarp/sim/mujoco_model.h"
 #include "pathwarp/sim/render.h"
@@ -32,12 +33,6 @@ std::string Stem(const std::string& path) {
   const size_t dot = path.find_last_of('.');
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path;
   return path.substr(0, dot);
-}
-
-std::string Num(double v, const char* format = "%.2f") {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), format, v);
-  return buf;
 }
 
 // the model's name for body b of the vehicle (0: tractor), per mjcf_builder.h
@@ -135,9 +130,9 @@ void CheckOptions(const mjModel* m, const ReplayRecording& rec, const RenderOpti
   const double slack = 0.5 / (opt.fps > 0 ? opt.fps : std::max(rec.fps, 1.0));
   for (const double t : opt.snapshot_times_s) {
     if (!(t >= t0 - slack && t <= t1 + slack)) {
-      throw std::invalid_argument("render options: snapshot time " + Num(t, "%g") +
-                                  " s is outside the recording (" + Num(t0, "%g") + " to " +
-                                  Num(t1, "%g") + " s)");
+      throw std::invalid_argument("render options: snapshot time " + FormatNumber(t, "%g") +
+                                  " s is outside the recording (" + FormatNumber(t0, "%g") +
+                                  " to " + FormatNumber(t1, "%g") + " s)");
     }
   }
 }
@@ -192,8 +187,9 @@ class ReplayPainter {
           {scratch, b == 0 ? kDrivenTractor : kDrivenTrailer, 3.5, 0.012 + 0.001 * b});
     }
     overlay_.text_labels = "time\ntracking error\nverdict";
-    overlay_.text_values = Num(f.time_s) + " s\n" + Num(1000 * f.position_error_m, "%.1f") +
-                           " mm\n" + (rec_.verdict.empty() ? "-" : rec_.verdict);
+    overlay_.text_values = FormatNumber(f.time_s, "%.2f") + " s\n" +
+                           FormatNumber(1000 * f.position_error_m, "%.1f") + " mm\n" +
+                           (rec_.verdict.empty() ? "-" : rec_.verdict);
     return renderer_.Render(data_.get(), overlay_);
   }
 
@@ -378,7 +374,8 @@ bool RenderOptions::IsValid(std::string* error) const {
     return fail("multisamples: expected 0, 2, 4 or 8, got " + std::to_string(multisamples));
   }
   if (!(top_elevation_deg >= -90 && top_elevation_deg <= -10)) {
-    return fail("top_elevation_deg: expected -90..-10, got " + Num(top_elevation_deg, "%g"));
+    return fail("top_elevation_deg: expected -90..-10, got " +
+                FormatNumber(top_elevation_deg, "%g"));
   }
   for (const double t : snapshot_times_s) {
     if (!std::isfinite(t)) return fail("snapshot_times_s: expected finite times");
@@ -423,7 +420,7 @@ void RenderReplayVideo(const mjModel* m, const ReplayRecording& rec, const Rende
   std::vector<Still> stills;
   const std::string prefix = opt.snapshot_prefix.empty() ? Stem(mp4_path) : opt.snapshot_prefix;
   for (const double t : opt.snapshot_times_s) {
-    stills.push_back({prefix + "_t" + Num(t) + "s.png", painter.FrameAt(t), {}});
+    stills.push_back({prefix + "_t" + FormatNumber(t, "%.2f") + "s.png", painter.FrameAt(t), {}});
   }
   if (opt.final_still) {
     stills.push_back(

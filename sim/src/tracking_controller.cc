@@ -6,12 +6,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "pathwarp/planner/math_util.h"
+
 namespace pathwarp {
-namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-}  // namespace
+namespace {}  // namespace
 
 bool LqrWeights::IsValid(std::string* error) const {
   const std::pair<const char*, double> values[] = {{"position", position},
@@ -84,7 +82,7 @@ void TrackingController::Error(int k, const Eigen::VectorXd& x, Eigen::VectorXd*
   k = std::clamp(k, 0, ref_.num_steps());
   *e = x - ref_.states.col(k);
   for (int i = 0; i < e->size(); ++i) {
-    if (model_.IsPeriodic(i)) (*e)[i] = std::remainder((*e)[i], 2 * kPi);
+    if (model_.IsPeriodic(i)) (*e)[i] = WrapAngle((*e)[i]);
   }
 }
 

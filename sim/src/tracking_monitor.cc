@@ -4,13 +4,12 @@
 #include <cmath>
 #include <utility>
 
+#include "pathwarp/planner/math_util.h"
+
 namespace pathwarp {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = 180 / kPi;
-
-double Wrap(double a) { return std::remainder(a, 2 * kPi); }
+constexpr double kDeg = kDegPerRad;
 
 }  // namespace
 
@@ -35,7 +34,7 @@ void TrackingMonitor::Measure(const ReplayStep& step) {
     const double err = (p - p_ref).norm();
     f_.max_axle_position_error_m[b] = std::max(f_.max_axle_position_error_m[b], err);
     max_axle_error_ = std::max(max_axle_error_, err);
-    const double heading_err = std::abs(Wrap((*step.heading)[b] - heading_ref)) * kDeg;
+    const double heading_err = std::abs(WrapAngle((*step.heading)[b] - heading_ref)) * kDeg;
     if (b == 0) {
       position_error_ = err;
       f_.max_position_error_m = std::max(f_.max_position_error_m, err);
@@ -48,7 +47,7 @@ void TrackingMonitor::Measure(const ReplayStep& step) {
       const double hitch = d->qpos[ids.hitch_qpos[b - 1]];
       const double hitch_ref = x_ref[model.heading_index(b)] - x_ref[model.heading_index(b - 1)];
       f_.max_hitch_error_deg =
-          std::max(f_.max_hitch_error_deg, std::abs(Wrap(hitch - hitch_ref)) * kDeg);
+          std::max(f_.max_hitch_error_deg, std::abs(WrapAngle(hitch - hitch_ref)) * kDeg);
     }
   }
 }
@@ -67,13 +66,13 @@ void TrackingMonitor::Report(const ReplayStep& final_state, ReplayReport* report
     const mjtNum* R = d->xmat + 9 * ids.bodies[b];
     const double heading = std::atan2(R[3], R[0]);
     f_.final_axle_position_error_m.push_back((p - p_ref).norm());
-    f_.final_body_heading_error_deg.push_back(std::abs(Wrap(heading - heading_ref)) * kDeg);
+    f_.final_body_heading_error_deg.push_back(std::abs(WrapAngle(heading - heading_ref)) * kDeg);
     if (b == 0) {
       f_.final_position_error_m = f_.final_axle_position_error_m[0];
       f_.final_heading_error_deg = f_.final_body_heading_error_deg[0];
       if (goal_.size() == model.num_states()) {
         f_.goal_position_error_m = (p - goal_.head<2>()).norm();
-        f_.goal_heading_error_deg = std::abs(Wrap(heading - goal_[3])) * kDeg;
+        f_.goal_heading_error_deg = std::abs(WrapAngle(heading - goal_[3])) * kDeg;
       }
     }
   }

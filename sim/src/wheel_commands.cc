@@ -3,12 +3,10 @@
 #include <cmath>
 #include <vector>
 
+#include "pathwarp/planner/math_util.h"
+
 namespace pathwarp {
-namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-}  // namespace
+namespace {}  // namespace
 
 TractorTrailerModel SiModel(const VehicleLayout& layout) {
   std::vector<TractorTrailerModel::Trailer> trailers;

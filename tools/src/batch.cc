@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "pathwarp/planner/format_number.h"
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/plan_scenario.h"
 #include "pathwarp/planner/solver.h"
@@ -42,13 +43,6 @@ std::string Identity(const std::string& path) {
   std::error_code ec;
   const fs::path canonical = fs::weakly_canonical(path, ec);
   return ec ? fs::absolute(path).lexically_normal().string() : canonical.string();
-}
-
-std::string Format(double value, const char* format = "%.4g") {
-  if (!std::isfinite(value)) return std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
-  char buffer[48];
-  std::snprintf(buffer, sizeof(buffer), format, value);
-  return buffer;
 }
 
 Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
@@ -401,7 +395,7 @@ std::string BatchSummaryCsv(const std::vector<BatchRow>& rows) {
     for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
     return quoted + "\"";
   };
-  auto number = [](bool set, double v) { return set ? Format(v, "%.17g") : std::string(); };
+  auto number = [](bool set, double v) { return set ? FormatNumber(v, "%.17g") : std::string(); };
   std::ostringstream out;
   out << "file,scenario,status,iterations,solve_time_ms,end_point_error,max_violation,"
          "tracking_error_m,final_error_m,slip_mps,collisions,feasible,verdict,passed,error\n";
@@ -427,15 +421,15 @@ std::string BatchSummaryTable(const std::vector<BatchRow>& rows) {
     std::vector<std::string> c = {r.scenario, r.status};
     if (r.planned) {
       c.push_back(std::to_string(r.iterations));
-      c.push_back(Format(r.solve_time_ms, "%.1f"));
-      c.push_back(Format(r.end_point_error, "%.2g"));
-      c.push_back(Format(r.max_violation, "%.2g"));
+      c.push_back(FormatNumber(r.solve_time_ms, "%.1f"));
+      c.push_back(FormatNumber(r.end_point_error, "%.2g"));
+      c.push_back(FormatNumber(r.max_violation, "%.2g"));
     } else {
       c.insert(c.end(), 4, "-");
     }
     if (r.replayed) {
-      c.push_back(Format(1e3 * r.tracking_error_m, "%.3g"));
-      c.push_back(Format(1e3 * r.slip_mps, "%.3g"));
+      c.push_back(FormatNumber(1e3 * r.tracking_error_m, "%.3g"));
+      c.push_back(FormatNumber(1e3 * r.slip_mps, "%.3g"));
       c.push_back(std::to_string(r.collisions));
       c.push_back(r.verdict);
     } else {
@@ -542,7 +536,7 @@ BaselineComparison CompareWithBaseline(const Baseline& baseline,
     if (row.planned) {
       if (Worse(row.iterations, b.iterations, tol.iterations, &allowed)) {
         regress("iterations", std::to_string(b.iterations), std::to_string(row.iterations),
-                "<= " + Format(std::floor(allowed + 1e-9), "%.0f"));
+                "<= " + FormatNumber(std::floor(allowed + 1e-9), "%.0f"));
       } else if (Better(row.iterations, b.iterations, tol.iterations)) {
         improve("iterations", std::to_string(b.iterations), std::to_string(row.iterations));
       }
@@ -571,10 +565,12 @@ BaselineComparison CompareWithBaseline(const Baseline& baseline,
       };
       for (const Metric& m : metrics) {
         if (Worse(m.now, m.was, m.tol, &allowed)) {
-          regress(m.name, Format(m.was) + m.unit, Format(m.now) + m.unit,
-                  "<= " + Format(allowed) + m.unit);
+          regress(m.name, FormatNumber(m.was, "%.4g") + m.unit,
+                  FormatNumber(m.now, "%.4g") + m.unit,
+                  "<= " + FormatNumber(allowed, "%.4g") + m.unit);
         } else if (Better(m.now, m.was, m.tol)) {
-          improve(m.name, Format(m.was) + m.unit, Format(m.now) + m.unit);
+          improve(m.name, FormatNumber(m.was, "%.4g") + m.unit,
+                  FormatNumber(m.now, "%.4g") + m.unit);
         }
       }
       // the collision count: exactly the baseline's

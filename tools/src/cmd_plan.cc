@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.h"
+#include "pathwarp/planner/format_number.h"
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/planner/solver.h"
@@ -21,12 +22,6 @@ struct PlanOptions {
   std::string output_dir;  // empty: out/<scenario name>/
   bool figures = false;
 };
-
-std::string Format(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.3g", value);
-  return buffer;
-}
 
 int RunPlan(const PlanOptions& options) {
   Scenario scenario;
@@ -46,25 +41,28 @@ int RunPlan(const PlanOptions& options) {
   std::cout << scenario.name << ": " << SolverStatusName(s.status);
   if (!s.message.empty()) std::cout << " (" << s.message << ")";
   std::cout << "\n  " << s.iterations << (s.iterations == 1 ? " iteration, " : " iterations, ")
-            << Format(s.solve_time_ms) << " ms; end-point error " << Format(s.end_point_error)
-            << ", max violation " << Format(s.max_violation) << " (tolerance "
-            << Format(scenario.planner.tolerance) << ", " << LengthUnitName(scenario.units)
-            << " and rad)\n";
+            << FormatNumber(s.solve_time_ms, "%.3g") << " ms; end-point error "
+            << FormatNumber(s.end_point_error, "%.3g") << ", max violation "
+            << FormatNumber(s.max_violation, "%.3g") << " (tolerance "
+            << FormatNumber(scenario.planner.tolerance, "%.3g") << ", "
+            << LengthUnitName(scenario.units) << " and rad)\n";
   if (!plan.seed.empty()) {
     std::cout << "  seed " << plan.seed;
     if (plan.search.ran) {
       std::cout << "; search " << (plan.search.found ? "found a path" : "found nothing") << " ("
-                << plan.search.expansions << " nodes expanded, " << Format(plan.search.time_ms)
-                << " ms)";
+                << plan.search.expansions << " nodes expanded, "
+                << FormatNumber(plan.search.time_ms, "%.3g") << " ms)";
     }
     std::cout << "\n";
   }
   if (plan.optimization.ran) {
     const OptimizeSummary& o = plan.optimization;
-    std::cout << "  optimized: cost " << Format(o.before.cost) << " -> " << Format(o.after.cost)
-              << ", length " << Format(o.before.length) << " -> " << Format(o.after.length) << ", "
-              << o.accepted << " of " << o.iterations << " steps in " << Format(o.time_ms)
-              << " ms (" << o.message << ")\n";
+    std::cout << "  optimized: cost " << FormatNumber(o.before.cost, "%.3g") << " -> "
+              << FormatNumber(o.after.cost, "%.3g") << ", length "
+              << FormatNumber(o.before.length, "%.3g") << " -> "
+              << FormatNumber(o.after.length, "%.3g") << ", " << o.accepted << " of "
+              << o.iterations << " steps in " << FormatNumber(o.time_ms, "%.3g") << " ms ("
+              << o.message << ")\n";
   }
   std::cout << "  wrote " << json_path << " and " << csv_path << "\n";
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "pathwarp/planner/format_number.h"
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/tools/input_error.h"
@@ -48,12 +49,6 @@ struct ReplayCliOptions {
   std::optional<uint64_t> sample;
 };
 
-std::string Format(double value, const char* format = "%.3g") {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), format, value);
-  return buffer;
-}
-
 // the scenario the plan names, or the one given with --scenario
 Scenario LoadPlanScenario(const ReplayCliOptions& options, const Plan& plan) {
   if (!options.scenario.empty()) return LoadScenario(options.scenario);
@@ -72,22 +67,28 @@ Scenario LoadPlanScenario(const ReplayCliOptions& options, const Plan& plan) {
 
 #ifdef PATHWARP_HAVE_SIM
 void PrintSummary(const Scenario& scenario, const ReplayReport& r, const std::string& path) {
-  std::cout << scenario.name << " (" << r.controller << ", " << Format(1e3 * r.timestep_s)
-            << " ms step, " << Format(r.duration_s) << " s): " << r.Verdict() << "\n";
+  std::cout << scenario.name << " (" << r.controller << ", "
+            << FormatNumber(1e3 * r.timestep_s, "%.3g") << " ms step, "
+            << FormatNumber(r.duration_s, "%.3g") << " s): " << r.Verdict() << "\n";
   const TrackingFigures& t = r.tracking;
-  std::cout << "  rear-axle error max " << Format(1e3 * t.max_position_error_m) << " mm, final "
-            << Format(1e3 * t.final_position_error_m) << " mm; heading error final "
-            << Format(t.final_heading_error_deg) << " deg; slip "
-            << Format(1e3 * std::max(r.slip.max_lateral_mps, r.slip.max_longitudinal_mps))
+  std::cout << "  rear-axle error max " << FormatNumber(1e3 * t.max_position_error_m, "%.3g")
+            << " mm, final " << FormatNumber(1e3 * t.final_position_error_m, "%.3g")
+            << " mm; heading error final " << FormatNumber(t.final_heading_error_deg, "%.3g")
+            << " deg; slip "
+            << FormatNumber(1e3 * std::max(r.slip.max_lateral_mps, r.slip.max_longitudinal_mps),
+                            "%.3g")
             << " mm/s; " << r.collisions.count << " collisions; "
-            << Format(r.realtime_factor, "%.0f") << "x real time\n";
+            << FormatNumber(r.realtime_factor, "%.0f") << "x real time\n";
   if (r.open_loop) {
     std::cout << "  open loop: rear-axle error max "
-              << Format(1e3 * r.open_loop->tracking.max_position_error_m) << " mm, final "
-              << Format(1e3 * r.open_loop->tracking.final_position_error_m) << " mm\n";
+              << FormatNumber(1e3 * r.open_loop->tracking.max_position_error_m, "%.3g")
+              << " mm, final "
+              << FormatNumber(1e3 * r.open_loop->tracking.final_position_error_m, "%.3g")
+              << " mm\n";
   }
   for (const ReplayCheck* c : r.FailedChecks()) {
-    std::cout << "  failed " << c->name << ": " << Format(c->value) << " > " << Format(c->threshold)
+    std::cout << "  failed " << c->name << ": " << FormatNumber(c->value, "%.3g") << " > "
+              << FormatNumber(c->threshold, "%.3g")
               << (c->message.empty() ? "" : " (" + c->message + ")") << "\n";
   }
   std::cout << "  wrote " << path << "\n";

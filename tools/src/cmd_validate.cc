@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "pathwarp/planner/format_number.h"
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/tools/atomic_file.h"
@@ -48,12 +49,6 @@ struct MergeCliOptions {
   std::string output_dir;  // default: the first DIR's parent / merged
 };
 
-std::string Format(double value, const char* format = "%.3g") {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), format, value);
-  return buffer;
-}
-
 #ifdef PATHWARP_HAVE_SIM
 std::mutex warning_mutex;
 void WarningToStderr(const char* message) {
@@ -64,9 +59,9 @@ void WarningToStderr(const char* message) {
 void PrintSummary(const ValidationRun& run, const std::string& path) {
   const ValidationSummary s = Summarize(run);
   std::cout << run.scenario << ": " << s.successes << "/" << s.evaluated << " samples feasible, "
-            << "success " << Format(s.success_probability) << " (95 % interval "
-            << Format(s.interval_lo) << " .. " << Format(s.interval_hi) << "), required "
-            << Format(run.min_success)
+            << "success " << FormatNumber(s.success_probability, "%.3g") << " (95 % interval "
+            << FormatNumber(s.interval_lo, "%.3g") << " .. " << FormatNumber(s.interval_hi, "%.3g")
+            << "), required " << FormatNumber(run.min_success, "%.3g")
             << (run.shard  ? ""
                 : s.passed ? ": passed"
                            : ": FAILED")

@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "pathwarp/planner/body_geometry.h"
+#include "pathwarp/planner/format_number.h"
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/polygon.h"
 #include "pathwarp/planner/solver.h"
 #include "pathwarp/planner/vehicle_model.h"
@@ -27,8 +29,7 @@
 namespace pathwarp {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = 180.0 / kPi;
+constexpr double kDeg = kDegPerRad;
 
 constexpr FigureColor kStartColor{0.17, 0.63, 0.17};
 constexpr FigureColor kGoalColor{0.84, 0.11, 0.11};
@@ -180,11 +181,6 @@ std::string FormatTick(double value, double step) {
 }
 
 // a number for the title: 3 significant digits
-std::string FormatNumber(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.3g", value);
-  return buffer;
-}
 
 // ticks within [lo, hi]
 std::vector<double> Ticks(double lo, double hi, double step) {
@@ -381,8 +377,8 @@ std::string StatusLine(const Scenario& scenario, const Plan& plan) {
   const SolverSummary& s = plan.summary;
   return std::string(SolverStatusName(s.status)) + ", " + std::to_string(s.iterations) +
          (s.iterations == 1 ? " iteration" : " iterations") + ", end-point error " +
-         FormatNumber(s.end_point_error) + ", max violation " + FormatNumber(s.max_violation) +
-         " (" + LengthUnitName(scenario.units) + ")";
+         FormatNumber(s.end_point_error, "%.3g") + ", max violation " +
+         FormatNumber(s.max_violation, "%.3g") + " (" + LengthUnitName(scenario.units) + ")";
 }
 
 std::string ScenarioName(const Scenario& scenario, const Plan& plan) {
@@ -785,12 +781,6 @@ struct AngleSeries {
   std::optional<double> limit;  // degrees
   int limit_group = 0;          // series sharing a limit line: 0 steering, 1 jackknife, 2 trailer
 };
-
-// wraps an angle to (-pi, pi]
-double WrapAngle(double a) {
-  a = std::remainder(a, 2 * kPi);
-  return a <= -kPi ? a + 2 * kPi : a;
-}
 
 std::vector<AngleSeries> ComputeAngles(const Scenario& scenario, const Plan& plan) {
   const TractorTrailerModel model(scenario.vehicle);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/format_number.h"
 #include "pathwarp/tools/atomic_file.h"
 #include "pathwarp/tools/input_error.h"
 #include "pathwarp/tools/scenario_outputs.h"
@@ -56,11 +57,10 @@ std::string Escape(const std::string& text) {
   return out;
 }
 
+// as FormatNumber, with a dash for a missing (NaN) value
 std::string Format(double value, const char* format = "%.3g") {
   if (!std::isfinite(value)) return std::isnan(value) ? "&ndash;" : (value > 0 ? "inf" : "-inf");
-  char buffer[48];
-  std::snprintf(buffer, sizeof(buffer), format, value);
-  return buffer;
+  return FormatNumber(value, format);
 }
 
 std::string Base64(const std::string& bytes) {

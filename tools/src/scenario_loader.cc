@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/format_number.h"
 #include "pathwarp/planner/input_limits.h"
 #include "pathwarp/planner/plan_scenario.h"
 #ifdef PATHWARP_HAVE_SIM
@@ -55,16 +56,6 @@ std::string Describe(const YAML::Node& node) {
   double number = 0;
   const bool plain_number = node.Tag() != "!" && YAML::convert<double>::decode(node, number);
   return plain_number ? text : "\"" + text + "\"";
-}
-
-std::string FormatNumber(double value) {
-  std::string text = std::to_string(value);
-  // trim trailing zeros of the fixed notation
-  if (text.find('.') != std::string::npos) {
-    text.erase(text.find_last_not_of('0') + 1);
-    if (text.back() == '.') text.pop_back();
-  }
-  return text;
 }
 
 // a mapping node with its values by key, in file order checked for unknown
