@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pathwarp/planner/math_util.h"
+#include "pathwarp/sim/mujoco_model.h"
 
 namespace pathwarp {
 namespace {
@@ -133,7 +134,7 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* m, const RendererOptions& op
   // MuJoCo's context: the off-screen buffer sized to the image, with the
   // chosen multisampling and shadow-map size (set on a copy of the model, as
   // mjr_makeContext reads them from mjModel::vis)
-  mjModel* sized = mj_copyModel(nullptr, m);
+  const MjModelPtr sized(mj_copyModel(nullptr, m));
   if (!sized) throw std::runtime_error("OffscreenRenderer: cannot copy the model");
   sized->vis.global.offwidth = opt.width;
   sized->vis.global.offheight = opt.height;
@@ -143,8 +144,7 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* m, const RendererOptions& op
                         : opt.height >= 600 ? mjFONTSCALE_150
                                             : mjFONTSCALE_100;
   mjr_defaultContext(&s.con);
-  mjr_makeContext(sized, &s.con, fontscale);
-  mj_deleteModel(sized);
+  mjr_makeContext(sized.get(), &s.con, fontscale);
   s.have_context = true;
   mjr_setBuffer(mjFB_OFFSCREEN, &s.con);
   if (s.con.currentBuffer != mjFB_OFFSCREEN || s.con.offWidth != opt.width ||

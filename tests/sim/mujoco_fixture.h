@@ -6,8 +6,11 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "pathwarp/sim/mujoco_model.h"
 
 namespace pathwarp::testing {
 
@@ -15,18 +18,19 @@ class MuJoCoTest : public ::testing::Test {
  protected:
   void SetUp() override {
     Sink() = &warnings_;
-    mju_user_warning = [](const char* msg) {
+    hook_.emplace([](const char* msg) {
       if (Sink()) Sink()->push_back(msg);
-    };
+    });
   }
   void TearDown() override {
     for (const std::string& w : warnings_) ADD_FAILURE() << "MuJoCo warning: " << w;
-    mju_user_warning = nullptr;
+    hook_.reset();  // the hook found before the test
     Sink() = nullptr;
   }
   std::vector<std::string> warnings_;
 
  private:
+  std::optional<ScopedMujocoWarningHandler> hook_;
   static std::vector<std::string>*& Sink() {
     static std::vector<std::string>* sink = nullptr;
     return sink;

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -29,7 +30,7 @@ class RenderTest : public ::testing::Test {
  protected:
   void SetUp() override {
     g_warnings = &warnings_;
-    mju_user_warning = RecordWarning;
+    hook_.emplace(RecordWarning);
     replay_ = testing::MakeStraightReplay();
     m_ = replay_.model.get();
     d_ = MakeData(m_);
@@ -37,7 +38,7 @@ class RenderTest : public ::testing::Test {
   }
   void TearDown() override {
     for (const std::string& w : warnings_) ADD_FAILURE() << "MuJoCo warning: " << w;
-    mju_user_warning = nullptr;
+    hook_.reset();
     g_warnings = nullptr;
   }
 
@@ -48,6 +49,7 @@ class RenderTest : public ::testing::Test {
   }
 
   std::vector<std::string> warnings_;
+  std::optional<ScopedMujocoWarningHandler> hook_;
   testing::SyntheticReplay replay_;
   const mjModel* m_ = nullptr;
   MjDataPtr d_;

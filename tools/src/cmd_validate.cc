@@ -25,6 +25,7 @@
 #ifdef PATHWARP_HAVE_SIM
 #include <mujoco/mujoco.h>
 
+#include "pathwarp/sim/mujoco_model.h"
 #include "pathwarp/tools/validation.h"
 #endif
 
@@ -109,7 +110,7 @@ int RunValidate(const ValidateCliOptions& options) {
   fs::path dir = plan_dir.empty() ? fs::path(".") : plan_dir;
   if (!options.output_dir.empty()) dir = options.output_dir;
 
-  mju_user_warning = WarningToStderr;
+  const ScopedMujocoWarningHandler warnings(WarningToStderr);  // restored on return
   ValidationRun run;
   try {
     run = RunValidation(scenario, plan, options.plan, vo);

@@ -22,6 +22,23 @@ struct MjDataDeleter {
 using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
 using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 
+// Installs `handler` as MuJoCo's process-wide warning hook
+// (mju_user_warning) for the object's lifetime and restores the hook it
+// found on destruction. Scopes nest (innermost wins); make and destroy them
+// on one thread, in main or a test's set-up, never in worker threads.
+class ScopedMujocoWarningHandler {
+ public:
+  explicit ScopedMujocoWarningHandler(void (*handler)(const char*)) : previous_(mju_user_warning) {
+    mju_user_warning = handler;
+  }
+  ~ScopedMujocoWarningHandler() { mju_user_warning = previous_; }
+  ScopedMujocoWarningHandler(const ScopedMujocoWarningHandler&) = delete;
+  ScopedMujocoWarningHandler& operator=(const ScopedMujocoWarningHandler&) = delete;
+
+ private:
+  void (*previous_)(const char*);
+};
+
 // Compiles the MJCF document `xml` (never null on return). Files it refers to
 // (meshes, textures, included XML) are looked up by file name in `assets`
 // (file name -> contents) first and then on disk relative to the working
