@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "json_number.h"
 #include "pathwarp/planner/solver.h"
 #include "pathwarp/tools/atomic_file.h"
 #include "pathwarp/tools/input_error.h"
@@ -30,13 +31,9 @@ constexpr SolverStatus kAllStatuses[] = {SolverStatus::kConverged, SolverStatus:
 // keys in the order of INTERFACES.md
 using OrderedJson = nlohmann::ordered_json;
 
-OrderedJson Number(double value) {
-  return std::isfinite(value) ? OrderedJson(value) : OrderedJson(nullptr);
-}
-
 OrderedJson Row(const Eigen::MatrixXd& matrix, Eigen::Index row) {
   OrderedJson out = OrderedJson::array();
-  for (Eigen::Index j = 0; j < matrix.cols(); ++j) out.push_back(Number(matrix(row, j)));
+  for (Eigen::Index j = 0; j < matrix.cols(); ++j) out.push_back(JsonNumber(matrix(row, j)));
   return out;
 }
 
@@ -83,15 +80,15 @@ OrderedJson PlanToJsonValue(const Plan& plan) {
   j["status"] = SolverStatusName(s.status);
   j["message"] = s.message;
   j["iterations"] = s.iterations;
-  j["solve_time_ms"] = Number(s.solve_time_ms);
-  j["end_point_error"] = Number(s.end_point_error);
-  j["max_violation"] = Number(s.max_violation);
+  j["solve_time_ms"] = JsonNumber(s.solve_time_ms);
+  j["end_point_error"] = JsonNumber(s.end_point_error);
+  j["max_violation"] = JsonNumber(s.max_violation);
   j["state_names"] = plan.state_names;
   j["input_names"] = plan.input_names;
   j["basis"] = {{"type", "fourier"}, {"harmonics", plan.harmonics}};
   j["coefficients"] = Rows(plan.coefficients);
   OrderedJson t = OrderedJson::array();
-  for (Eigen::Index i = 0; i < plan.t.size(); ++i) t.push_back(Number(plan.t(i)));
+  for (Eigen::Index i = 0; i < plan.t.size(); ++i) t.push_back(JsonNumber(plan.t(i)));
   j["t"] = std::move(t);
   j["states"] = Rows(plan.states);
   j["inputs"] = Rows(plan.inputs);
@@ -99,10 +96,10 @@ OrderedJson PlanToJsonValue(const Plan& plan) {
   for (const IterationRecord& r : s.history) {
     OrderedJson h = OrderedJson::object();
     h["iteration"] = r.iteration;
-    h["end_point_error"] = Number(r.end_point_error);
-    h["max_violation"] = Number(r.max_violation);
-    h["residual_norm"] = Number(r.residual_norm);
-    h["step"] = Number(r.step);
+    h["end_point_error"] = JsonNumber(r.end_point_error);
+    h["max_violation"] = JsonNumber(r.max_violation);
+    h["residual_norm"] = JsonNumber(r.residual_norm);
+    h["step"] = JsonNumber(r.step);
     h["damped"] = r.damped;
     history.push_back(std::move(h));
   }
@@ -111,9 +108,12 @@ OrderedJson PlanToJsonValue(const Plan& plan) {
   if (!plan.seed.empty()) j["seed"] = plan.seed;
   if (plan.search.ran) {
     const SearchReport& r = plan.search;
-    j["search"] = {{"found", r.found},           {"nodes", r.expansions},
-                   {"generated", r.generated},   {"time_ms", Number(r.time_ms)},
-                   {"length", Number(r.length)}, {"cusps", r.cusps},
+    j["search"] = {{"found", r.found},
+                   {"nodes", r.expansions},
+                   {"generated", r.generated},
+                   {"time_ms", JsonNumber(r.time_ms)},
+                   {"length", JsonNumber(r.length)},
+                   {"cusps", r.cusps},
                    {"message", r.message}};
   }
   if (!plan.attempts.empty()) {
@@ -122,7 +122,7 @@ OrderedJson PlanToJsonValue(const Plan& plan) {
       seeds.push_back({{"seed", a.seed},
                        {"status", SolverStatusName(a.status)},
                        {"iterations", a.iterations},
-                       {"time_ms", Number(a.time_ms)},
+                       {"time_ms", JsonNumber(a.time_ms)},
                        {"message", a.message}});
     }
     j["seeds"] = std::move(seeds);
@@ -132,19 +132,19 @@ OrderedJson PlanToJsonValue(const Plan& plan) {
   if (plan.optimization.ran) {
     const OptimizeSummary& o = plan.optimization;
     const auto terms = [](const ObjectiveTerms& t) {
-      return OrderedJson{{"cost", Number(t.cost)},
-                         {"length", Number(t.length)},
-                         {"trailer_length", Number(t.trailer_length)},
-                         {"cusps", Number(t.cusps)},
-                         {"cusp_sharpness", Number(t.cusp_sharpness)},
-                         {"steering_effort", Number(t.steering_effort)},
-                         {"peak_steering_rate", Number(t.peak_steering_rate)}};
+      return OrderedJson{{"cost", JsonNumber(t.cost)},
+                         {"length", JsonNumber(t.length)},
+                         {"trailer_length", JsonNumber(t.trailer_length)},
+                         {"cusps", JsonNumber(t.cusps)},
+                         {"cusp_sharpness", JsonNumber(t.cusp_sharpness)},
+                         {"steering_effort", JsonNumber(t.steering_effort)},
+                         {"peak_steering_rate", JsonNumber(t.peak_steering_rate)}};
     };
     j["optimization"] = {{"message", o.message},
                          {"iterations", o.iterations},
                          {"accepted", o.accepted},
                          {"newton_iterations", o.newton_iterations},
-                         {"time_ms", Number(o.time_ms)},
+                         {"time_ms", JsonNumber(o.time_ms)},
                          {"before", terms(o.before)},
                          {"after", terms(o.after)},
                          {"feasible_coefficients", Rows(plan.feasible_coefficients)},

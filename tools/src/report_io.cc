@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "json_number.h"
 #include "pathwarp/tools/atomic_file.h"
 
 namespace pathwarp {
@@ -16,45 +17,41 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-
-Json Number(const std::optional<double>& v) { return v ? Number(*v) : Json(nullptr); }
-
 Json Numbers(const std::vector<double>& values) {
   Json a = Json::array();
-  for (double v : values) a.push_back(Number(v));
+  for (double v : values) a.push_back(JsonNumber(v));
   return a;
 }
 
 Json Tracking(const TrackingFigures& t) {
   Json j;
-  j["max_position_error_m"] = Number(t.max_position_error_m);
-  j["rms_position_error_m"] = Number(t.rms_position_error_m);
-  j["max_heading_error_deg"] = Number(t.max_heading_error_deg);
-  j["max_hitch_error_deg"] = Number(t.max_hitch_error_deg);
-  j["max_trailer_heading_error_deg"] = Number(t.max_trailer_heading_error_deg);
-  j["final_position_error_m"] = Number(t.final_position_error_m);
-  j["final_heading_error_deg"] = Number(t.final_heading_error_deg);
+  j["max_position_error_m"] = JsonNumber(t.max_position_error_m);
+  j["rms_position_error_m"] = JsonNumber(t.rms_position_error_m);
+  j["max_heading_error_deg"] = JsonNumber(t.max_heading_error_deg);
+  j["max_hitch_error_deg"] = JsonNumber(t.max_hitch_error_deg);
+  j["max_trailer_heading_error_deg"] = JsonNumber(t.max_trailer_heading_error_deg);
+  j["final_position_error_m"] = JsonNumber(t.final_position_error_m);
+  j["final_heading_error_deg"] = JsonNumber(t.final_heading_error_deg);
   j["max_axle_position_error_m"] = Numbers(t.max_axle_position_error_m);
   j["final_axle_position_error_m"] = Numbers(t.final_axle_position_error_m);
   j["final_body_heading_error_deg"] = Numbers(t.final_body_heading_error_deg);
-  j["goal_position_error_m"] = Number(t.goal_position_error_m);
-  j["goal_heading_error_deg"] = Number(t.goal_heading_error_deg);
+  j["goal_position_error_m"] = JsonNumber(t.goal_position_error_m);
+  j["goal_heading_error_deg"] = JsonNumber(t.goal_heading_error_deg);
   return j;
 }
 
 Json Slip(const SlipFigures& s) {
   Json j;
-  j["max_lateral_mps"] = Number(s.max_lateral_mps);
-  j["max_longitudinal_mps"] = Number(s.max_longitudinal_mps);
+  j["max_lateral_mps"] = JsonNumber(s.max_lateral_mps);
+  j["max_longitudinal_mps"] = JsonNumber(s.max_longitudinal_mps);
   j["worst_wheel"] = s.worst_wheel;
-  j["max_cross_check_difference_mps"] = Number(s.max_cross_check_difference_mps);
+  j["max_cross_check_difference_mps"] = JsonNumber(s.max_cross_check_difference_mps);
   Json wheels = Json::array();
   for (size_t i = 0; i < s.wheels.size(); ++i) {
     Json w;
     w["name"] = s.wheels[i];
-    w["max_slip_mps"] = Number(i < s.max_slip_mps.size() ? s.max_slip_mps[i] : NAN);
-    w["off_ground_s"] = Number(i < s.off_ground_s.size() ? s.off_ground_s[i] : NAN);
+    w["max_slip_mps"] = JsonNumber(i < s.max_slip_mps.size() ? s.max_slip_mps[i] : NAN);
+    w["off_ground_s"] = JsonNumber(i < s.off_ground_s.size() ? s.off_ground_s[i] : NAN);
     wheels.push_back(w);
   }
   j["wheels"] = wheels;
@@ -70,14 +67,14 @@ std::string ReportToJson(const ReplayReport& r, const std::string& plan_path,
   j["plan"] = plan_path;
   j["scenario_file"] = scenario_file;
   j["controller"] = r.controller;
-  j["duration_s"] = Number(r.duration_s);
-  j["plan_duration_s"] = Number(r.plan_duration_s);
+  j["duration_s"] = JsonNumber(r.duration_s);
+  j["plan_duration_s"] = JsonNumber(r.plan_duration_s);
   j["schedule"] = r.schedule;
-  j["timestep_s"] = Number(r.timestep_s);
-  j["control_period_s"] = Number(r.control_period_s);
-  j["realtime_factor"] = Number(r.realtime_factor);
-  j["wall_time_s"] = Number(r.wall_time_s);
-  j["model_build_s"] = Number(r.model_build_s);
+  j["timestep_s"] = JsonNumber(r.timestep_s);
+  j["control_period_s"] = JsonNumber(r.control_period_s);
+  j["realtime_factor"] = JsonNumber(r.realtime_factor);
+  j["wall_time_s"] = JsonNumber(r.wall_time_s);
+  j["model_build_s"] = JsonNumber(r.model_build_s);
   j["completed"] = r.completed;
   j["feasible"] = r.feasible;
   j["verdict"] = r.Verdict();
@@ -87,16 +84,16 @@ std::string ReportToJson(const ReplayReport& r, const std::string& plan_path,
   const CollisionFigures& c = r.collisions;
   Json collisions;
   collisions["count"] = c.count;
-  collisions["first_time_s"] = Number(c.first_time_s);
-  collisions["max_penetration_m"] = Number(c.max_penetration_m);
+  collisions["first_time_s"] = JsonNumber(c.first_time_s);
+  collisions["max_penetration_m"] = JsonNumber(c.max_penetration_m);
   collisions["steps_in_contact"] = c.steps_in_contact;
   Json pairs = Json::array();
   for (const CollisionPair& p : c.pairs) {
     Json pair;
     pair["vehicle_geom"] = p.vehicle_geom;
     pair["obstacle_geom"] = p.obstacle_geom;
-    pair["first_time_s"] = Number(p.first_time_s);
-    pair["max_penetration_m"] = Number(p.max_penetration_m);
+    pair["first_time_s"] = JsonNumber(p.first_time_s);
+    pair["max_penetration_m"] = JsonNumber(p.max_penetration_m);
     pairs.push_back(pair);
   }
   collisions["pairs"] = pairs;
@@ -106,23 +103,23 @@ std::string ReportToJson(const ReplayReport& r, const std::string& plan_path,
 
   const LimitFigures& l = r.limits;
   Json limits;
-  limits["max_steering_deg"] = Number(l.max_steering_deg);
-  limits["max_jackknife_deg"] = Number(l.max_jackknife_deg);
-  limits["max_wheel_steer_deg"] = Number(l.max_wheel_steer_deg);
-  limits["max_commanded_wheel_steer_deg"] = Number(l.max_commanded_wheel_steer_deg);
-  limits["steer_range_deg"] = Number(l.steer_range_deg);
-  limits["hitch_range_deg"] = Number(l.hitch_range_deg);
-  limits["steer_limit_active_s"] = Number(l.steer_limit_active_s);
-  limits["hitch_limit_active_s"] = Number(l.hitch_limit_active_s);
+  limits["max_steering_deg"] = JsonNumber(l.max_steering_deg);
+  limits["max_jackknife_deg"] = JsonNumber(l.max_jackknife_deg);
+  limits["max_wheel_steer_deg"] = JsonNumber(l.max_wheel_steer_deg);
+  limits["max_commanded_wheel_steer_deg"] = JsonNumber(l.max_commanded_wheel_steer_deg);
+  limits["steer_range_deg"] = JsonNumber(l.steer_range_deg);
+  limits["hitch_range_deg"] = JsonNumber(l.hitch_range_deg);
+  limits["steer_limit_active_s"] = JsonNumber(l.steer_limit_active_s);
+  limits["hitch_limit_active_s"] = JsonNumber(l.hitch_limit_active_s);
   j["limits"] = limits;
 
   // clearance_monitor.h: null without obstacles
   const ClearanceFigures& cl = r.clearance;
   Json clearance;
-  clearance["min_m"] = Number(cl.min_m);
+  clearance["min_m"] = JsonNumber(cl.min_m);
   clearance["body"] = cl.min_m ? Json(cl.body) : Json(nullptr);
   clearance["obstacle"] = cl.min_m ? Json(cl.obstacle) : Json(nullptr);
-  clearance["time_s"] = cl.min_m ? Number(cl.time_s) : Json(nullptr);
+  clearance["time_s"] = cl.min_m ? JsonNumber(cl.time_s) : Json(nullptr);
   j["clearance"] = clearance;
 
   Json checks = Json::array();
@@ -130,8 +127,8 @@ std::string ReportToJson(const ReplayReport& r, const std::string& plan_path,
     Json cj;
     cj["name"] = check.name;
     cj["passed"] = check.passed;
-    cj["value"] = Number(check.value);
-    cj["threshold"] = Number(check.threshold);
+    cj["value"] = JsonNumber(check.value);
+    cj["threshold"] = JsonNumber(check.threshold);
     if (!check.message.empty()) cj["message"] = check.message;
     checks.push_back(cj);
   }
@@ -142,12 +139,13 @@ std::string ReportToJson(const ReplayReport& r, const std::string& plan_path,
     const OpenLoopFigures& o = *r.open_loop;
     Json open;
     open["feasible"] = o.feasible;
-    open["max_position_error_m"] = Number(o.tracking.max_position_error_m);
-    open["rms_position_error_m"] = Number(o.tracking.rms_position_error_m);
-    open["max_heading_error_deg"] = Number(o.tracking.max_heading_error_deg);
-    open["final_position_error_m"] = Number(o.tracking.final_position_error_m);
-    open["final_heading_error_deg"] = Number(o.tracking.final_heading_error_deg);
-    open["max_slip_mps"] = Number(std::max(o.slip.max_lateral_mps, o.slip.max_longitudinal_mps));
+    open["max_position_error_m"] = JsonNumber(o.tracking.max_position_error_m);
+    open["rms_position_error_m"] = JsonNumber(o.tracking.rms_position_error_m);
+    open["max_heading_error_deg"] = JsonNumber(o.tracking.max_heading_error_deg);
+    open["final_position_error_m"] = JsonNumber(o.tracking.final_position_error_m);
+    open["final_heading_error_deg"] = JsonNumber(o.tracking.final_heading_error_deg);
+    open["max_slip_mps"] =
+        JsonNumber(std::max(o.slip.max_lateral_mps, o.slip.max_longitudinal_mps));
     j["open_loop"] = open;
   }
   return j.dump(2) + "\n";

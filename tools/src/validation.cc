@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "json_number.h"
 #include "pathwarp/sim/random.h"
 #include "pathwarp/sim/recording.h"
 #include "pathwarp/tools/atomic_file.h"
@@ -53,12 +54,9 @@ std::vector<double> DrawEach(const std::vector<Distribution>& dists, Random* rng
   return values;
 }
 
-Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-Json Number(const std::optional<double>& v) { return v ? Number(*v) : Json(nullptr); }
-
 Json ErrorToJson(const ModelError& e) {
   Json j;
-  j["friction"] = Number(e.friction);
+  j["friction"] = JsonNumber(e.friction);
   j["mass_scale"] = e.mass_scale;
   j["inertia_scale"] = e.inertia_scale;
   j["hitch_offset_error"] = e.hitch_offset_error;
@@ -92,12 +90,12 @@ Json ResultToJson(const SampleResult& s) {
   j["seed"] = s.seed;
   j["feasible"] = s.feasible;
   j["failed"] = s.failed;
-  j["score"] = Number(s.score);
-  j["max_position_error_m"] = Number(s.max_position_error_m);
-  j["final_position_error_m"] = Number(s.final_position_error_m);
-  j["max_heading_error_deg"] = Number(s.max_heading_error_deg);
-  j["max_slip_mps"] = Number(s.max_slip_mps);
-  j["min_clearance_m"] = Number(s.min_clearance_m);
+  j["score"] = JsonNumber(s.score);
+  j["max_position_error_m"] = JsonNumber(s.max_position_error_m);
+  j["final_position_error_m"] = JsonNumber(s.final_position_error_m);
+  j["max_heading_error_deg"] = JsonNumber(s.max_heading_error_deg);
+  j["max_slip_mps"] = JsonNumber(s.max_slip_mps);
+  j["min_clearance_m"] = JsonNumber(s.min_clearance_m);
   j["perturbation"] = ErrorToJson(s.error);
   return j;
 }
@@ -114,12 +112,13 @@ double Percentile(const std::vector<double>& sorted, double p) {
 Json Percentiles(std::vector<double> values, bool low_tail) {
   std::sort(values.begin(), values.end());
   Json j;
-  j["p50"] = Number(Percentile(values, 50));
-  j["p95"] = Number(Percentile(values, 95));
-  j["max"] = Number(values.empty() ? std::numeric_limits<double>::quiet_NaN() : values.back());
+  j["p50"] = JsonNumber(Percentile(values, 50));
+  j["p95"] = JsonNumber(Percentile(values, 95));
+  j["max"] = JsonNumber(values.empty() ? std::numeric_limits<double>::quiet_NaN() : values.back());
   if (low_tail) {
-    j["p5"] = Number(Percentile(values, 5));
-    j["min"] = Number(values.empty() ? std::numeric_limits<double>::quiet_NaN() : values.front());
+    j["p5"] = JsonNumber(Percentile(values, 5));
+    j["min"] =
+        JsonNumber(values.empty() ? std::numeric_limits<double>::quiet_NaN() : values.front());
   }
   return j;
 }
