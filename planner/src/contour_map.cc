@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/polygon.h"
 
 namespace pathwarp {
@@ -26,20 +27,20 @@ std::string CheckNumber(const char* key, double value, bool positive) {
 
 }  // namespace
 
-std::string ContourMapOptions::Validate() const {
+bool ContourMapOptions::IsValid(std::string* error) const {
   std::string problem = CheckNumber("resolution", resolution, true);
   if (problem.empty()) problem = CheckNumber("margin", margin, false);
   if (problem.empty()) problem = CheckNumber("padding", padding, false);
   if (problem.empty() && max_corners < 4) {
     problem = "max_corners: expected at least 4, got " + std::to_string(max_corners);
   }
-  return problem;
+  return problem.empty() || Invalid(error, problem);
 }
 
 ContourMap::ContourMap(const std::vector<Polygon>& obstacles, const ContourMapOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const std::string problem = options.Validate();
-  if (!problem.empty()) throw std::invalid_argument("ContourMap: options: " + problem);
+  if (std::string problem; !options.IsValid(&problem))
+    throw std::invalid_argument("ContourMap: options: " + problem);
   for (int k = 0; k < static_cast<int>(obstacles.size()); ++k) {
     const std::string invalid = ValidatePolygon(obstacles[k]);
     if (!invalid.empty()) {

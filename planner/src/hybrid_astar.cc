@@ -11,6 +11,7 @@
 
 #include "pathwarp/planner/body_geometry.h"
 #include "pathwarp/planner/format_number.h"
+#include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/polygon.h"
 #include "pathwarp/planner/reeds_shepp.h"
@@ -39,45 +40,69 @@ double SteeringLimit(const Scenario& s) {
 
 }  // namespace
 
-std::string HybridAStarOptions::Validate() const {
+bool HybridAStarOptions::IsValid(std::string* error) const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   if (!positive(cell_per_width))
-    return "cell_per_width: expected a positive number, got " + FormatNumber(cell_per_width);
+    return Invalid(
+        error, "cell_per_width: expected a positive number, got " + FormatNumber(cell_per_width));
   if (heading_bins < 4)
-    return "heading_bins: expected at least 4, got " + std::to_string(heading_bins);
+    return Invalid(error, "heading_bins: expected at least 4, got " + std::to_string(heading_bins));
   if (steering_values < 3 || steering_values % 2 == 0)
-    return "steering_values: expected an odd number >= 3, got " + std::to_string(steering_values);
+    return Invalid(error, "steering_values: expected an odd number >= 3, got " +
+                              std::to_string(steering_values));
   if (trailer_steering_values < 1 || trailer_steering_values % 2 == 0) {
-    return "trailer_steering_values: expected an odd number >= 1, got " +
-           std::to_string(trailer_steering_values);
+    return Invalid(error, "trailer_steering_values: expected an odd number >= 1, got " +
+                              std::to_string(trailer_steering_values));
   }
   if (!positive(step_per_width))
-    return "step_per_width: expected a positive number, got " + FormatNumber(step_per_width);
-  if (substeps < 1) return "substeps: expected at least 1, got " + std::to_string(substeps);
+    return Invalid(
+        error, "step_per_width: expected a positive number, got " + FormatNumber(step_per_width));
+  if (substeps < 1)
+    return Invalid(error, "substeps: expected at least 1, got " + std::to_string(substeps));
   if (!(reverse_cost >= 1))
-    return "reverse_cost: expected at least 1, got " + FormatNumber(reverse_cost);
-  if (!(switch_per_width >= 0) || !(steering_change_per_width >= 0) || !(steering_cost >= 0))
-    return "costs: expected non-negative numbers";
+    return Invalid(error, "reverse_cost: expected at least 1, got " + FormatNumber(reverse_cost));
+  if (!(switch_per_width >= 0))
+    return Invalid(error, "switch_per_width: expected >= 0, got " + FormatNumber(switch_per_width));
+  if (!(steering_change_per_width >= 0)) {
+    return Invalid(error, "steering_change_per_width: expected >= 0, got " +
+                              FormatNumber(steering_change_per_width));
+  }
+  if (!(steering_cost >= 0))
+    return Invalid(error, "steering_cost: expected >= 0, got " + FormatNumber(steering_cost));
   if (!(heuristic_weight >= 1))
-    return "heuristic_weight: expected at least 1, got " + FormatNumber(heuristic_weight);
+    return Invalid(error,
+                   "heuristic_weight: expected at least 1, got " + FormatNumber(heuristic_weight));
   if (!(clearance_per_width >= 0))
-    return "clearance_per_width: expected >= 0, got " + FormatNumber(clearance_per_width);
+    return Invalid(error,
+                   "clearance_per_width: expected >= 0, got " + FormatNumber(clearance_per_width));
   if (!(limit_backoff >= 0))
-    return "limit_backoff: expected >= 0, got " + FormatNumber(limit_backoff);
-  if (!positive(goal_position_per_width) || !positive(goal_angle_tolerance))
-    return "goal tolerances: expected positive numbers";
-  if (expansion_interval < 0) return "expansion_interval: expected >= 0";
-  if (max_expansions < 1) return "max_expansions: expected at least 1";
+    return Invalid(error, "limit_backoff: expected >= 0, got " + FormatNumber(limit_backoff));
+  if (!positive(goal_position_per_width)) {
+    return Invalid(error, "goal_position_per_width: expected a positive number, got " +
+                              FormatNumber(goal_position_per_width));
+  }
+  if (!positive(goal_angle_tolerance)) {
+    return Invalid(error, "goal_angle_tolerance: expected a positive number, got " +
+                              FormatNumber(goal_angle_tolerance));
+  }
+  if (expansion_interval < 0) {
+    return Invalid(error,
+                   "expansion_interval: expected >= 0, got " + std::to_string(expansion_interval));
+  }
+  if (max_expansions < 1) {
+    return Invalid(error,
+                   "max_expansions: expected at least 1, got " + std::to_string(max_expansions));
+  }
   if (!positive(time_limit_s))
-    return "time_limit_s: expected a positive number, got " + FormatNumber(time_limit_s);
-  return "";
+    return Invalid(error,
+                   "time_limit_s: expected a positive number, got " + FormatNumber(time_limit_s));
+  return true;
 }
 
 HybridAStar::HybridAStar(const Scenario& scenario, const TractorTrailerModel& model,
                          HybridAStarOptions options)
     : scenario_(&scenario), model_(&model), options_(std::move(options)) {
-  if (std::string e = options_.Validate(); !e.empty())
-    throw std::invalid_argument("HybridAStarOptions: " + e);
+  if (std::string e; !options_.IsValid(&e)) throw std::invalid_argument("HybridAStarOptions: " + e);
   if (model.num_steerable() > 4)
     throw std::invalid_argument("HybridAStar: at most 4 steerable trailers");
   n_ = model.num_states();

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/polygon.h"
 
 namespace pathwarp {
@@ -14,20 +15,20 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
-std::string ObstacleGridOptions::Validate() const {
+bool ObstacleGridOptions::IsValid(std::string* error) const {
   if (!std::isfinite(resolution) || !(resolution > 0)) {
     std::ostringstream s;
     s << "resolution: expected a positive finite number, got " << resolution;
-    return s.str();
+    return Invalid(error, s.str());
   }
-  if (max_corners < 4) return "max_corners: expected at least 4";
-  return "";
+  if (max_corners < 4)
+    return Invalid(error, "max_corners: expected at least 4, got " + std::to_string(max_corners));
+  return true;
 }
 
 ObstacleGrid::ObstacleGrid(const std::vector<Polygon>& obstacles, const Eigen::AlignedBox2d& region,
                            const ObstacleGridOptions& options) {
-  if (std::string e = options.Validate(); !e.empty())
-    throw std::invalid_argument("ObstacleGrid: " + e);
+  if (std::string e; !options.IsValid(&e)) throw std::invalid_argument("ObstacleGrid: " + e);
   if (region.isEmpty() || !region.min().allFinite() || !region.max().allFinite()) {
     throw std::invalid_argument("ObstacleGrid: empty or non-finite region");
   }

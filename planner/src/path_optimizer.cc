@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "pathwarp/planner/format_number.h"
+#include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/path_problem.h"
 
 namespace pathwarp {
@@ -291,22 +293,35 @@ ObjectiveTerms PathCost::Evaluate(const Eigen::VectorXd& lambda, PathCostWorkspa
   return t;
 }
 
-std::string OptimizeOptions::Validate() const {
-  if (!(time_budget_s > 0) || !std::isfinite(time_budget_s))
-    return "time_budget_s: expected a positive number";
-  if (max_iterations < 0) return "max_iterations: expected >= 0";
-  if (!(initial_step > 0) || !(min_step > 0) || !std::isfinite(initial_step))
-    return "initial_step and min_step: expected positive numbers";
-  if (!(min_relative_improvement >= 0)) return "min_relative_improvement: expected >= 0";
-  if (patience < 1) return "patience: expected at least 1";
-  return "";
+bool OptimizeOptions::IsValid(std::string* error) const {
+  if (!(time_budget_s > 0) || !std::isfinite(time_budget_s)) {
+    return Invalid(error,
+                   "time_budget_s: expected a positive number, got " + FormatNumber(time_budget_s));
+  }
+  if (max_iterations < 0) {
+    return Invalid(error, "max_iterations: expected >= 0, got " + std::to_string(max_iterations));
+  }
+  if (!(initial_step > 0) || !std::isfinite(initial_step)) {
+    return Invalid(error,
+                   "initial_step: expected a positive number, got " + FormatNumber(initial_step));
+  }
+  if (!(min_step > 0)) {
+    return Invalid(error, "min_step: expected a positive number, got " + FormatNumber(min_step));
+  }
+  if (!(min_relative_improvement >= 0)) {
+    return Invalid(error, "min_relative_improvement: expected >= 0, got " +
+                              FormatNumber(min_relative_improvement));
+  }
+  if (patience < 1) {
+    return Invalid(error, "patience: expected at least 1, got " + std::to_string(patience));
+  }
+  return true;
 }
 
 OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings& weights,
                              Eigen::VectorXd* lambda, const OptimizeOptions& options) {
   const auto t0 = Clock::now();
-  if (std::string e = options.Validate(); !e.empty())
-    throw std::invalid_argument("OptimizeOptions: " + e);
+  if (std::string e; !options.IsValid(&e)) throw std::invalid_argument("OptimizeOptions: " + e);
   const Scenario& s = refiner.scenario();
   const PathIntegrator& integ = refiner.integrator();
   const int P = integ.num_parameters(), M = integ.basis().size();

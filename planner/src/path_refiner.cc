@@ -8,6 +8,7 @@
 
 #include "pathwarp/planner/body_geometry.h"
 #include "pathwarp/planner/format_number.h"
+#include "pathwarp/planner/is_valid.h"
 
 namespace pathwarp {
 namespace {
@@ -66,16 +67,18 @@ double SecondsSince(Clock::time_point t0) {
 
 }  // namespace
 
-std::string RefineOptions::Validate() const {
+bool RefineOptions::IsValid(std::string* error) const {
   if (dense_factor < 1)
-    return "dense_factor: expected at least 1, got " + std::to_string(dense_factor);
+    return Invalid(error, "dense_factor: expected at least 1, got " + std::to_string(dense_factor));
   if (exchange_rounds < 0)
-    return "exchange_rounds: expected >= 0, got " + std::to_string(exchange_rounds);
+    return Invalid(error, "exchange_rounds: expected >= 0, got " + std::to_string(exchange_rounds));
   if (!(exchange_limit_share > 0 && exchange_limit_share <= 1))
-    return "exchange_limit_share: expected a share in (0, 1]";
+    return Invalid(error, "exchange_limit_share: expected a share in (0, 1], got " +
+                              FormatNumber(exchange_limit_share));
   if (!(collision_scale_per_width > 0) || !std::isfinite(collision_scale_per_width))
-    return "collision_scale_per_width: expected a positive number";
-  return "";
+    return Invalid(error, "collision_scale_per_width: expected a positive number, got " +
+                              FormatNumber(collision_scale_per_width));
+  return true;
 }
 
 PathRefiner::PathRefiner(const Scenario& s, RefineOptions options)
@@ -83,8 +86,7 @@ PathRefiner::PathRefiner(const Scenario& s, RefineOptions options)
       options_(options),
       model_(s.vehicle),
       integrator_(model_, s.planner.harmonics, s.planner.path_points, kSubsteps) {
-  if (std::string e = options_.Validate(); !e.empty())
-    throw std::invalid_argument("RefineOptions: " + e);
+  if (std::string e; !options_.IsValid(&e)) throw std::invalid_argument("RefineOptions: " + e);
   // limits as state bounds, one penalty row per constraint
   std::vector<StateBoundConstraint::Row> rows;
   if (s.limits.steering)

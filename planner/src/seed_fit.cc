@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "pathwarp/planner/format_number.h"
+#include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/path_problem.h"
 
 namespace pathwarp {
@@ -35,13 +37,14 @@ struct AngleProfile {
 
 }  // namespace
 
-std::string SeedFitOptions::Validate() const {
+bool SeedFitOptions::IsValid(std::string* error) const {
   if (tracking_iterations < 0)
-    return "tracking_iterations: expected a non-negative integer, got " +
-           std::to_string(tracking_iterations);
+    return Invalid(error, "tracking_iterations: expected a non-negative integer, got " +
+                              std::to_string(tracking_iterations));
   if (!(end_weight > 0) || !std::isfinite(end_weight))
-    return "end_weight: expected a positive number";
-  return "";
+    return Invalid(error,
+                   "end_weight: expected a positive number, got " + FormatNumber(end_weight));
+  return true;
 }
 
 Eigen::VectorXd FitSearchSeed(const std::vector<SearchSegment>& segments,
@@ -49,8 +52,7 @@ Eigen::VectorXd FitSearchSeed(const std::vector<SearchSegment>& segments,
                               const Eigen::VectorXd& goal, const PathIntegrator& integrator,
                               const SeedFitOptions& options) {
   if (segments.empty()) throw std::invalid_argument("FitSearchSeed: no segments");
-  if (std::string e = options.Validate(); !e.empty())
-    throw std::invalid_argument("SeedFitOptions: " + e);
+  if (std::string e; !options.IsValid(&e)) throw std::invalid_argument("SeedFitOptions: " + e);
   if (options.linear_equalities.rows() > 0 &&
       options.linear_equalities.cols() != integrator.num_parameters())
     throw std::invalid_argument("SeedFitOptions: linear_equalities: expected " +

@@ -11,7 +11,9 @@
 #include <stdexcept>
 #include <thread>
 
+#include "pathwarp/planner/format_number.h"
 #include "pathwarp/planner/hybrid_astar.h"
+#include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/seed_fit.h"
 
 namespace pathwarp {
@@ -171,11 +173,13 @@ const char* SeedKindName(SeedKind kind) {
   return "unknown";
 }
 
-std::string PortfolioOptions::Validate() const {
-  if (threads < 1) return "threads: expected at least 1, got " + std::to_string(threads);
+bool PortfolioOptions::IsValid(std::string* error) const {
+  if (threads < 1)
+    return Invalid(error, "threads: expected at least 1, got " + std::to_string(threads));
   if (!(time_limit_s > 0) || !std::isfinite(time_limit_s))
-    return "time_limit_s: expected a positive number";
-  return "";
+    return Invalid(error,
+                   "time_limit_s: expected a positive number, got " + FormatNumber(time_limit_s));
+  return true;
 }
 
 std::vector<SeedKind> SeedRanks(const Scenario& s, bool given) {
@@ -206,8 +210,7 @@ PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedK
     const bool search = k == SeedKind::kSearch || k == SeedKind::kSearchGreedy;
     return search && search_refiner ? *search_refiner : refiner;
   };
-  if (std::string e = options.Validate(); !e.empty())
-    throw std::invalid_argument("PortfolioOptions: " + e);
+  if (std::string e; !options.IsValid(&e)) throw std::invalid_argument("PortfolioOptions: " + e);
   if (ranks.empty()) throw std::invalid_argument("RunPortfolio: no seeds");
   for (SeedKind k : ranks) {
     if (k == SeedKind::kGiven && (!given || given->size() != refiner.integrator().num_parameters()))

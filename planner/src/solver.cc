@@ -7,6 +7,9 @@
 #include <limits>
 #include <stdexcept>
 
+#include "pathwarp/planner/format_number.h"
+#include "pathwarp/planner/is_valid.h"
+
 namespace pathwarp {
 
 const char* SolverStatusName(SolverStatus status) {
@@ -25,29 +28,48 @@ const char* SolverStatusName(SolverStatus status) {
   return "unknown";
 }
 
-std::string SolverOptions::Validate() const {
-  if (!(tolerance > 0)) return "tolerance must be positive";
-  if (max_iterations < 0) return "max_iterations must be >= 0";
-  if (step_lengths.empty()) return "step_lengths must not be empty";
+bool SolverOptions::IsValid(std::string* error) const {
+  if (!(tolerance > 0)) {
+    return Invalid(error, "tolerance: expected a positive number, got " + FormatNumber(tolerance));
+  }
+  if (max_iterations < 0) {
+    return Invalid(error, "max_iterations: expected >= 0, got " + std::to_string(max_iterations));
+  }
+  if (step_lengths.empty()) return Invalid(error, "step_lengths: expected at least one, got none");
   for (double a : step_lengths) {
-    if (!(a > 0) || !std::isfinite(a)) return "step_lengths must be positive and finite";
+    if (!(a > 0) || !std::isfinite(a)) {
+      return Invalid(error,
+                     "step_lengths: expected positive finite numbers, got " + FormatNumber(a));
+    }
   }
-  if (!(singular_threshold > 0 && singular_threshold < 1))
-    return "singular_threshold must be in (0, 1)";
-  if (!(damping > 0)) return "damping must be positive";
-  if (!(max_step >= 0)) return "max_step must be >= 0";
-  if (!(hard_clearance >= 0) || !std::isfinite(hard_clearance))
-    return "hard_clearance must be >= 0 and finite";
-  if (!(time_limit_s >= 0) || !std::isfinite(time_limit_s)) return "time_limit_s must be >= 0";
+  if (!(singular_threshold > 0 && singular_threshold < 1)) {
+    return Invalid(error,
+                   "singular_threshold: expected (0, 1), got " + FormatNumber(singular_threshold));
+  }
+  if (!(damping > 0)) {
+    return Invalid(error, "damping: expected a positive number, got " + FormatNumber(damping));
+  }
+  if (!(max_step >= 0)) {
+    return Invalid(error, "max_step: expected >= 0, got " + FormatNumber(max_step));
+  }
+  if (!(hard_clearance >= 0) || !std::isfinite(hard_clearance)) {
+    return Invalid(error, "hard_clearance: expected a finite number >= 0, got " +
+                              FormatNumber(hard_clearance));
+  }
+  if (!(time_limit_s >= 0) || !std::isfinite(time_limit_s)) {
+    return Invalid(
+        error, "time_limit_s: expected a finite number >= 0, got " + FormatNumber(time_limit_s));
+  }
   if (!(min_relative_decrease >= 0 && min_relative_decrease < 1)) {
-    return "min_relative_decrease must be in [0, 1)";
+    return Invalid(error, "min_relative_decrease: expected [0, 1), got " +
+                              FormatNumber(min_relative_decrease));
   }
-  return "";
+  return true;
 }
 
 NewtonSolver::NewtonSolver(const PathProblem& problem, SolverOptions options)
     : problem_(&problem), options_(std::move(options)) {
-  if (std::string e = options_.Validate(); !e.empty()) {
+  if (std::string e; !options_.IsValid(&e)) {
     throw std::invalid_argument("SolverOptions: " + e);
   }
   const Eigen::VectorXd s = problem.integrator().model().InputScale();

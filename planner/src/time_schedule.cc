@@ -6,17 +6,20 @@
 #include <stdexcept>
 
 #include "pathwarp/planner/format_number.h"
+#include "pathwarp/planner/is_valid.h"
 
 namespace pathwarp {
 
-std::string ScheduleLimits::Validate() const {
+bool ScheduleLimits::IsValid(std::string* error) const {
   if (!(max_speed > 0) || !std::isfinite(max_speed))
-    return "max_speed: expected a positive number, got " + FormatNumber(max_speed);
+    return Invalid(error, "max_speed: expected a positive number, got " + FormatNumber(max_speed));
   if (!(max_acceleration > 0) || !std::isfinite(max_acceleration))
-    return "max_acceleration: expected a positive number, got " + FormatNumber(max_acceleration);
+    return Invalid(error, "max_acceleration: expected a positive number, got " +
+                              FormatNumber(max_acceleration));
   if (!(max_steering_rate >= 0) || !std::isfinite(max_steering_rate))
-    return "max_steering_rate: expected a number >= 0, got " + FormatNumber(max_steering_rate);
-  return "";
+    return Invalid(
+        error, "max_steering_rate: expected a number >= 0, got " + FormatNumber(max_steering_rate));
+  return true;
 }
 
 TimeSchedule::TimeSchedule(Eigen::VectorXd t, Eigen::VectorXd rate)
@@ -57,8 +60,7 @@ void TimeSchedule::Evaluate(double tau, double* t, double* rate) const {
 TimeSchedule TimeOptimalSchedule(const Eigen::VectorXd& t, const Eigen::VectorXd& speed,
                                  const Eigen::VectorXd& steering_rate,
                                  const ScheduleLimits& limits) {
-  if (std::string e = limits.Validate(); !e.empty())
-    throw std::invalid_argument("time schedule: " + e);
+  if (std::string e; !limits.IsValid(&e)) throw std::invalid_argument("time schedule: " + e);
   const int K = static_cast<int>(t.size()) - 1;
   if (K < 1 || speed.size() != t.size() || steering_rate.size() != t.size())
     throw std::invalid_argument("time schedule: expected grids of the same size, at least 2");

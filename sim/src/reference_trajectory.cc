@@ -219,8 +219,7 @@ ReferenceTrajectory MakeScheduledReference(const WheelCommandMap& map, const Eig
                                            const ScheduleLimits& limits, double timestep,
                                            double min_duration, int samples) {
   CheckTimestep(timestep);
-  if (std::string e = limits.Validate(); !e.empty())
-    throw std::invalid_argument("reference trajectory: " + e);
+  if (std::string e; !limits.IsValid(&e)) throw std::invalid_argument("reference trajectory: " + e);
   if (samples < 1) throw std::invalid_argument("reference trajectory: expected samples >= 1");
   const TractorTrailerModel& model = map.model();
 

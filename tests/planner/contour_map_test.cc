@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/polygon.h"
 #include "planner/allocation_counter.h"  // counts allocations in this program
 
@@ -98,14 +99,15 @@ ContourMapOptions Options(double resolution, double margin) {
 }
 
 TEST(ContourMapOptionsTest, Validate) {
-  EXPECT_EQ(ContourMapOptions().Validate(), "");
-  EXPECT_EQ(Options(0, 1).Validate(), "resolution: expected a positive finite number, got 0");
-  EXPECT_EQ(Options(1, -2).Validate(), "margin: expected a non-negative finite number, got -2");
-  EXPECT_EQ(Options(1, std::numeric_limits<double>::quiet_NaN()).Validate(),
+  EXPECT_EQ(ValidationError(ContourMapOptions()), "");
+  EXPECT_EQ(ValidationError(Options(0, 1)), "resolution: expected a positive finite number, got 0");
+  EXPECT_EQ(ValidationError(Options(1, -2)),
+            "margin: expected a non-negative finite number, got -2");
+  EXPECT_EQ(ValidationError(Options(1, std::numeric_limits<double>::quiet_NaN())),
             "margin: expected a non-negative finite number, got nan");
   ContourMapOptions options;
   options.padding = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(options.Validate(), "padding: expected a non-negative finite number, got inf");
+  EXPECT_EQ(ValidationError(options), "padding: expected a non-negative finite number, got inf");
 }
 
 TEST(ContourMapTest, ThrowsOnBadInput) {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "pathwarp/planner/dense_check.h"
+#include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/polygon.h"
 #include "planner/allocation_counter.h"
 #include "planner/test_scenarios.h"
@@ -57,12 +58,12 @@ void ExpectFeasibleSegments(const Scenario& s, const HybridAStarResult& r) {
 
 TEST(HybridAStarOptions, ValidateNamesTheField) {
   HybridAStarOptions o;
-  EXPECT_EQ(o.Validate(), "");
+  EXPECT_EQ(ValidationError(o), "");
   o.steering_values = 4;
-  EXPECT_NE(o.Validate().find("steering_values"), std::string::npos);
+  EXPECT_NE(ValidationError(o).find("steering_values"), std::string::npos);
   o = {};
   o.heuristic_weight = 0.5;
-  EXPECT_NE(o.Validate().find("heuristic_weight"), std::string::npos);
+  EXPECT_NE(ValidationError(o).find("heuristic_weight"), std::string::npos);
   Scenario s = Car();
   const TractorTrailerModel model(s.vehicle);
   EXPECT_THROW(HybridAStar(s, model, o), std::invalid_argument);

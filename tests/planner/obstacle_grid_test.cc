@@ -9,6 +9,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/polygon.h"
 
 namespace pathwarp {
@@ -82,7 +83,7 @@ TEST(ObstacleGrid, BadOptionsAreRejected) {
   const Eigen::AlignedBox2d region(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1));
   ObstacleGridOptions o;
   o.resolution = 0;
-  EXPECT_NE(o.Validate().find("resolution"), std::string::npos);
+  EXPECT_NE(ValidationError(o).find("resolution"), std::string::npos);
   EXPECT_THROW(ObstacleGrid({}, region, o), std::invalid_argument);
   o.resolution = 1e-6;
   EXPECT_THROW(ObstacleGrid({}, region, o), std::invalid_argument) << "too many corners";

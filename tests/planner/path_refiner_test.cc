@@ -9,6 +9,7 @@
 
 #include "pathwarp/planner/dense_check.h"
 #include "pathwarp/planner/hybrid_astar.h"
+#include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/plan_scenario.h"
 #include "pathwarp/planner/seed_fit.h"
 #include "pathwarp/planner/seed_portfolio.h"
@@ -163,11 +164,11 @@ TEST(PathRefiner, ConvergedPlansKeepTheRequiredClearanceAtTheSamples) {
 
 TEST(RefineOptions, CollisionScaleMustBePositive) {
   RefineOptions o;
-  EXPECT_EQ(o.Validate(), "");
+  EXPECT_EQ(ValidationError(o), "");
   o.collision_scale_per_width = 0;
-  EXPECT_NE(o.Validate().find("collision_scale_per_width"), std::string::npos);
+  EXPECT_NE(ValidationError(o).find("collision_scale_per_width"), std::string::npos);
   o.collision_scale_per_width = NAN;
-  EXPECT_NE(o.Validate().find("collision_scale_per_width"), std::string::npos);
+  EXPECT_NE(ValidationError(o).find("collision_scale_per_width"), std::string::npos);
 }
 
 // The search seeds go to the search refiner: with one that cannot refine

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/path_constraint.h"
 #include "pathwarp/planner/path_integrator.h"
 #include "pathwarp/planner/path_problem.h"
@@ -20,21 +21,36 @@ namespace pathwarp {
 namespace {
 
 TEST(SolverOptions, ValidateNamesTheProblem) {
-  EXPECT_EQ(SolverOptions().Validate(), "");
+  EXPECT_EQ(ValidationError(SolverOptions()), "");
   SolverOptions o;
   o.tolerance = -1;
-  EXPECT_NE(o.Validate().find("tolerance"), std::string::npos);
+  EXPECT_NE(ValidationError(o).find("tolerance"), std::string::npos);
   o = SolverOptions();
   o.step_lengths = {};
-  EXPECT_NE(o.Validate().find("step_lengths"), std::string::npos);
+  EXPECT_NE(ValidationError(o).find("step_lengths"), std::string::npos);
   o = SolverOptions();
   o.max_iterations = -2;
-  EXPECT_NE(o.Validate().find("max_iterations"), std::string::npos);
+  EXPECT_NE(ValidationError(o).find("max_iterations"), std::string::npos);
   o = SolverOptions();
   o.hard_clearance = -0.1;
-  EXPECT_NE(o.Validate().find("hard_clearance"), std::string::npos);
+  EXPECT_NE(ValidationError(o).find("hard_clearance"), std::string::npos);
   o.hard_clearance = NAN;
-  EXPECT_NE(o.Validate().find("hard_clearance"), std::string::npos);
+  EXPECT_NE(ValidationError(o).find("hard_clearance"), std::string::npos);
+}
+
+// the IsValid convention: false, and "key: expected X, got Y" when asked
+TEST(SolverOptions, IsValidSaysKeyExpectedAndGot) {
+  SolverOptions o;
+  std::string error = "untouched";
+  EXPECT_TRUE(o.IsValid(&error));
+  EXPECT_EQ(error, "untouched");
+  o.tolerance = 0;
+  EXPECT_FALSE(o.IsValid());  // no message wanted
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "tolerance: expected a positive number, got 0");
+  o = SolverOptions();
+  o.singular_threshold = 2;
+  EXPECT_EQ(ValidationError(o), "singular_threshold: expected (0, 1), got 2");
 }
 
 TEST(SolverStatus, Names) {

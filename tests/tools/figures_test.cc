@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/plan_scenario.h"
 #include "planner/test_scenarios.h"
 #include "tools/temp_dir.h"
@@ -253,12 +254,12 @@ TEST_F(FiguresTest, BadInputThrowsInvalidArgument) {
 
   FigureOptions tiny;
   tiny.width = 10;
-  EXPECT_NE(tiny.Validate(), "");
+  EXPECT_NE(ValidationError(tiny), "");
   EXPECT_THROW(RenderPathFigure(*scenario_, *plan_, tiny), std::invalid_argument);
   FigureOptions zero_interval;
   zero_interval.outline_interval = 0;
-  EXPECT_NE(zero_interval.Validate(), "");
-  EXPECT_EQ(FigureOptions().Validate(), "");
+  EXPECT_NE(ValidationError(zero_interval), "");
+  EXPECT_EQ(ValidationError(FigureOptions()), "");
 
   // a bad input is found before any file is written
   TempDir dir;

@@ -20,6 +20,7 @@
 
 #include "pathwarp/planner/body_geometry.h"
 #include "pathwarp/planner/format_number.h"
+#include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/polygon.h"
 #include "pathwarp/planner/solver.h"
@@ -388,8 +389,8 @@ std::string ScenarioName(const Scenario& scenario, const Plan& plan) {
 }
 
 void CheckInput(const Scenario& scenario, const Plan& plan, const FigureOptions& options) {
-  const std::string problem = options.Validate();
-  if (!problem.empty()) throw std::invalid_argument("figure options: " + problem);
+  if (std::string problem; !options.IsValid(&problem))
+    throw std::invalid_argument("figure options: " + problem);
   const int n = scenario.vehicle.num_states();
   auto shape = [](const Eigen::MatrixXd& m) {
     return std::to_string(m.rows()) + " x " + std::to_string(m.cols());
@@ -985,17 +986,18 @@ void DrawAngles(cairo_t* cr, const Scenario& scenario, const Plan& plan,
 
 }  // namespace
 
-std::string FigureOptions::Validate() const {
+bool FigureOptions::IsValid(std::string* error) const {
   if (width < 200 || width > 10000) {
-    return "width: expected 200 to 10000 px, got " + std::to_string(width);
+    return Invalid(error, "width: expected 200 to 10000 px, got " + std::to_string(width));
   }
   if (height < 200 || height > 10000) {
-    return "height: expected 200 to 10000 px, got " + std::to_string(height);
+    return Invalid(error, "height: expected 200 to 10000 px, got " + std::to_string(height));
   }
   if (outline_interval < 1) {
-    return "outline_interval: expected at least 1, got " + std::to_string(outline_interval);
+    return Invalid(
+        error, "outline_interval: expected at least 1, got " + std::to_string(outline_interval));
   }
-  return "";
+  return true;
 }
 
 FigureColor BodyColor(int body) {
@@ -1036,7 +1038,7 @@ void WritePlanFigures(const Scenario& scenario, const Plan& plan, const std::str
 RenderedFigure RenderHistogramsFigure(const std::string& title, const std::string& subtitle,
                                       const std::vector<HistogramPanel>& panels,
                                       const FigureOptions& options) {
-  if (const std::string problem = options.Validate(); !problem.empty()) {
+  if (std::string problem; !options.IsValid(&problem)) {
     throw std::invalid_argument("FigureOptions: " + problem);
   }
   if (panels.empty()) throw std::invalid_argument("RenderHistogramsFigure: no panels");

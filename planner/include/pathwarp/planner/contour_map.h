@@ -30,9 +30,9 @@ struct ContourMapOptions {
   // Largest grid allowed (corners), a guard against a tiny resolution.
   long max_corners = 20'000'000;
 
-  // "" if valid, else "resolution: expected a positive finite number, got 0"
-  // (or the same for the other fields).
-  std::string Validate() const;
+  // true when every field is in range; otherwise false, with "key: expected
+  // X, got Y" in *error when not null (pathwarp/planner/is_valid.h).
+  bool IsValid(std::string* error = nullptr) const;
 };
 
 // Cost field c(p) = max(0, margin - d(p)) with d(p) = min over obstacles of
@@ -50,7 +50,7 @@ class ContourMap {
 
   // Samples the cost of `obstacles` (valid simple polygons, scenario units,
   // either orientation; they may overlap) on the grid. Throws
-  // std::invalid_argument when options.Validate() fails ("ContourMap:
+  // std::invalid_argument when options.IsValid() fails ("ContourMap:
   // options: ..."), an obstacle is invalid ("ContourMap: obstacle 2: edges 0
   // and 3 intersect"), or the grid would exceed options.max_corners. No
   // obstacles gives an empty map.

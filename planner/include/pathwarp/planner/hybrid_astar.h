@@ -70,8 +70,9 @@ struct HybridAStarOptions {
   int max_expansions = 100000;
   double time_limit_s = 10;
 
-  // "" when valid, else "field: expected ..., got ...".
-  std::string Validate() const;
+  // true when every field is in range; otherwise false, with "key: expected
+  // X, got Y" in *error when not null (pathwarp/planner/is_valid.h).
+  bool IsValid(std::string* error = nullptr) const;
 };
 
 // One piece of the found path: constant direction and wheel angles.
@@ -99,7 +100,7 @@ class HybridAStar {
  public:
   // `scenario` and `model` must outlive the search. Builds the obstacle grid,
   // the 2-D goal-distance heuristic and every buffer. Throws
-  // std::invalid_argument when options.Validate() fails or the vehicle has
+  // std::invalid_argument when options.IsValid() fails or the vehicle has
   // more than 4 steerable trailers.
   HybridAStar(const Scenario& scenario, const TractorTrailerModel& model,
               HybridAStarOptions options = {});

@@ -20,8 +20,9 @@ struct ObstacleGridOptions {
   double resolution = 1.0;       // grid spacing, scenario length units, > 0
   long max_corners = 4'000'000;  // guard against a tiny resolution
 
-  // "" when valid, else "resolution: expected a positive finite number, got 0".
-  std::string Validate() const;
+  // true when every field is in range; otherwise false, with "key: expected
+  // X, got Y" in *error when not null (pathwarp/planner/is_valid.h).
+  bool IsValid(std::string* error = nullptr) const;
 };
 
 class ObstacleGrid {

@@ -119,7 +119,9 @@ struct OptimizeOptions {
   double min_relative_improvement = 1e-4;
   int patience = 3;
 
-  std::string Validate() const;
+  // true when every field is in range; otherwise false, with "key: expected
+  // X, got Y" in *error when not null (pathwarp/planner/is_valid.h).
+  bool IsValid(std::string* error = nullptr) const;
 };
 
 // ObjectiveTerms and OptimizeSummary: plan.h (plan.json "optimization").

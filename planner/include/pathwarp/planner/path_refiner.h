@@ -43,7 +43,9 @@ struct RefineOptions {
   // nearly flat and Newton creeps (docs/method.md)
   double collision_scale_per_width = 1.0;
 
-  std::string Validate() const;
+  // true when every field is in range; otherwise false, with "key: expected
+  // X, got Y" in *error when not null (pathwarp/planner/is_valid.h).
+  bool IsValid(std::string* error = nullptr) const;
 };
 
 struct RefineSummary {

@@ -38,8 +38,9 @@ struct SeedFitOptions {
   // 0 rows: none
   Eigen::MatrixXd linear_equalities;
 
-  // "" when valid, else "field: expected ..., got ...".
-  std::string Validate() const;
+  // true when every field is in range; otherwise false, with "key: expected
+  // X, got Y" in *error when not null (pathwarp/planner/is_valid.h).
+  bool IsValid(std::string* error = nullptr) const;
 };
 
 // Coefficients lambda (m M, PathIntegrator layout) whose inputs drive

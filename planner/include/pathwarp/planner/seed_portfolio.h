@@ -40,7 +40,9 @@ struct PortfolioOptions {
   int threads = 2;           // workers for the seeds after rank 0 (>= 1)
   double time_limit_s = 10;  // the whole portfolio, seeds and refinement (> 0)
 
-  std::string Validate() const;
+  // true when every field is in range; otherwise false, with "key: expected
+  // X, got Y" in *error when not null (pathwarp/planner/is_valid.h).
+  bool IsValid(std::string* error = nullptr) const;
 };
 
 struct PortfolioResult {

@@ -83,8 +83,9 @@ struct SolverOptions {
   // called after every iteration (never allocates on our side)
   std::function<void(const IterationRecord&)> callback;
 
-  // Empty when valid, otherwise a description of the first problem.
-  std::string Validate() const;
+  // true when every field is in range; otherwise false, with "key: expected
+  // X, got Y" in *error when not null (pathwarp/planner/is_valid.h).
+  bool IsValid(std::string* error = nullptr) const;
 };
 
 // Newton-Raphson with the minimum-norm step on a PathProblem.
@@ -99,7 +100,7 @@ struct SolverOptions {
 // uses the damped form G^T (G G^T + mu I)^-1 r and the record says so.
 class NewtonSolver {
  public:
-  // Throws std::invalid_argument when options.Validate() fails.
+  // Throws std::invalid_argument when options.IsValid() fails.
   NewtonSolver(const PathProblem& problem, SolverOptions options);
 
   // Solves from the coefficients in *lambda (P) and leaves the last iterate

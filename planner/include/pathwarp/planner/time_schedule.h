@@ -33,7 +33,9 @@ struct ScheduleLimits {
   double max_acceleration = 0;   // m/s^2 (> 0)
   double max_steering_rate = 0;  // rad/s; 0: none
 
-  std::string Validate() const;
+  // true when every field is in range; otherwise false, with "key: expected
+  // X, got Y" in *error when not null (pathwarp/planner/is_valid.h).
+  bool IsValid(std::string* error = nullptr) const;
 };
 
 // Largest rate dt/dtau (1/s): the whole path in at least 1 ms.

@@ -22,9 +22,10 @@ struct FigureOptions {
   // always at the first and the last one
   int outline_interval = 5;
 
-  // Empty when valid, otherwise a description of the first problem
+  // true when every field is in range; otherwise false, with "key: expected
+  // X, got Y" in *error when not null (pathwarp/planner/is_valid.h).
   // (sizes from 200 to 10000, outline_interval >= 1).
-  std::string Validate() const;
+  bool IsValid(std::string* error = nullptr) const;
 };
 
 // An sRGB colour, components in [0, 1].
