@@ -78,13 +78,155 @@ NewtonSolver::NewtonSolver(const PathProblem& problem, SolverOptions options)
   for (int i = 0; i < s.size(); ++i) scale_.segment(i * M, M).setConstant(s[i]);
 }
 
-SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
+namespace {
+
+// G G^T in scaled coordinates, its eigen-decomposition and the rank test
+struct Spectrum {
+  double emax = 0;
+  bool rank_deficient = false;
+};
+
+Spectrum Decompose(const Eigen::VectorXd& scale, const SolverOptions& options,
+                   SolverWorkspace* ws) {
+  const int R = ws->num_residuals;
+  ws->Gs.noalias() = ws->G * scale.asDiagonal();
+  ws->GGt.setZero();
+  ws->GGt.selfadjointView<Eigen::Lower>().rankUpdate(ws->Gs);
+  ws->GGt.triangularView<Eigen::StrictlyUpper>() = ws->GGt.transpose();
+  ws->eig.compute(ws->GGt);
+  const Eigen::VectorXd& e = ws->eig.eigenvalues();
+  Spectrum sp;
+  sp.emax = e.maxCoeff();
+  int nonzero_rows = 0;
+  // a zero row with a zero residual is an inactive penalty, not a rank loss
+  for (int i = 0; i < R; ++i) {
+    nonzero_rows += ws->Gs.row(i).squaredNorm() > 0 || ws->r[i] != 0 ? 1 : 0;
+  }
+  int rank = 0;
+  for (int i = 0; i < R; ++i) rank += e[i] > options.singular_threshold * sp.emax ? 1 : 0;
+  sp.rank_deficient = rank < nonzero_rows || !(sp.emax > 0);
+  // the residual in the eigenvector basis, shared by both directions
+  ws->w.noalias() = ws->eig.eigenvectors().transpose() * ws->r;
+  return sp;
+}
+
+// The direction into ws->step: the minimum-norm step D Gs^T (Gs Gs^T)^+ r
+// (pseudo-inverse), or the damped step D Gs^T (Gs Gs^T + mu I)^-1 r with
+// mu = damping * emax when `damped_step` or when G lost rank. Returns
+// whether the damped form was used.
+bool Direction(const Eigen::VectorXd& scale, const SolverOptions& options, const Spectrum& sp,
+               bool damped_step, SolverWorkspace* ws) {
+  const Eigen::VectorXd& e = ws->eig.eigenvalues();
+  const bool use_mu = damped_step || sp.rank_deficient;
+  const double mu = options.damping * std::max(sp.emax, 1e-300);
+  for (int i = 0; i < ws->num_residuals; ++i) {
+    if (use_mu) {
+      ws->f[i] = 1.0 / (std::max(e[i], 0.0) + mu);
+    } else {
+      ws->f[i] = e[i] > options.singular_threshold * sp.emax ? 1.0 / e[i] : 0.0;
+    }
+  }
+  ws->tmp = ws->w.cwiseProduct(ws->f);
+  ws->y.noalias() = ws->eig.eigenvectors() * ws->tmp;
+  ws->step.noalias() = ws->Gs.transpose() * ws->y;
+  ws->step.array() *= scale.array();
+  return use_mu;
+}
+
+struct LineSearchResult {
+  double norm = std::numeric_limits<double>::infinity();  // |r| at the best trial
+  double alpha = 0;                                       // its step length; 0: none
+  bool damped = false;                                    // along the damped direction
+};
+
+// In stages until one decreases |r| enough: the step, then the damped step,
+// over the usual step lengths; then both over the short fallback lengths.
+// Within a stage the length with the largest decrease wins; lengths go from
+// long to short and the stage stops once |r| grows again after a decrease
+// (|r| along a direction is taken as unimodal). With a trust region
+// (max_step > 0) the lengths are capped so that the step in the scaled
+// coefficients is at most max_step long. The best trial point is left in
+// ws->best.
+LineSearchResult LineSearch(const PathProblem& problem, const Eigen::VectorXd& scale,
+                            const SolverOptions& options, const Spectrum& sp,
+                            const Eigen::VectorXd& lambda, double residual_norm,
+                            SolverWorkspace* ws) {
+  LineSearchResult best;
+  const double wanted = residual_norm * (1 - options.min_relative_decrease);
+  for (int stage = 0; stage < 4 && !(best.norm < wanted); ++stage) {
+    const bool use_damped = Direction(scale, options, sp, stage % 2 == 1, ws);
+    const std::vector<double>& lengths =
+        stage < 2 ? options.step_lengths : options.fallback_step_lengths;
+    const double step_norm = ws->step.cwiseQuotient(scale).norm();
+    const double alpha_max = options.max_step > 0 && step_norm > 0
+                                 ? options.max_step / step_norm
+                                 : std::numeric_limits<double>::infinity();
+    double stage_best = std::numeric_limits<double>::infinity();
+    double previous = -1;
+    for (double length : lengths) {
+      const double alpha = std::min(length, alpha_max);
+      if (alpha == previous) continue;  // capped lengths coincide
+      previous = alpha;
+      ws->trial = lambda - alpha * ws->step;
+      const PathMetrics mt = problem.Residual(ws->trial, &ws->path, ws->r_trial);
+      if (!std::isfinite(mt.residual_norm)) continue;
+      if (mt.residual_norm < stage_best) {
+        stage_best = mt.residual_norm;
+        if (mt.residual_norm < best.norm) {
+          best.norm = mt.residual_norm;
+          best.alpha = alpha;
+          best.damped = use_damped;
+          ws->best = ws->trial;
+        }
+      } else if (stage_best < residual_norm) {
+        break;
+      }
+    }
+  }
+  if (!(best.norm < wanted)) best.alpha = 0;
+  return best;
+}
+
+}  // namespace
+
+SolverWorkspace::SolverWorkspace(const PathProblem& problem)
+    : num_residuals(problem.num_residuals()),
+      num_parameters(problem.num_parameters()),
+      path(problem.CreateWorkspace()) {
+  const int R = num_residuals, P = num_parameters;
+  r.resize(R);
+  r_trial.resize(R);
+  G.resize(R, P);
+  Gs.resize(R, P);
+  GGt.resize(R, R);
+  eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(R);
+  w.resize(R);
+  f.resize(R);
+  tmp.resize(R);
+  y.resize(R);
+  step.resize(P);
+  trial.resize(P);
+  best.resize(P);
+}
+
+SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda) const {
+  SolverWorkspace workspace(*problem_);
+  return Solve(lambda, &workspace);
+}
+
+SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io, SolverWorkspace* ws) const {
   const auto t_start = std::chrono::steady_clock::now();
   const PathProblem& problem = *problem_;
-  const int R = problem.num_residuals(), P = problem.num_parameters();
+  const int P = problem.num_parameters();
   if (lambda_io->size() != P) {
     throw std::invalid_argument("NewtonSolver: lambda has " + std::to_string(lambda_io->size()) +
                                 " entries, expected " + std::to_string(P));
+  }
+  if (ws->num_residuals != problem.num_residuals() || ws->num_parameters != P) {
+    throw std::invalid_argument(
+        "NewtonSolver: the workspace was made for " + std::to_string(ws->num_residuals) +
+        " residuals and " + std::to_string(ws->num_parameters) + " parameters, expected " +
+        std::to_string(problem.num_residuals()) + " and " + std::to_string(P));
   }
   Eigen::VectorXd& lambda = *lambda_io;
 
@@ -96,17 +238,9 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
     lambda -= scale_.cwiseProduct(Es.transpose() * mult);
   }
 
-  // every buffer of the loop
-  PathWorkspace ws = problem.CreateWorkspace();
-  Eigen::VectorXd r(R), r_trial(R), y(R), f(R), tmp(R), w(R);
-  Eigen::MatrixXd G(R, P), Gs(R, P), GGt(R, R);
-  Eigen::VectorXd step(P), trial(P), best(P);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(R);
   SolverSummary summary;
   summary.history.reserve(options_.max_iterations + 1);
-
-  PathMetrics metrics = problem.ResidualAndJacobian(lambda, &ws, r, G);
-  const Eigen::VectorXd& scale = scale_;
+  PathMetrics metrics = problem.ResidualAndJacobian(lambda, &ws->path, ws->r, ws->G);
   auto record = [&](int iteration, double alpha, bool damped) {
     IterationRecord rec;
     rec.iteration = iteration;
@@ -131,6 +265,7 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
   summary.status = SolverStatus::kMaxIterations;
   int iteration = 0;
   while (true) {
+    // stop tests: not finite, converged, iteration limit, time limit
     if (!std::isfinite(metrics.residual_norm)) {
       summary.status = SolverStatus::kStalled;
       summary.message = "the residual is not finite";
@@ -153,93 +288,19 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io) const {
     }
     ++iteration;
 
-    // minimum-norm step in scaled coordinates: step = D Gs^T (Gs Gs^T)^+ r
-    Gs.noalias() = G * scale.asDiagonal();
-    GGt.setZero();
-    GGt.selfadjointView<Eigen::Lower>().rankUpdate(Gs);
-    GGt.triangularView<Eigen::StrictlyUpper>() = GGt.transpose();
-    eig.compute(GGt);
-    const Eigen::VectorXd& e = eig.eigenvalues();
-    const double emax = e.maxCoeff();
-    int nonzero_rows = 0;
-    // a zero row with a zero residual is an inactive penalty, not a rank loss
-    for (int i = 0; i < R; ++i) nonzero_rows += Gs.row(i).squaredNorm() > 0 || r[i] != 0 ? 1 : 0;
-    int rank = 0;
-    for (int i = 0; i < R; ++i) rank += e[i] > options_.singular_threshold * emax ? 1 : 0;
-    bool rank_deficient = rank < nonzero_rows || !(emax > 0);
-
-    // directions: the minimum-norm step (pseudo-inverse) and the damped step
-    // D Gs^T (Gs Gs^T + mu I)^-1 r, mu = damping * emax (the latter alone
-    // when G lost rank)
-    w.noalias() = eig.eigenvectors().transpose() * r;
-    auto direction = [&](bool damped_step, Eigen::VectorXd& dir) {
-      const bool use_mu = damped_step || rank_deficient;
-      const double mu = options_.damping * std::max(emax, 1e-300);
-      for (int i = 0; i < R; ++i) {
-        if (use_mu) {
-          f[i] = 1.0 / (std::max(e[i], 0.0) + mu);
-        } else {
-          f[i] = e[i] > options_.singular_threshold * emax ? 1.0 / e[i] : 0.0;
-        }
-      }
-      tmp = w.cwiseProduct(f);
-      y.noalias() = eig.eigenvectors() * tmp;
-      dir.noalias() = Gs.transpose() * y;
-      dir.array() *= scale.array();
-      return use_mu;
-    };
-
-    // line search, in stages until one decreases |r| enough: the step, then
-    // the damped step, over the usual step lengths; then both over the short
-    // fallback lengths. Within a stage the length with the largest decrease
-    // wins; lengths go from long to short and the stage stops once |r| grows
-    // again after a decrease (|r| along a direction is taken as unimodal).
-    // With a trust region (max_step > 0) the lengths are capped so that the
-    // step in the scaled coefficients is at most max_step long.
-    double best_norm = std::numeric_limits<double>::infinity();
-    double best_alpha = 0;
-    bool damped = false;
-    const double wanted = metrics.residual_norm * (1 - options_.min_relative_decrease);
-    for (int stage = 0; stage < 4 && !(best_norm < wanted); ++stage) {
-      const bool use_damped = direction(stage % 2 == 1, step);
-      const std::vector<double>& lengths =
-          stage < 2 ? options_.step_lengths : options_.fallback_step_lengths;
-      const double step_norm = step.cwiseQuotient(scale).norm();
-      const double alpha_max = options_.max_step > 0 && step_norm > 0
-                                   ? options_.max_step / step_norm
-                                   : std::numeric_limits<double>::infinity();
-      double stage_best = std::numeric_limits<double>::infinity();
-      double previous = -1;
-      for (double length : lengths) {
-        const double alpha = std::min(length, alpha_max);
-        if (alpha == previous) continue;  // capped lengths coincide
-        previous = alpha;
-        trial = lambda - alpha * step;
-        const PathMetrics mt = problem.Residual(trial, &ws, r_trial);
-        if (!std::isfinite(mt.residual_norm)) continue;
-        if (mt.residual_norm < stage_best) {
-          stage_best = mt.residual_norm;
-          if (mt.residual_norm < best_norm) {
-            best_norm = mt.residual_norm;
-            best_alpha = alpha;
-            damped = use_damped;
-            best = trial;
-          }
-        } else if (stage_best < metrics.residual_norm) {
-          break;
-        }
-      }
-    }
-    if (!(best_norm < wanted)) best_alpha = 0;
-    if (best_alpha == 0) {
-      summary.status = rank_deficient ? SolverStatus::kSingular : SolverStatus::kStalled;
-      summary.message = rank_deficient ? "G lost rank and the damped step did not decrease |r|"
-                                       : "no step length decreased |r|";
+    // the step: decomposition of G G^T, then the line search over directions
+    const Spectrum sp = Decompose(scale_, options_, ws);
+    const LineSearchResult step =
+        LineSearch(problem, scale_, options_, sp, lambda, metrics.residual_norm, ws);
+    if (step.alpha == 0) {
+      summary.status = sp.rank_deficient ? SolverStatus::kSingular : SolverStatus::kStalled;
+      summary.message = sp.rank_deficient ? "G lost rank and the damped step did not decrease |r|"
+                                          : "no step length decreased |r|";
       break;
     }
-    lambda = best;
-    metrics = problem.ResidualAndJacobian(lambda, &ws, r, G);
-    record(iteration, best_alpha, damped);
+    lambda = ws->best;
+    metrics = problem.ResidualAndJacobian(lambda, &ws->path, ws->r, ws->G);
+    record(iteration, step.alpha, step.damped);
   }
 
   summary.iterations = iteration;

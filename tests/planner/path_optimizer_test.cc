@@ -14,6 +14,10 @@
 namespace pathwarp {
 namespace {
 
+// A time limit no run reaches: these tests check the method, never the clock
+// (the sanitizer build runs them 20 times slower; timing is in benchmarks).
+constexpr double kTestTimeLimitS = 600;
+
 using testing::Deg;
 using testing::PaperDockFree;
 
@@ -131,6 +135,7 @@ void ExpectOptimizedAndFeasible(const Scenario& s) {
   const Plan feasible = [&] {
     Scenario plain = s;
     plain.planner.objective = ObjectiveSettings();
+    plain.planner.time_limit = kTestTimeLimitS;
     return PlanScenario(plain);
   }();
   ASSERT_EQ(feasible.summary.status, SolverStatus::kConverged) << feasible.summary.message;
@@ -155,7 +160,7 @@ void ExpectOptimizedAndFeasible(const Scenario& s) {
   EXPECT_LT(r.after.length, r.before.length);
 
   Eigen::VectorXd check = lambda;
-  const RefineSummary verdict = refiner.Refine(&check, 10);
+  const RefineSummary verdict = refiner.Refine(&check, kTestTimeLimitS);
   EXPECT_EQ(verdict.solver.status, SolverStatus::kConverged) << verdict.solver.message;
   EXPECT_EQ(verdict.solver.iterations, 0);
   EXPECT_LE((check - lambda).norm(), 1e-12 * lambda.norm());  // at most the projection onto E

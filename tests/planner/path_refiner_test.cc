@@ -18,6 +18,10 @@
 namespace pathwarp {
 namespace {
 
+// A time limit no run reaches: these tests check the method, never the clock
+// (the sanitizer build runs them 20 times slower; timing is in benchmarks).
+constexpr double kTestTimeLimitS = 600;
+
 using testing::Deg;
 
 Scenario Car() { return testing::ParkingCar(); }
@@ -61,7 +65,7 @@ TEST(PathRefiner, DenseViolationDowngradesWithoutExchange) {
   o.exchange_rounds = 0;
   const PathRefiner refiner(s, o);
   Eigen::VectorXd lambda = StraightSeed(refiner);
-  const RefineSummary r = refiner.Refine(&lambda, 10);
+  const RefineSummary r = refiner.Refine(&lambda, kTestTimeLimitS);
   EXPECT_EQ(r.solver.status, SolverStatus::kStalled);
   EXPECT_NE(r.solver.message.find("the dense check found"), std::string::npos) << r.solver.message;
   EXPECT_GT(r.dense.max_penetration, 0);
@@ -71,7 +75,7 @@ TEST(PathRefiner, ExchangeMethodRemovesTheViolationBetweenPathPoints) {
   const Scenario s = PostBetweenPathPoints();
   const PathRefiner refiner(s);
   Eigen::VectorXd lambda = StraightSeed(refiner);
-  const RefineSummary r = refiner.Refine(&lambda, 10);
+  const RefineSummary r = refiner.Refine(&lambda, kTestTimeLimitS);
   ASSERT_EQ(r.solver.status, SolverStatus::kConverged) << r.solver.message;
   EXPECT_GE(r.exchange_rounds, 1);
   EXPECT_GT(r.extra_samples, 0);
@@ -155,7 +159,7 @@ TEST(PathRefiner, ConvergedPlansKeepTheRequiredClearanceAtTheSamples) {
   const Scenario s = PostBetweenPathPoints();
   const PathRefiner refiner(s);
   Eigen::VectorXd lambda = StraightSeed(refiner);
-  const RefineSummary r = refiner.Refine(&lambda, 10.0);
+  const RefineSummary r = refiner.Refine(&lambda, kTestTimeLimitS);
   ASSERT_EQ(r.solver.status, SolverStatus::kConverged) << r.solver.message;
   EXPECT_LE(r.dense.max_clearance_shortfall, 0);
   ASSERT_FALSE(r.solver.history.empty());

@@ -105,6 +105,34 @@ TEST(NewtonSolver, DampedFallbackWhenTheJacobianLosesRank) {
   EXPECT_EQ(s.status, SolverStatus::kConverged) << s.message;
 }
 
+// A workspace made once serves every solve of its problem: a second solve in
+// a workspace another solve left dirty gives, bit for bit, the first's
+// result; one made for another problem is refused.
+TEST(NewtonSolver, ReusedWorkspaceGivesTheSameSolve) {
+  const UnicycleModel model;
+  const PathIntegrator in(model, 3, 21, 2);
+  const PathProblem problem(in, Eigen::Vector3d::Zero(), Eigen::Vector3d(2, 1, 0.5));
+  SolverOptions o;
+  o.max_iterations = 30;
+  const NewtonSolver solver(problem, o);
+  Eigen::VectorXd fresh = Eigen::VectorXd::Zero(in.num_parameters());
+  const SolverSummary a = solver.Solve(&fresh);
+
+  SolverWorkspace ws(problem);
+  Eigen::VectorXd other = Eigen::VectorXd::Constant(in.num_parameters(), 0.3);
+  solver.Solve(&other, &ws);  // leaves the workspace dirty
+  Eigen::VectorXd reused = Eigen::VectorXd::Zero(in.num_parameters());
+  const SolverSummary b = solver.Solve(&reused, &ws);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(fresh, reused);
+
+  const PathIntegrator smaller(model, 2, 21, 2);
+  const PathProblem other_problem(smaller, Eigen::Vector3d::Zero(), Eigen::Vector3d(2, 1, 0.5));
+  SolverWorkspace wrong(other_problem);
+  EXPECT_THROW(solver.Solve(&reused, &wrong), std::invalid_argument);
+}
+
 // A goal that no path reaches inside the constraints: the solver stops with
 // a status other than converged, never loops forever or throws.
 TEST(NewtonSolver, ImpossibleGoalEndsWithAStatus) {

@@ -18,6 +18,10 @@
 namespace pathwarp {
 namespace {
 
+// A time limit no run reaches: these tests check the method, never the clock
+// (the sanitizer build runs them 20 times slower; timing is in benchmarks).
+constexpr double kTestTimeLimitS = 600;
+
 std::string Path(const std::string& name) {
   return std::string(PATHWARP_SOURCE_DIR) + "/scenarios/" + name + ".yaml";
 }
@@ -46,6 +50,7 @@ TEST(DockingScenario, SteerableTrailerGuessSpeedPerturbedTenPercentConverges) {
     Scenario s = LoadScenario(Path("stt-dock-collision"));
     ASSERT_FALSE(s.planner.initial_guess.segments.empty());
     for (GuessSegment& g : s.planner.initial_guess.segments) g.speed *= factor;
+    s.planner.time_limit = kTestTimeLimitS;
     const Plan plan = PlanScenario(s);
     EXPECT_EQ(plan.summary.status, SolverStatus::kConverged)
         << "speed x" << factor << ": " << plan.summary.message;

@@ -16,6 +16,10 @@
 namespace pathwarp {
 namespace {
 
+// A time limit no run reaches: these tests check the method, never the clock
+// (the sanitizer build runs them 20 times slower; timing is in benchmarks).
+constexpr double kTestTimeLimitS = 600;
+
 using ::pathwarp::testing::TempDir;
 
 std::string Car(const std::string& guess) { return testing::CarScenarioYaml(guess); }
@@ -81,14 +85,15 @@ TEST(PlanChainTest, BadFileInTheChainNamesThatFile) {
   EXPECT_NE(message.find("planner.initial_guess[0].until"), std::string::npos) << message;
 }
 
-// The shipped scenario NAME with its initial guess replaced by `guess`.
+// The shipped scenario NAME with the time limit of the tests and, unless
+// `guess` is empty, its initial guess replaced by `guess`.
 std::string WithGuess(const std::string& name, const std::string& guess) {
   std::istringstream in(
       testing::ReadAll(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/" + name + ".yaml"));
   std::string out, line;
   bool in_guess = false;
   while (std::getline(in, line)) {
-    if (line.rfind("  initial_guess:", 0) == 0) {
+    if (!guess.empty() && line.rfind("  initial_guess:", 0) == 0) {
       out += "  initial_guess: " + guess + "\n";
       in_guess = true;
       continue;
@@ -96,6 +101,9 @@ std::string WithGuess(const std::string& name, const std::string& guess) {
     if (in_guess && line.rfind("    - ", 0) == 0) continue;
     in_guess = false;
     out += line + "\n";
+    if (line == "planner:") {
+      out += "  time_limit: " + std::to_string(static_cast<int>(kTestTimeLimitS)) + "\n";
+    }
   }
   return out;
 }
@@ -105,8 +113,7 @@ std::string WithGuess(const std::string& name, const std::string& guess) {
 // The plan converges, and is certified free of overlap between its samples.
 void ExpectPaperChainConverges(const std::string& limits, const std::string& collision) {
   TempDir dir;
-  dir.Write(limits + ".yaml",
-            testing::ReadAll(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/" + limits + ".yaml"));
+  dir.Write(limits + ".yaml", WithGuess(limits, ""));
   const std::string path =
       dir.Write(collision + ".yaml", WithGuess(collision, "{from: " + limits + "}"));
   Scenario scenario;

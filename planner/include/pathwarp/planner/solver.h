@@ -8,6 +8,7 @@
 #define PATHWARP_PLANNER_SOLVER_H_
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <functional>
 #include <string>
 #include <vector>
@@ -98,6 +99,22 @@ struct SolverOptions {
 // Rank loss: the pseudo-inverse of G G^T treats exactly-zero rows (inactive
 // penalties) as absent; when the remaining rows are rank-deficient, the step
 // uses the damped form G^T (G G^T + mu I)^-1 r and the record says so.
+// Every buffer of NewtonSolver::Solve, for one problem's sizes (R residuals,
+// P parameters), made once and reused by every solve of that problem (like
+// Pinocchio's Data beside its Model). Not shared between threads.
+struct SolverWorkspace {
+  explicit SolverWorkspace(const PathProblem& problem);
+
+  int num_residuals = 0;       // R
+  int num_parameters = 0;      // P
+  PathWorkspace path;          // the problem's own scratch (integration, sensitivities)
+  Eigen::VectorXd r, r_trial;  // R: residual at the iterate and at a trial point
+  Eigen::MatrixXd G, Gs, GGt;  // R x P Jacobian, scaled; R x R Gs Gs^T
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;  // of GGt
+  Eigen::VectorXd w, f, tmp, y;                        // R: the step's spectral factors
+  Eigen::VectorXd step, trial, best;                   // P: direction, trial point, best trial
+};
+
 class NewtonSolver {
  public:
   // Throws std::invalid_argument when options.IsValid() fails.
@@ -108,6 +125,11 @@ class NewtonSolver {
   // equalities of the problem (rest to rest). All buffers are allocated
   // before the first iteration; the iteration loop allocates nothing.
   SolverSummary Solve(Eigen::VectorXd* lambda) const;
+
+  // The same with the caller's buffers: `workspace` was made for this
+  // solver's problem (std::invalid_argument otherwise); the result does not
+  // depend on what earlier solves left in it.
+  SolverSummary Solve(Eigen::VectorXd* lambda, SolverWorkspace* workspace) const;
 
   const Eigen::VectorXd& parameter_scale() const { return scale_; }
 
