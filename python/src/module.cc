@@ -155,7 +155,14 @@ std::string ValidateToJson(const Plan& plan, const Scenario& scenario, const std
 ReplayOptions MakeReplayOptions(const std::optional<std::string>& controller,
                                 std::optional<double> timestep, bool open_loop) {
   ReplayOptions o;
-  if (controller) o.controller = *controller;
+  if (controller) {  // parsed here, at the edge
+    Controller c;
+    if (!ParseController(*controller, &c)) {
+      throw std::invalid_argument("controller: expected \"tracking\" or \"open-loop\", got \"" +
+                                  *controller + "\"");
+    }
+    o.controller = c;
+  }
   o.timestep = timestep;
   o.compare_open_loop = open_loop;
   if (std::string error; !o.IsValid(&error)) throw std::invalid_argument(error);
@@ -168,10 +175,6 @@ std::string ReplayToJson(const Plan& plan, const Scenario& scenario,
                          std::optional<double> timestep, bool open_loop,
                          const std::string& plan_path, const std::string& video,
                          const RenderOptions* render) {
-  if (controller && *controller != "tracking" && *controller != "open-loop") {
-    throw std::invalid_argument("controller: expected \"tracking\" or \"open-loop\", got \"" +
-                                *controller + "\"");
-  }
   const ReplayOptions options = MakeReplayOptions(controller, timestep, open_loop);
   if (render != nullptr) {
     if (std::string error; !render->IsValid(&error)) throw InputError(video, "", error);

@@ -153,7 +153,7 @@ namespace internal {
 // everything the replays of one plan share, built once
 struct ReplaySetup {
   ReplayOptions options;
-  std::string controller;
+  Controller controller = Controller::kTracking;
   Scenario scenario;  // nominal, with the timestep override
   VehicleLayout layout;
   std::unique_ptr<WheelCommandMap> map;
@@ -181,11 +181,7 @@ void MakeSetup(const Scenario& scenario, const Plan& plan, const ReplayOptions& 
   s.options = options;
   s.scenario = scenario;
   if (options.timestep) s.scenario.simulation.timestep = *options.timestep;
-  s.controller = options.controller.empty() ? scenario.simulation.controller : options.controller;
-  if (s.controller != "tracking" && s.controller != "open-loop") {
-    throw std::invalid_argument("simulation.controller: expected tracking or open-loop, got \"" +
-                                s.controller + "\"");
-  }
+  s.controller = options.controller.value_or(scenario.simulation.controller);
   const double dt = s.scenario.simulation.timestep;
 
   s.layout = MakeVehicleLayout(s.scenario);
@@ -228,7 +224,7 @@ void MakeSetup(const Scenario& scenario, const Plan& plan, const ReplayOptions& 
   s.steer_ddot = derivative(s.steer_dot);
   s.spin_dot = derivative(spin);
 
-  if (s.controller == "tracking") {
+  if (s.controller == Controller::kTracking) {
     s.steps_per_control = std::max(1, static_cast<int>(std::lround(options.control_period / dt)));
     s.lqr = std::make_unique<TrackingController>(s.map->model(), s.ref, s.steps_per_control,
                                                  options.weights);
@@ -283,7 +279,7 @@ class Actuators {
 };
 
 // one replay with the given controller of the simulated model `sim`
-ReplayReport Run(const Setup& s, const SimModel& sim, const std::string& controller,
+ReplayReport Run(const Setup& s, const SimModel& sim, Controller controller,
                  const ModelError* error, ReplayRecording* recording) {
   const ReplayOptions& options = s.options;
   const mjModel* m = sim.model.get();
@@ -297,11 +293,11 @@ ReplayReport Run(const Setup& s, const SimModel& sim, const std::string& control
   const int n = model.num_states(), nu = model.num_inputs(), W = map.num_wheels();
   const int num_bodies = model.num_bodies();
   const int N = ref.num_steps();
-  const bool tracking = controller == "tracking";
+  const bool tracking = controller == Controller::kTracking;
   const ServoLead& lead = s.lead;
 
   ReplayReport r;
-  r.controller = controller;
+  r.controller = ControllerName(controller);
   r.timestep_s = dt;
   r.plan_duration_s = ref.duration;
   r.schedule = ref.scheduled ? "time-optimal" : "constant";
@@ -545,9 +541,6 @@ bool ReplayOptions::IsValid(std::string* error) const {
     if (error) *error = what;
     return false;
   };
-  if (!controller.empty() && controller != "tracking" && controller != "open-loop") {
-    return fail("controller: expected tracking or open-loop, got \"" + controller + "\"");
-  }
   if (!Positive(timestep)) return fail("timestep: expected > 0");
   if (!(control_period > 0) || !std::isfinite(control_period)) {
     return fail("control_period: expected > 0");
@@ -594,7 +587,7 @@ Replayer::Replayer(const Scenario& scenario, const Plan& plan, const ReplayOptio
 
 Replayer::~Replayer() = default;
 
-const std::string& Replayer::controller() const { return setup_->controller; }
+Controller Replayer::controller() const { return setup_->controller; }
 
 ReplayReport Replayer::Run(const ModelError* error, ReplayRecording* recording) const {
   const Setup& s = *setup_;
@@ -608,8 +601,8 @@ ReplayReport Replayer::Run(const ModelError* error, ReplayRecording* recording) 
   }
   const SimModel& sim = perturbed ? *perturbed : s.nominal;
   ReplayReport report = pathwarp::Run(s, sim, s.controller, error, recording);
-  if (s.controller == "tracking" && s.options.compare_open_loop) {
-    const ReplayReport open = pathwarp::Run(s, sim, "open-loop", error, nullptr);
+  if (s.controller == Controller::kTracking && s.options.compare_open_loop) {
+    const ReplayReport open = pathwarp::Run(s, sim, Controller::kOpenLoop, error, nullptr);
     report.open_loop = OpenLoopFigures{open.feasible, open.tracking, open.slip};
   }
   if (recording) FillRecording(s, report, recording);

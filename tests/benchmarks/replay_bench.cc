@@ -59,7 +59,7 @@ BENCHMARK(BM_ModelGeneration)->Unit(benchmark::kMillisecond);
 // the measured replay: tracking controller, no open-loop comparison
 ReplayOptions TrackingOptions(double timestep) {
   ReplayOptions options;
-  options.controller = "tracking";
+  options.controller = Controller::kTracking;
   options.timestep = timestep;
   options.compare_open_loop = false;
   return options;

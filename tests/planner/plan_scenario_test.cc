@@ -10,6 +10,20 @@
 namespace pathwarp {
 namespace {
 
+// the replay's controller: named once, parsed once at the edge
+TEST(Controller, NamesRoundTripAndUnknownNamesAreRefused) {
+  for (const Controller c : {Controller::kTracking, Controller::kOpenLoop}) {
+    Controller parsed = c == Controller::kTracking ? Controller::kOpenLoop : Controller::kTracking;
+    ASSERT_TRUE(ParseController(ControllerName(c), &parsed)) << ControllerName(c);
+    EXPECT_EQ(parsed, c);
+  }
+  EXPECT_STREQ(ControllerName(Controller::kOpenLoop), "open-loop");
+  Controller untouched = Controller::kOpenLoop;
+  EXPECT_FALSE(ParseController("pid", &untouched));
+  EXPECT_FALSE(ParseController("Tracking", &untouched));
+  EXPECT_EQ(untouched, Controller::kOpenLoop);
+}
+
 TEST(PlanScenario, PaperDockingUnconstrainedConverges) {
   const Scenario s = testing::PaperDockFree();
   const Plan plan = PlanScenario(s);

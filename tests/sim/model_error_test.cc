@@ -56,8 +56,7 @@ struct FaultReplay {
   ReplayReport nominal, faulty;
 };
 
-FaultReplay ReplayFault(const ModelError& fault, const std::string& controller,
-                        double max_speed = 0.5) {
+FaultReplay ReplayFault(const ModelError& fault, Controller controller, double max_speed = 0.5) {
   const Docking& d = GetDocking();
   Scenario s = d.scenario;
   s.simulation.max_speed = max_speed;
@@ -80,9 +79,9 @@ void ExpectCaughtBy(const FaultReplay& r, const std::string& check) {
 TEST(FaultInjection, SteeringBiasOf3DegIsCaughtByMaxHeadingError) {
   ModelError fault;
   fault.steering_bias = 3 * kDeg;
-  ExpectCaughtBy(ReplayFault(fault, "open-loop"), "max_heading_error");
+  ExpectCaughtBy(ReplayFault(fault, Controller::kOpenLoop), "max_heading_error");
   // the tracking controller's feedback corrects it
-  const FaultReplay tracking = ReplayFault(fault, "tracking");
+  const FaultReplay tracking = ReplayFault(fault, Controller::kTracking);
   EXPECT_TRUE(tracking.faulty.feasible) << tracking.faulty.Verdict();
   EXPECT_LT(Check(tracking.faulty, "max_heading_error").value,
             0.5 * Check(tracking.faulty, "max_heading_error").threshold);
@@ -93,8 +92,8 @@ TEST(FaultInjection, WheelRadius5PercentOffIsCaughtByFinalPositionError) {
     SCOPED_TRACE(error);
     ModelError fault;
     fault.wheel_radius_error = {error, error};
-    ExpectCaughtBy(ReplayFault(fault, "open-loop"), "final_position_error");
-    const FaultReplay tracking = ReplayFault(fault, "tracking");
+    ExpectCaughtBy(ReplayFault(fault, Controller::kOpenLoop), "final_position_error");
+    const FaultReplay tracking = ReplayFault(fault, Controller::kTracking);
     EXPECT_TRUE(tracking.faulty.feasible) << tracking.faulty.Verdict();
   }
 }
@@ -102,16 +101,16 @@ TEST(FaultInjection, WheelRadius5PercentOffIsCaughtByFinalPositionError) {
 TEST(FaultInjection, Friction02IsCaughtByMaxSlip) {
   ModelError fault;
   fault.friction = 0.2;
-  ExpectCaughtBy(ReplayFault(fault, "tracking", 1.0), "max_slip");
+  ExpectCaughtBy(ReplayFault(fault, Controller::kTracking, 1.0), "max_slip");
   // at the scenario's own 0.5 m/s the tyres hold
-  const FaultReplay slow = ReplayFault(fault, "tracking", 0.5);
+  const FaultReplay slow = ReplayFault(fault, Controller::kTracking, 0.5);
   EXPECT_TRUE(Check(slow.faulty, "max_slip").passed) << Check(slow.faulty, "max_slip").value;
 }
 
 TEST(FaultInjection, ActuatorDelayOf150msIsCaughtBySimulationStable) {
   ModelError fault;
   fault.actuator_delay_s = 0.150;
-  const FaultReplay r = ReplayFault(fault, "tracking");
+  const FaultReplay r = ReplayFault(fault, Controller::kTracking);
   ExpectCaughtBy(r, "simulation_stable");
   // the tracking loop with the delay oscillates away from the plan
   EXPECT_NE(r.faulty.warnings.find("diverged"), std::string::npos) << r.faulty.warnings;

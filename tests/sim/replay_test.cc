@@ -221,7 +221,7 @@ TEST_F(ReplayTest, SteeringRateFeedbackAndOpenLoopRun) {
   Plan plan = SmoothPlan(s, 100, 0.4);
   plan.coefficients(2, 2) = -0.5;  // the trailer's wheels steer too
   ReplayOptions opt;
-  opt.controller = "open-loop";
+  opt.controller = Controller::kOpenLoop;
   const ReplayReport open = Replay(s, plan, opt);
   Print("steerable trailer, open loop", open);
   EXPECT_FALSE(open.open_loop);
@@ -288,12 +288,6 @@ TEST_F(ReplayTest, PlanMustFitTheScenario) {
   plan.states(0, 0) = 10;  // starts elsewhere
   EXPECT_THROW(Replay(s, plan), std::invalid_argument);
   ReplayOptions opt;
-  opt.controller = "pid";
-  std::string error;
-  EXPECT_FALSE(opt.IsValid(&error));
-  EXPECT_NE(error.find("controller"), std::string::npos);
-  EXPECT_THROW(Replay(s, SmoothPlan(s, 60, 0), opt), std::invalid_argument);
-  opt = ReplayOptions();
   opt.timestep = -1;
   EXPECT_THROW(Replay(s, SmoothPlan(s, 60, 0), opt), std::invalid_argument);
 }

@@ -171,7 +171,7 @@ TEST(ScenarioLoaderTest, GoodScenarioParsesToTheRightNumbers) {
 
   // simulation: given keys and defaults
   EXPECT_DOUBLE_EQ(s.simulation.max_speed, 0.4);
-  EXPECT_EQ(s.simulation.controller, "open-loop");
+  EXPECT_EQ(s.simulation.controller, Controller::kOpenLoop);
   EXPECT_DOUBLE_EQ(s.simulation.max_heading_error_deg, 3);
   EXPECT_DOUBLE_EQ(s.simulation.friction, SimulationSettings().friction);
   EXPECT_DOUBLE_EQ(s.simulation.timestep, SimulationSettings().timestep);

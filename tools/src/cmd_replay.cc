@@ -120,7 +120,14 @@ int RunReplay(const ReplayCliOptions& options) {
   }
 
   ReplayOptions replay;
-  replay.controller = options.controller;
+  if (!options.controller.empty()) {  // parsed here, at the edge
+    Controller controller;
+    if (!ParseController(options.controller, &controller)) {
+      throw InputError("--controller", "",
+                       "expected tracking or open-loop, got \"" + options.controller + "\"");
+    }
+    replay.controller = controller;
+  }
   replay.timestep = options.timestep;
   replay.compare_open_loop = options.open_loop_comparison;
   replay.record_fps = options.fps;

@@ -548,10 +548,10 @@ void Loader::LoadSimulation(const YAML::Node& node, SimulationSettings* simulati
         Positive(m.Get("max_steering_rate"), "simulation.max_steering_rate") * kRadPerDeg;
   }
   if (m.Has("controller")) {
-    s.controller = String(m.Get("controller"), "simulation.controller");
-    if (s.controller != "tracking" && s.controller != "open-loop") {
+    const std::string name = String(m.Get("controller"), "simulation.controller");
+    if (!ParseController(name, &s.controller)) {
       Fail(m.Get("controller"), "simulation.controller",
-           "expected tracking or open-loop, got \"" + s.controller + "\"");
+           "expected tracking or open-loop, got \"" + name + "\"");
     }
   }
 }

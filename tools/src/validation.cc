@@ -164,7 +164,7 @@ ValidationRun RunValidation(const Scenario& scenario, const Plan& plan,
   ValidationRun run;
   run.plan = plan_path;
   run.scenario = scenario.name;
-  run.controller = replayer.controller();
+  run.controller = ControllerName(replayer.controller());
   run.seed = options.seed;
   run.samples = options.samples;
   run.shard = options.shard;

@@ -20,6 +20,17 @@ double MetersPerUnit(LengthUnit unit);
 // "inch" or "m".
 const char* LengthUnitName(LengthUnit unit);
 
+// The replay's controller (simulation.controller): feed-forward plus a
+// time-varying LQR on the tracking error, or feed-forward only.
+enum class Controller { kTracking, kOpenLoop };
+
+// "tracking", "open-loop"
+const char* ControllerName(Controller controller);
+
+// The controller of that name into *controller; false (and *controller
+// untouched) when no controller has that name.
+bool ParseController(const std::string& name, Controller* controller);
+
 // All lengths in the scenario's units; all angles in radians.
 struct TractorGeometry {
   double wheelbase = 0;      // rear axle to front axle (L)
@@ -126,7 +137,7 @@ struct SimulationSettings {
   double max_steering_rate = 0;
   double friction = 1.0;
   double timestep = 0.002;  // s
-  std::string controller = "tracking";
+  Controller controller = Controller::kTracking;
   // thresholds (SI); see docs/scenario-format.md
   double max_position_error = 0.05;  // m
   double max_heading_error_deg = 2.0;

@@ -32,9 +32,9 @@
 namespace pathwarp {
 
 struct ReplayOptions {
-  // "tracking" (feed-forward + time-varying LQR) or "open-loop" (feed-forward
-  // only); empty: the scenario's simulation.controller.
-  std::string controller;
+  // tracking (feed-forward + time-varying LQR) or open-loop (feed-forward
+  // only); unset: the scenario's simulation.controller.
+  std::optional<Controller> controller;
   // simulator step (s); unset: the scenario's simulation.timestep
   std::optional<double> timestep;
   // feedback period (s), rounded to a whole number of steps (at least one)
@@ -238,8 +238,8 @@ class Replayer {
   // std::invalid_argument when it is not valid for the vehicle).
   ReplayReport Run(const ModelError* error = nullptr, ReplayRecording* recording = nullptr) const;
 
-  // the controller used ("tracking" or "open-loop")
-  const std::string& controller() const;
+  // the controller used
+  Controller controller() const;
 
  private:
   std::unique_ptr<internal::ReplaySetup> setup_;
