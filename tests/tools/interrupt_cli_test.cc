@@ -128,6 +128,16 @@ std::vector<std::string> TemporaryFiles(const fs::path& dir) {
   return found;
 }
 
+// sends `signal_number` and expects exit 128 + signal, `never_written` absent
+// and no temporary file left under `dir` (which holds the command's stderr)
+void ExpectStoppedCleanly(pid_t pid, int signal_number, const fs::path& dir,
+                          const fs::path& never_written) {
+  const Stopped s = Signal(pid, signal_number);
+  EXPECT_EQ(s.code, 128 + signal_number) << Slurp(dir / "stderr.txt");
+  EXPECT_FALSE(fs::exists(never_written)) << never_written;
+  EXPECT_TRUE(TemporaryFiles(dir).empty());
+}
+
 // plans tt-dock-free into `dir` (a second), its output in `log_dir`
 void PlanFreeDock(const fs::path& log_dir, const fs::path& dir) {
   const pid_t pid = Start({"plan", kScenarios + "tt-dock-free.yaml", "-o", dir.string()}, log_dir);
@@ -155,10 +165,7 @@ TEST(Interrupt, PlanStopsOnSigintAndWritesNothing) {
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   ASSERT_TRUE(WaitWhileRunning(
       pid, [] { return true; }, std::chrono::seconds(5)));
-  const Stopped s = Signal(pid, SIGINT);
-  EXPECT_EQ(s.code, 130) << Slurp(tmp.path() / "stderr.txt");
-  EXPECT_FALSE(fs::exists(out / "plan.json"));
-  EXPECT_TRUE(TemporaryFiles(tmp.path()).empty());
+  ExpectStoppedCleanly(pid, SIGINT, tmp.path(), out / "plan.json");
 }
 
 TEST(Interrupt, BatchStopsOnSigtermKeepingWhatWasComplete) {
@@ -224,10 +231,7 @@ TEST(Interrupt, SignalWhileTheFullToolStartsIsHandled) {
                            "-o", out.string()},
                           tmp.path(), /*signals_blocked=*/true);
   ASSERT_GT(pid, 0);
-  const Stopped s = Signal(pid, SIGTERM);
-  EXPECT_EQ(s.code, 143) << Slurp(tmp.path() / "stderr.txt");
-  EXPECT_FALSE(fs::exists(out / "validation.json"));
-  EXPECT_TRUE(TemporaryFiles(tmp.path()).empty());
+  ExpectStoppedCleanly(pid, SIGTERM, tmp.path(), out / "validation.json");
 }
 
 // The same for `pathwarp plan`, which the light front end runs itself.
@@ -238,10 +242,7 @@ TEST(Interrupt, SignalWhilePlanStartsIsHandled) {
   const pid_t pid = Start({"plan", scenario, "-o", out.string()}, tmp.path(),
                           /*signals_blocked=*/true);
   ASSERT_GT(pid, 0);
-  const Stopped s = Signal(pid, SIGINT);
-  EXPECT_EQ(s.code, 130) << Slurp(tmp.path() / "stderr.txt");
-  EXPECT_FALSE(fs::exists(out / "plan.json"));
-  EXPECT_TRUE(TemporaryFiles(tmp.path()).empty());
+  ExpectStoppedCleanly(pid, SIGINT, tmp.path(), out / "plan.json");
 }
 
 TEST(Interrupt, VideoRenderStopsOnSigintAndRemovesThePartialVideo) {
