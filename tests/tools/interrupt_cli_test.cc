@@ -146,6 +146,15 @@ void PlanFreeDock(const fs::path& log_dir, const fs::path& dir) {
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << Slurp(log_dir / "stderr.txt");
 }
 
+// `pathwarp validate` of the plan in `plan_dir` with 1000 samples (minutes of
+// work) into `out`, its output in `log_dir`
+pid_t StartLongValidation(const fs::path& plan_dir, const fs::path& out, const fs::path& log_dir,
+                          bool signals_blocked = false) {
+  return Start({"validate", (plan_dir / "plan.json").string(), "--samples", "1000", "-j", "2", "-o",
+                out.string()},
+               log_dir, signals_blocked);
+}
+
 // a solve of seconds (about 7 s, Release build): many path points and
 // harmonics, an unreachable tolerance
 constexpr const char* kSlowScenario =
@@ -200,19 +209,14 @@ TEST(Interrupt, ValidateStopsOnSigtermAndWritesNoValidation) {
   if (HasFatalFailure()) return;
   // 1000 samples: minutes of work; signalled after a second
   const fs::path out = tmp.path() / "validation";
-  const pid_t pid = Start({"validate", (dir / "plan.json").string(), "--samples", "1000", "-j", "2",
-                           "-o", out.string()},
-                          tmp.path());
+  const pid_t pid = StartLongValidation(dir, out, tmp.path());
   ASSERT_GT(pid, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   ASSERT_TRUE(WaitWhileRunning(
       pid, [] { return true; }, std::chrono::seconds(5)));
   const auto sent = Clock::now();
-  const Stopped s = Signal(pid, SIGTERM);
-  EXPECT_EQ(s.code, 143) << Slurp(tmp.path() / "stderr.txt");
+  ExpectStoppedCleanly(pid, SIGTERM, tmp.path(), out / "validation.json");
   EXPECT_LT(Clock::now() - sent, std::chrono::seconds(10)) << "stops promptly";
-  EXPECT_FALSE(fs::exists(out / "validation.json"));
-  EXPECT_TRUE(TemporaryFiles(tmp.path()).empty());
 }
 
 // A signal sent while the command starts (here: before it can have a
@@ -227,9 +231,7 @@ TEST(Interrupt, SignalWhileTheFullToolStartsIsHandled) {
   PlanFreeDock(tmp.path(), dir);
   if (HasFatalFailure()) return;
   const fs::path out = tmp.path() / "validation";
-  const pid_t pid = Start({"validate", (dir / "plan.json").string(), "--samples", "1000", "-j", "2",
-                           "-o", out.string()},
-                          tmp.path(), /*signals_blocked=*/true);
+  const pid_t pid = StartLongValidation(dir, out, tmp.path(), /*signals_blocked=*/true);
   ASSERT_GT(pid, 0);
   ExpectStoppedCleanly(pid, SIGTERM, tmp.path(), out / "validation.json");
 }
