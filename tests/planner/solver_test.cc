@@ -69,6 +69,48 @@ TEST(NewtonSolver, RejectsInvalidOptions) {
   EXPECT_THROW(NewtonSolver(problem, o), std::invalid_argument);
 }
 
+// Every step the solver takes lowers |r| by at least the factor
+// 1 - min_relative_decrease (SolverOptions): the history's residual norms
+// fall strictly, and a solve that finds no such step stops.
+void ExpectEveryStepDecreases(const SolverSummary& s, const SolverOptions& o) {
+  for (size_t i = 1; i < s.history.size(); ++i) {
+    EXPECT_LT(s.history[i].residual_norm,
+              (1 - o.min_relative_decrease) * s.history[i - 1].residual_norm)
+        << "iteration " << s.history[i].iteration;
+  }
+}
+
+// The rest-to-rest row E lambda = 0 (the speed is zero at both ends) holds
+// exactly in a converged solve, even one that starts at a plan which reaches
+// the goal but not from rest: the solver first projects the guess onto
+// E lambda = 0 (the stop tests look at the end point and the violations
+// only, so without it such a start would be returned as converged), and the
+// minimum-norm Newton steps keep it there.
+TEST(NewtonSolver, ConvergedSolveHoldsTheLinearEqualities) {
+  const UnicycleModel model;
+  const PathIntegrator in(model, 3, 21, 2);
+  SolverOptions o;
+  o.tolerance = 1e-8;
+  // a plan to the goal that drives off at speed 0.5
+  const PathProblem free(in, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 1, 0));
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(in.num_parameters());
+  lambda[0] = 0.5;                      // a constant speed: 0.5 at both ends
+  lambda[in.basis().size() + 2] = 1.0;  // turning left, then right
+  ASSERT_EQ(NewtonSolver(free, o).Solve(&lambda).status, SolverStatus::kConverged);
+
+  PathProblem rest(in, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 1, 0));
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(1, in.num_parameters());
+  E.row(0).head(in.basis().size()) = in.basis().EndValueFunctional();
+  rest.SetLinearEqualities(E);
+  ASSERT_GT(std::abs((E * lambda)[0]), 0.01) << "the start is not at rest";
+  const SolverSummary s = NewtonSolver(rest, o).Solve(&lambda);
+  ASSERT_EQ(s.status, SolverStatus::kConverged) << s.message;
+  EXPECT_GT(s.iterations, 0);
+  EXPECT_LE(std::abs((E * lambda)[0]), 1e-12 * lambda.norm());
+  EXPECT_LE(s.end_point_error, o.tolerance);
+  ExpectEveryStepDecreases(s, o);
+}
+
 // Parallel parking of a unicycle: converges quadratically near the end.
 TEST(NewtonSolver, UnicycleSidewaysConverges) {
   const UnicycleModel model;
@@ -88,6 +130,7 @@ TEST(NewtonSolver, UnicycleSidewaysConverges) {
   const IterationRecord& prev = s.history[s.history.size() - 2];
   EXPECT_LT(last.end_point_error, 0.1 * prev.end_point_error);
   EXPECT_EQ(static_cast<int>(s.history.size()), s.iterations + 1);
+  ExpectEveryStepDecreases(s, o);
 }
 
 // From rest the linearization only reaches the directions of B(x0): y is not
@@ -103,6 +146,7 @@ TEST(NewtonSolver, DampedFallbackWhenTheJacobianLosesRank) {
   ASSERT_GE(s.history.size(), 2u);
   EXPECT_TRUE(s.history[1].damped);
   EXPECT_EQ(s.status, SolverStatus::kConverged) << s.message;
+  ExpectEveryStepDecreases(s, o);
 }
 
 // A workspace made once serves every solve of its problem: a second solve in
@@ -149,6 +193,9 @@ TEST(NewtonSolver, ImpossibleGoalEndsWithAStatus) {
   EXPECT_NE(s.status, SolverStatus::kConverged);
   EXPECT_FALSE(s.message.empty());
   EXPECT_GT(s.max_violation, 0.01);
+  // it stops where no step lowers |r| enough, having lowered it at every step
+  EXPECT_EQ(s.status, SolverStatus::kStalled) << s.message;
+  ExpectEveryStepDecreases(s, o);
 }
 
 TEST(NewtonSolver, IterationLoopDoesNotAllocate) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/solver.h"
@@ -39,17 +41,23 @@ ReferenceTrajectory StraightReference(double v, double theta, int N, double h) {
   return ref;
 }
 
-// the frozen-time closed loop Ad - Bd K at reference step k (the
-// discretization of tracking_controller.h)
-Eigen::MatrixXd ClosedLoop(const TractorTrailerModel& model, const ReferenceTrajectory& ref, int k,
-                           double h, const Eigen::MatrixXd& K) {
+// the discretization of tracking_controller.h at reference step k
+void Discretize(const TractorTrailerModel& model, const ReferenceTrajectory& ref, int k, double h,
+                Eigen::MatrixXd* Ad, Eigen::MatrixXd* Bd) {
   const int n = model.num_states(), m = model.num_inputs();
   Eigen::MatrixXd A(n, n), B(n, m);
   Eigen::VectorXd xdot(n);
   model.Evaluate(ref.states.col(k), ref.inputs.col(k), xdot, &A, &B);
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
-  const Eigen::MatrixXd Ad = I + A * h + 0.5 * h * h * A * A;
-  const Eigen::MatrixXd Bd = (I * h + 0.5 * h * h * A) * B;
+  *Ad = I + A * h + 0.5 * h * h * A * A;
+  *Bd = (I * h + 0.5 * h * h * A) * B;
+}
+
+// the frozen-time closed loop Ad - Bd K at reference step k
+Eigen::MatrixXd ClosedLoop(const TractorTrailerModel& model, const ReferenceTrajectory& ref, int k,
+                           double h, const Eigen::MatrixXd& K) {
+  Eigen::MatrixXd Ad, Bd;
+  Discretize(model, ref, k, h, &Ad, &Bd);
   return Ad - Bd * K;
 }
 
@@ -143,8 +151,9 @@ TEST(TrackingController, GainShapesFollowTheControlPeriod) {
 //   heading error stays) and the closed loop contracts (measured 0.84-0.99);
 // - reversing, the trailer's jackknife mode grows in the open loop (1.04-1.54
 //   per second) and the feedback at least halves its growth rate (measured
-//   closed loop 1.004-1.19: these weights do not make every reversing second
-//   contract, the replay's figures come from the whole horizon's gains).
+//   closed loop 1.004-1.19: the transition's radius is no stability measure
+//   for a time-varying loop; the cost to go is, and it contracts in every
+//   window: CostToGoContractsAlongTheDocking below).
 // The frozen-time radius of one step (A = 0 and a rank-2 B at rest) is no
 // criterion for a time-varying loop: it is printed, not asserted.
 TEST(TrackingController, ClosedLoopShrinksTheErrorsAlongTheDocking) {
@@ -205,6 +214,106 @@ TEST(TrackingController, ClosedLoopShrinksTheErrorsAlongTheDocking) {
       J, forward, worst_forward, reverse, worst_reverse_ratio, worst_frozen);
   EXPECT_GE(forward, 3);
   EXPECT_GE(reverse, 3);
+}
+
+// The stability statement for a time-varying loop: the optimal cost to go
+// V_j(e) = e' P_j e (P_j from the backward Riccati recursion, written out here
+// from the weights and the discretization of tracking_controller.h) is a
+// Lyapunov function of the closed loop with the controller's gains:
+//   V_{j+1}((Ad_j - Bd_j K_j) e) <= V_j(e) - e' Q e   at every control step,
+// because P_j = Q + K' R K + Acl' P_{j+1} Acl for the Riccati gain K. With Q > 0 and the P_j
+// bounded, the errors along the plan stay bounded and go to zero. Over each
+// 1 s window the cost to go therefore contracts,
+//   c = max_e V_{j0+w}(Phi e) / V_{j0}(e) < 1,   Phi = prod_j (Ad_j - Bd_j K_j),
+// forward, reversing and through the cusps alike. The spectral radius of Phi
+// itself exceeds 1 in some reversing windows (the test above): P shrinks along
+// them (less of the horizon is left), so an error may grow in the Euclidean
+// norm while its cost to go falls. Gains that are not the Riccati gains (too
+// weak or too strong) break the inequality.
+TEST(TrackingController, CostToGoContractsAlongTheDocking) {
+  Scenario s;
+  const Plan plan =
+      PlanScenarioFile(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/tt-dock-collision.yaml", &s);
+  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
+  const VehicleLayout layout = MakeVehicleLayout(s);
+  const WheelCommandMap map(layout);
+  const double mpu = layout.meters_per_unit;
+  const double dt = s.simulation.timestep;
+  const ReferenceTrajectory ref =
+      MakeReferenceTrajectory(map, StateToSi(s.start, mpu),
+                              CoefficientsToSi(plan.coefficients, mpu), s.simulation.max_speed, dt);
+  const int spc = 5;  // the replay's 10 ms control period at a 2 ms step
+  const LqrWeights weights;
+  const TrackingController lqr(map.model(), ref, spc, weights);
+  const TractorTrailerModel& model = map.model();
+  const int n = model.num_states(), J = lqr.num_control_steps();
+  const double h = spc * dt;
+
+  // Q and the cost to go P_j, j = 0..J, by the recursion of the header
+  Eigen::VectorXd q(n);
+  for (int i = 0; i < n; ++i) {
+    const double scale = i < 2 ? weights.position
+                         : i == TractorTrailerModel::kSteering || !model.IsPeriodic(i)
+                             ? weights.steering
+                             : weights.heading;
+    q[i] = 1 / (scale * scale);
+  }
+  const Eigen::MatrixXd Q = q.asDiagonal();
+  Eigen::VectorXd r(model.num_inputs());
+  r[0] = 1 / (weights.speed * weights.speed);
+  for (int i = 1; i < r.size(); ++i) r[i] = 1 / (weights.steering_rate * weights.steering_rate);
+  const Eigen::MatrixXd R = r.asDiagonal();
+  std::vector<Eigen::MatrixXd> P(J + 1), Acl(J);
+  P[J] = weights.terminal_factor * Q;
+  Eigen::MatrixXd Ad, Bd;
+  for (int j = J - 1; j >= 0; --j) {
+    const int k = std::min(j * spc, ref.num_steps());
+    Discretize(model, ref, k, h, &Ad, &Bd);
+    Acl[j] = Ad - Bd * lqr.gain(j);
+    const Eigen::MatrixXd BtP = Bd.transpose() * P[j + 1];
+    const Eigen::MatrixXd S = R + BtP * Bd;
+    P[j] = Q + Ad.transpose() * P[j + 1] * Ad - (BtP * Ad).transpose() * S.ldlt().solve(BtP * Ad);
+    P[j] = 0.5 * (P[j] + P[j].transpose()).eval();
+  }
+
+  // every step: P_j - Q - Acl' P_{j+1} Acl >= 0; it is K' R K for the Riccati
+  // gain, K' R K - (K - K*)' S (K - K*) for another
+  double worst_step = 0, p_max = 0;
+  for (int j = 0; j < J; ++j) {
+    const Eigen::MatrixXd decrease = P[j] - Q - Acl[j].transpose() * P[j + 1] * Acl[j];
+    const double scale = P[j].diagonal().maxCoeff();
+    p_max = std::max(p_max, scale);
+    const double lowest =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(decrease).eigenvalues().minCoeff();
+    worst_step = std::min(worst_step, lowest / scale);
+  }
+  EXPECT_GT(worst_step, -1e-9) << "the cost to go grows at some control step";
+
+  // every 1 s window, stopped ones included
+  const int window = static_cast<int>(std::lround(1.0 / h));
+  double worst_window = 0;
+  int windows = 0;
+  for (int j0 = 0; j0 + window <= J; j0 += window) {
+    Eigen::MatrixXd Phi = Eigen::MatrixXd::Identity(n, n);
+    for (int j = j0; j < j0 + window; ++j) Phi = Acl[j] * Phi;
+    // c = largest eigenvalue of L^-1 Phi' P_end Phi L^-T with P_j0 = L L'
+    const Eigen::LLT<Eigen::MatrixXd> llt(P[j0]);
+    ASSERT_EQ(llt.info(), Eigen::Success) << "window from control step " << j0;
+    const Eigen::MatrixXd Linv_Phit = llt.matrixL().solve(Phi.transpose());  // L^-1 Phi'
+    const Eigen::MatrixXd M = Linv_Phit * P[j0 + window] * Linv_Phit.transpose();
+    const double c = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (M + M.transpose()))
+                         .eigenvalues()
+                         .maxCoeff();
+    EXPECT_LT(c, 1.0) << "window from control step " << j0;
+    worst_window = std::max(worst_window, c);
+    ++windows;
+  }
+  std::printf(
+      "tt-dock-collision, %d windows of 1 s: the cost to go falls to at most %.4f of itself per "
+      "window (largest P entry %.3g); per step, P_j - Q - Acl' P Acl has its lowest eigenvalue "
+      "at %.2g of P's scale\n",
+      windows, worst_window, p_max, worst_step);
+  EXPECT_GE(windows, 50);
 }
 
 // ---------------------------------------------------------------- errors and feedback
