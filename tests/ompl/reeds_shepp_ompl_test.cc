@@ -11,12 +11,11 @@
 #include <memory>
 #include <random>
 
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/reeds_shepp.h"
 
 namespace pathwarp {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // OMPL's Reeds-Shepp length from `from` to `to` for `radius`
 class OmplReedsShepp {

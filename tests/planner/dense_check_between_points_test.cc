@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "pathwarp/planner/dense_check.h"
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/path_integrator.h"
 #include "pathwarp/planner/path_refiner.h"
 #include "pathwarp/planner/plan.h"
@@ -16,8 +16,6 @@
 
 namespace pathwarp {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 // the paper's tractor alone, few path points, no limits or obstacles
 Scenario Car(int harmonics, int path_points) {

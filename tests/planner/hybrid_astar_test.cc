@@ -10,6 +10,7 @@
 
 #include "pathwarp/planner/dense_check.h"
 #include "pathwarp/planner/is_valid.h"
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/polygon.h"
 #include "planner/allocation_counter.h"
 #include "planner/test_scenarios.h"
@@ -51,8 +52,7 @@ void ExpectFeasibleSegments(const Scenario& s, const HybridAStarResult& r) {
   EXPECT_LE((x.head<2>() - s.goal.head<2>()).norm(),
             o.goal_position_per_width * s.vehicle.tractor.width + 1e-6);
   EXPECT_LE(
-      std::abs(std::remainder(
-          x[TractorTrailerModel::kHeading] - s.goal[TractorTrailerModel::kHeading], 2 * M_PI)),
+      std::abs(WrapAngle(x[TractorTrailerModel::kHeading] - s.goal[TractorTrailerModel::kHeading])),
       o.goal_angle_tolerance + 1e-6);
 }
 
@@ -116,7 +116,7 @@ TEST(HybridAStar, TractorTrailerBacksIntoTheBay) {
   for (int c = 0; c < r.states.cols(); ++c) {
     const DenseCheckResult check = CheckState(s, model, r.states.col(c));
     EXPECT_LE(check.max_penetration, 0) << "state " << c << ": " << check.worst;
-    EXPECT_LE(std::abs(std::remainder(r.states(3, c) - r.states(4, c), 2 * M_PI)), Deg(60));
+    EXPECT_LE(std::abs(WrapAngle(r.states(3, c) - r.states(4, c))), Deg(60));
   }
 }
 

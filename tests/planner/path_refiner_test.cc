@@ -10,6 +10,7 @@
 #include "pathwarp/planner/dense_check.h"
 #include "pathwarp/planner/hybrid_astar.h"
 #include "pathwarp/planner/is_valid.h"
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/plan_scenario.h"
 #include "pathwarp/planner/seed_fit.h"
 #include "pathwarp/planner/seed_portfolio.h"
@@ -102,10 +103,9 @@ TEST(SeedFit, FittedInputsFollowTheSearchedPath) {
   refiner.integrator().Integrate(s.start, lambda, &d);
   const Eigen::VectorXd end = d.states.col(d.states.cols() - 1);
   EXPECT_LT((end.head<2>() - s.goal.head<2>()).norm(), 0.1 * found.length) << end.transpose();
-  EXPECT_LT(
-      std::abs(std::remainder(
-          end[TractorTrailerModel::kHeading] - s.goal[TractorTrailerModel::kHeading], 2 * M_PI)),
-      0.2);
+  EXPECT_LT(std::abs(WrapAngle(end[TractorTrailerModel::kHeading] -
+                               s.goal[TractorTrailerModel::kHeading])),
+            0.2);
   EXPECT_THROW(FitSearchSeed({}, model, s.start, s.goal, refiner.integrator()),
                std::invalid_argument);
 }

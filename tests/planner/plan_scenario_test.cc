@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "pathwarp/planner/math_util.h"
 #include "planner/paper_model.h"
 #include "planner/test_scenarios.h"
 
@@ -36,7 +37,7 @@ TEST(PlanScenario, PaperDockingUnconstrainedConverges) {
       testing::IntegratePaperModel(plan.coefficients, s.start, 26.5, 12.25, 39, 20000);
   for (int i = 0; i < 5; ++i) {
     double d = xf[i] - s.goal[i];
-    if (i >= 3) d = std::remainder(d, 2 * M_PI);
+    if (i >= 3) d = WrapAngle(d);
     EXPECT_LE(std::abs(d), 0.01) << "state " << i << " " << plan.state_names[i];
   }
   // rest to rest: speed zero at both ends

@@ -11,14 +11,11 @@
 #include <random>
 #include <stdexcept>
 
+#include "pathwarp/planner/math_util.h"
 #include "planner/allocation_counter.h"  // counts allocations in this program
 
 namespace pathwarp {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-double WrapAngle(double a) { return std::remainder(a, 2.0 * kPi); }
 
 // a random pose pair within `extent` radii of each other, for radius `radius`
 struct Case {

@@ -15,14 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/sim/replay.h"
 #include "pathwarp/sim/tracking_controller.h"
 #include "pathwarp/tools/batch.h"
 
 namespace pathwarp {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string Root() { return PATHWARP_SOURCE_DIR; }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/polygon.h"
 #include "pathwarp/sim/mesh_footprint.h"
 #include "sim/mesh_files.h"
@@ -23,8 +24,6 @@ using testing::DockMesh;
 using testing::DockPolygon;
 using testing::SimpleMesh;
 using testing::TempDir;
-
-constexpr double kPi = 3.14159265358979323846;
 
 // the band and cell of tt-dock-collision's vehicle (wheel radius 4 in, width 22 in)
 FootprintOptions DockBand() {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/sim/mujoco_model.h"
 #include "planner/test_scenarios.h"
@@ -21,9 +22,6 @@
 
 namespace pathwarp {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180;
 
 // ---------------------------------------------------------------- fixtures
 
@@ -63,9 +61,9 @@ Scenario MakeScenario(const Variant& v) {
   s.units = LengthUnit::kInch;
   s.vehicle.tractor = PaperTractor();
   s.vehicle.trailers = v.trailers;
-  s.limits.steering = 30 * kDeg;
-  s.limits.trailer_steering = 30 * kDeg;
-  s.limits.jackknife = 60 * kDeg;
+  s.limits.steering = 30 * kRadPerDeg;
+  s.limits.trailer_steering = 30 * kRadPerDeg;
+  s.limits.jackknife = 60 * kRadPerDeg;
   s.start = Eigen::VectorXd::Zero(s.vehicle.num_states());
   s.start[3] = 0.3;  // heading; trailers aligned with it
   for (int k = 0; k < s.vehicle.num_trailers(); ++k) s.start[4 + k] = 0.3;
@@ -225,8 +223,8 @@ TEST_P(VehicleModelTest, SteeringRangesFollowAckermann) {
   const double mpu = 0.0254;
   // inner wheel for the 30 deg bicycle angle: atan(L / (L / tan(phi) - track / 2))
   const double L = 26.5, track = 18;
-  const double inner = std::atan(L / (L / std::tan(30 * kDeg) - track / 2));
-  EXPECT_NEAR(inner / kDeg, 35.7, 0.1);  // "about 36 deg" for this vehicle
+  const double inner = std::atan(L / (L / std::tan(30 * kRadPerDeg) - track / 2));
+  EXPECT_NEAR(inner / kRadPerDeg, 35.7, 0.1);  // "about 36 deg" for this vehicle
   for (const std::string name : {"front_left_steer", "front_right_steer"}) {
     const int j = RequireId(m, mjOBJ_JOINT, name);
     EXPECT_TRUE(m->jnt_limited[j]);
@@ -236,10 +234,10 @@ TEST_P(VehicleModelTest, SteeringRangesFollowAckermann) {
   EXPECT_NEAR(layout.tractor.steer_range, inner + margin, 1e-8);
   for (const BodyLayout& b : layout.trailers) {
     const int hitch = RequireId(m, mjOBJ_JOINT, b.hitch_joint);
-    EXPECT_NEAR(m->jnt_range[2 * hitch + 1], 60 * kDeg + MjcfOptions().hitch_margin, 1e-8);
+    EXPECT_NEAR(m->jnt_range[2 * hitch + 1], 60 * kRadPerDeg + MjcfOptions().hitch_margin, 1e-8);
     if (!b.steerable) continue;
     const double l_t = b.wheelbase / mpu, track_t = b.track / mpu;
-    const double trailer_inner = std::atan(l_t / (l_t / std::tan(30 * kDeg) - track_t / 2));
+    const double trailer_inner = std::atan(l_t / (l_t / std::tan(30 * kRadPerDeg) - track_t / 2));
     const int j = RequireId(m, mjOBJ_JOINT, b.wheels[0].steer_joint);
     EXPECT_NEAR(m->jnt_range[2 * j + 1], trailer_inner + margin, 1e-8);
   }
@@ -248,7 +246,7 @@ TEST_P(VehicleModelTest, SteeringRangesFollowAckermann) {
   Scenario unlimited = s_;
   unlimited.limits = Limits();
   const VehicleLayout free_layout = MakeVehicleLayout(unlimited);
-  EXPECT_NEAR(free_layout.tractor.steer_range, 60 * kDeg, 1e-6);
+  EXPECT_NEAR(free_layout.tractor.steer_range, 60 * kRadPerDeg, 1e-6);
   for (const BodyLayout& b : free_layout.trailers) EXPECT_EQ(b.hitch_range, 0);
 }
 
@@ -422,7 +420,7 @@ INSTANTIATE_TEST_SUITE_P(Vehicles, VehicleModelTest, ::testing::ValuesIn(Variant
 // the common centre roll with slip of about lateral acceleration x solref / 2
 TEST_F(MuJoCoTest, SteadyAckermannTurnRollsWithLittleSlip) {
   Scenario s = MakeScenario({"one_trailer", {PaperTrailer()}});
-  const double phi = 20 * kDeg;
+  const double phi = 20 * kRadPerDeg;
   s.start = Eigen::VectorXd::Zero(5);
   s.start[2] = phi;
   const VehicleLayout layout = MakeVehicleLayout(s);
@@ -465,7 +463,7 @@ TEST_F(MuJoCoTest, SteadyAckermannTurnRollsWithLittleSlip) {
   std::printf(
       "steady turn at %.0f deg: lateral acceleration %.3f m/s^2, max slip lateral %.2f "
       "mm/s, longitudinal %.2f mm/s\n",
-      phi / kDeg, lateral_acceleration, 1e3 * max_lateral, 1e3 * max_longitudinal);
+      phi / kRadPerDeg, lateral_acceleration, 1e3 * max_lateral, 1e3 * max_longitudinal);
   EXPECT_LT(max_lateral, lateral_acceleration * layout.contact_time_constant);
   EXPECT_LT(max_longitudinal, 1e-3);
   EXPECT_EQ(DescribeWarnings(d), "");

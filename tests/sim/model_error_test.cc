@@ -13,9 +13,9 @@
 
 #include <gtest/gtest.h>
 
-#include <numbers>
 #include <string>
 
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/sim/replay.h"
@@ -23,8 +23,6 @@
 
 namespace pathwarp {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct Docking {
   Scenario scenario;
@@ -78,7 +76,7 @@ void ExpectCaughtBy(const FaultReplay& r, const std::string& check) {
 
 TEST(FaultInjection, SteeringBiasOf3DegIsCaughtByMaxHeadingError) {
   ModelError fault;
-  fault.steering_bias = 3 * kDeg;
+  fault.steering_bias = 3 * kRadPerDeg;
   ExpectCaughtBy(ReplayFault(fault, Controller::kOpenLoop), "max_heading_error");
   // the tracking controller's feedback corrects it
   const FaultReplay tracking = ReplayFault(fault, Controller::kTracking);

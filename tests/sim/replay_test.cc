@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/plan_scenario.h"
 #include "pathwarp/planner/scenario.h"
@@ -22,8 +23,6 @@
 
 namespace pathwarp {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 using ReplayTest = ::pathwarp::testing::MuJoCoTest;
 

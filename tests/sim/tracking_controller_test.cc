@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/solver.h"
 #include "pathwarp/sim/mjcf_builder.h"
@@ -21,8 +22,6 @@
 
 namespace pathwarp {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // a car (no trailers) driving straight along heading `theta` at speed v (m/s)
 // for N steps of h seconds: x = (x, y, phi, theta), u = (u1, u2)

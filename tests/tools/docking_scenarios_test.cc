@@ -8,6 +8,7 @@
 #include <string>
 
 #include "pathwarp/planner/dense_check.h"
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/plan_scenario.h"
 #include "pathwarp/planner/vehicle_model.h"
 #include "pathwarp/tools/plan_chain.h"
@@ -77,7 +78,7 @@ TEST(DockingScenario, FreePlanJsonReachesTheGoalUnderAnIndependentIntegration) {
       s.vehicle.trailers[0].length, 20000);
   for (int i = 0; i < 5; ++i) {
     double e = x[i] - s.goal[i];
-    if (i >= 3) e = std::remainder(e, 2 * M_PI);
+    if (i >= 3) e = WrapAngle(e);
     EXPECT_LE(std::abs(e), 0.01) << plan.state_names[i];
   }
 }
