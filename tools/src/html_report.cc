@@ -120,6 +120,15 @@ bool IsFile(const fs::path& p) {
   return fs::is_regular_file(p, ec);
 }
 
+// the JSON document in `file`; InputError naming it when it is not JSON
+Json ReadJson(const fs::path& file) {
+  try {
+    return Json::parse(ReadTextFile(file.string()));
+  } catch (const Json::exception& e) {
+    throw InputError(file.string(), "", std::string("invalid JSON: ") + e.what());
+  }
+}
+
 // ---------------------------------------------------------------------------
 // summary.json
 
@@ -187,52 +196,57 @@ std::vector<double> Ticks(double lo, double hi) {
   return ticks;
 }
 
-// A line plot of y against x as an inline SVG element, with a dashed
-// threshold line when `threshold` is set.
-std::string SvgLinePlot(const std::string& title, const std::string& x_label,
-                        const std::string& y_label, const std::vector<double>& x,
-                        const std::vector<double>& y, std::optional<double> threshold,
-                        const std::string& colour) {
-  constexpr double kW = 560, kH = 260, kLeft = 64, kRight = 16, kTop = 28, kBottom = 44;
+// the line plots' size and margins (px)
+constexpr double kW = 560, kH = 260, kLeft = 64, kRight = 16, kTop = 28, kBottom = 44;
+constexpr double kPlotW = kW - kLeft - kRight, kPlotH = kH - kTop - kBottom;
+
+// a line plot's data range: x0..x1 across, 0..y1 up
+struct PlotRange {
   double x0 = 0, x1 = 1, y1 = 0;
-  bool any = false;
+  bool any = false;             // a finite point to draw
+  bool have_threshold = false;  // a finite threshold
+  bool draw_threshold = false;  // within the data's scale (else named)
+
+  double px(double v) const { return kLeft + (v - x0) / (x1 - x0) * kPlotW; }
+  double py(double v) const { return kTop + kPlotH - v / y1 * kPlotH; }
+};
+
+// the finite points' range, and the threshold's when it is within the
+// data's scale
+PlotRange LinePlotRange(const std::vector<double>& x, const std::vector<double>& y,
+                        std::optional<double> threshold) {
+  PlotRange r;
   for (size_t i = 0; i < x.size() && i < y.size(); ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
-    if (!any) x0 = x1 = x[i];
-    x0 = std::min(x0, x[i]);
-    x1 = std::max(x1, x[i]);
-    y1 = std::max(y1, y[i]);
-    any = true;
+    if (!r.any) r.x0 = r.x1 = x[i];
+    r.x0 = std::min(r.x0, x[i]);
+    r.x1 = std::max(r.x1, x[i]);
+    r.y1 = std::max(r.y1, y[i]);
+    r.any = true;
   }
-  if (!(x1 > x0)) x1 = x0 + 1;
-  if (!(y1 > 0)) y1 = threshold && *threshold > 0 ? *threshold : 1;
-  // the threshold is drawn when it is within the data's scale, else named
-  const bool have_threshold = threshold && std::isfinite(*threshold);
-  const bool draw_threshold = have_threshold && *threshold <= 3 * y1;
-  if (draw_threshold) y1 = std::max(y1, *threshold);
-  y1 *= 1.08;
-  const double pw = kW - kLeft - kRight, ph = kH - kTop - kBottom;
-  auto px = [&](double v) { return kLeft + (v - x0) / (x1 - x0) * pw; };
-  auto py = [&](double v) { return kTop + ph - v / y1 * ph; };
+  if (!(r.x1 > r.x0)) r.x1 = r.x0 + 1;
+  if (!(r.y1 > 0)) r.y1 = threshold && *threshold > 0 ? *threshold : 1;
+  r.have_threshold = threshold && std::isfinite(*threshold);
+  r.draw_threshold = r.have_threshold && *threshold <= 3 * r.y1;
+  if (r.draw_threshold) r.y1 = std::max(r.y1, *threshold);
+  r.y1 *= 1.08;
+  return r;
+}
 
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" width=\"" +
-                    Format(kW, "%.0f") + "\" height=\"" + Format(kH, "%.0f") + "\" viewBox=\"0 0 " +
-                    Format(kW, "%.0f") + " " + Format(kH, "%.0f") + "\" role=\"img\"><title>" +
-                    Escape(title) + "</title>";
-  svg += "<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"#fff\"/>";
-  svg += "<text x=\"" + Format(kLeft, "%.0f") + "\" y=\"18\" class=\"pt\">" + Escape(title) +
-         "</text>";
-  // grid and ticks
-  for (double t : Ticks(0, y1)) {
-    const std::string yy = Format(py(t), "%.1f");
+// grid lines with their tick labels, the frame and the axis labels
+std::string SvgAxes(const PlotRange& r, const std::string& x_label, const std::string& y_label) {
+  const double pw = kPlotW, ph = kPlotH;
+  std::string svg;
+  for (double t : Ticks(0, r.y1)) {
+    const std::string yy = Format(r.py(t), "%.1f");
     svg += "<line x1=\"" + Format(kLeft, "%.0f") + "\" x2=\"" + Format(kLeft + pw, "%.0f") +
            "\" y1=\"" + yy + "\" y2=\"" + yy + "\" class=\"grid\"/>";
     svg += "<text x=\"" + Format(kLeft - 6, "%.0f") + "\" y=\"" + yy +
            "\" class=\"tick\" text-anchor=\"end\" dominant-baseline=\"middle\">" + Format(t, "%g") +
            "</text>";
   }
-  for (double t : Ticks(x0, x1)) {
-    const std::string xx = Format(px(t), "%.1f");
+  for (double t : Ticks(r.x0, r.x1)) {
+    const std::string xx = Format(r.px(t), "%.1f");
     svg += "<line x1=\"" + xx + "\" x2=\"" + xx + "\" y1=\"" + Format(kTop, "%.0f") + "\" y2=\"" +
            Format(kTop + ph, "%.0f") + "\" class=\"grid\"/>";
     svg += "<text x=\"" + xx + "\" y=\"" + Format(kTop + ph + 16, "%.0f") +
@@ -245,21 +259,34 @@ std::string SvgLinePlot(const std::string& title, const std::string& x_label,
   svg += "<text x=\"14\" y=\"" + Format(kTop + ph / 2, "%.0f") +
          "\" class=\"label\" text-anchor=\"middle\" transform=\"rotate(-90 14 " +
          Format(kTop + ph / 2, "%.0f") + ")\">" + Escape(y_label) + "</text>";
-  if (have_threshold && !draw_threshold) {
+  return svg;
+}
+
+// the threshold as a dashed line, or named when it is off the scale
+std::string SvgThreshold(const PlotRange& r, std::optional<double> threshold) {
+  const double pw = kPlotW;
+  std::string svg;
+  if (r.have_threshold && !r.draw_threshold) {
     svg += "<text x=\"" + Format(kLeft + pw - 4, "%.0f") + "\" y=\"" + Format(kTop + 14, "%.0f") +
            "\" class=\"tick\" text-anchor=\"end\">threshold " + Format(*threshold, "%g") +
            " (off the scale)</text>";
   }
-  if (draw_threshold) {
-    const std::string yy = Format(py(*threshold), "%.1f");
+  if (r.draw_threshold) {
+    const std::string yy = Format(r.py(*threshold), "%.1f");
     svg += "<line x1=\"" + Format(kLeft, "%.0f") + "\" x2=\"" + Format(kLeft + pw, "%.0f") +
            "\" y1=\"" + yy + "\" y2=\"" + yy + "\" class=\"threshold\"/>";
     svg += "<text x=\"" + Format(kLeft + pw - 4, "%.0f") + "\" y=\"" +
-           Format(py(*threshold) - 4, "%.1f") + "\" class=\"tick\" text-anchor=\"end\">threshold " +
-           Format(*threshold, "%g") + "</text>";
+           Format(r.py(*threshold) - 4, "%.1f") +
+           "\" class=\"tick\" text-anchor=\"end\">threshold " + Format(*threshold, "%g") +
+           "</text>";
   }
-  // the curve (gaps at non-finite values)
-  std::string points;
+  return svg;
+}
+
+// the curve as polylines, with gaps at non-finite values
+std::string SvgCurve(const PlotRange& r, const std::vector<double>& x, const std::vector<double>& y,
+                     const std::string& colour) {
+  std::string svg, points;
   auto flush = [&] {
     if (!points.empty()) {
       svg += "<polyline fill=\"none\" stroke=\"" + colour + "\" stroke-width=\"1.5\" points=\"" +
@@ -272,12 +299,32 @@ std::string SvgLinePlot(const std::string& title, const std::string& x_label,
       flush();
       continue;
     }
-    points += Format(px(x[i]), "%.1f") + "," + Format(py(y[i]), "%.1f") + " ";
+    points += Format(r.px(x[i]), "%.1f") + "," + Format(r.py(y[i]), "%.1f") + " ";
   }
   flush();
-  if (!any) {
-    svg += "<text x=\"" + Format(kLeft + pw / 2, "%.0f") + "\" y=\"" +
-           Format(kTop + ph / 2, "%.0f") +
+  return svg;
+}
+
+// A line plot of y against x as an inline SVG element, with a dashed
+// threshold line when `threshold` is set.
+std::string SvgLinePlot(const std::string& title, const std::string& x_label,
+                        const std::string& y_label, const std::vector<double>& x,
+                        const std::vector<double>& y, std::optional<double> threshold,
+                        const std::string& colour) {
+  const PlotRange r = LinePlotRange(x, y, threshold);
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" width=\"" +
+                    Format(kW, "%.0f") + "\" height=\"" + Format(kH, "%.0f") + "\" viewBox=\"0 0 " +
+                    Format(kW, "%.0f") + " " + Format(kH, "%.0f") + "\" role=\"img\"><title>" +
+                    Escape(title) + "</title>";
+  svg += "<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"#fff\"/>";
+  svg += "<text x=\"" + Format(kLeft, "%.0f") + "\" y=\"18\" class=\"pt\">" + Escape(title) +
+         "</text>";
+  svg += SvgAxes(r, x_label, y_label);
+  svg += SvgThreshold(r, threshold);
+  svg += SvgCurve(r, x, y, colour);
+  if (!r.any) {
+    svg += "<text x=\"" + Format(kLeft + kPlotW / 2, "%.0f") + "\" y=\"" +
+           Format(kTop + kPlotH / 2, "%.0f") +
            "\" class=\"label\" text-anchor=\"middle\">no data</text>";
   }
   return svg + "</svg>";
@@ -323,12 +370,7 @@ std::string Figure(const fs::path& file, const std::string& caption) {
 std::map<std::string, double> Thresholds(const fs::path& report_json) {
   std::map<std::string, double> out;
   if (!IsFile(report_json)) return out;
-  Json j;
-  try {
-    j = Json::parse(ReadTextFile(report_json.string()));
-  } catch (const Json::exception& e) {
-    throw InputError(report_json.string(), "", std::string("invalid JSON: ") + e.what());
-  }
+  const Json j = ReadJson(report_json);
   const auto checks = j.find("checks");
   if (checks == j.end() || !checks->is_array()) return out;
   for (const Json& c : *checks) {
@@ -347,12 +389,7 @@ std::string Percent(const Json& v) {
 // the validation.json summary (INTERFACES.md section 6) as HTML; keys it does
 // not know are shown as JSON
 std::string ValidationHtml(const fs::path& file) {
-  Json j;
-  try {
-    j = Json::parse(ReadTextFile(file.string()));
-  } catch (const Json::exception& e) {
-    throw InputError(file.string(), "", std::string("invalid JSON: ") + e.what());
-  }
+  const Json j = ReadJson(file);
   if (!j.is_object()) throw InputError(file.string(), "", "expected a JSON object");
   std::string html = "<h3>Monte Carlo validation</h3><table class=\"validation\">";
   for (const auto& [key, value] : j.items()) {
@@ -371,22 +408,8 @@ std::string ValidationHtml(const fs::path& file) {
   return html + "</table>";
 }
 
-// the scenario's folder as HTML (figures, plots, videos, validation)
-std::string ScenarioSection(const BatchRow& row, const fs::path& folder, bool top_level) {
-  std::string html =
-      "<section id=\"" + AnchorId(row.scenario) + "\"><h2>" + Escape(row.scenario) + "</h2>";
-  html += "<p class=\"note\">" + Escape(row.file) +
-          (row.verdict.empty() ? "" : " &middot; " + Escape(row.verdict)) + "</p>";
-  if (!row.error.empty()) html += "<p class=\"error\">" + Escape(row.error) + "</p>";
-  std::error_code ec;
-  if (!fs::is_directory(folder, ec)) {
-    return html + "<p class=\"note\">no output folder " + Escape(folder.string()) +
-           "</p></section>";
-  }
-
-  // figures and the still
-  std::set<std::string> used = {"path.svg", "path.png", "angles.svg", "angles.png",
-                                "replay_final.png"};
+// the plan's figures and the replay's still, PNG when both formats exist
+std::string PlanFiguresHtml(const fs::path& folder) {
   std::string figs;
   auto figure = [&](const std::string& stem, const std::string& caption) {
     // PNG is smaller than cairo's SVG for these figures
@@ -401,34 +424,40 @@ std::string ScenarioSection(const BatchRow& row, const fs::path& folder, bool to
   figure("path", "path (top view)");
   figure("angles", "steering and jackknife angles");
   figure("replay_final", "replay: last frame");
-  if (!figs.empty()) html += "<div class=\"figs\">" + figs + "</div>";
+  return figs.empty() ? "" : "<div class=\"figs\">" + figs + "</div>";
+}
 
-  // tracking error and slip over time
+// tracking error and slip over time (series.csv) with report.json's thresholds
+std::string SeriesPlotsHtml(const fs::path& folder) {
   const fs::path series = folder / "series.csv";
-  if (IsFile(series)) {
-    const std::vector<SeriesPoint> points = ReadSeriesCsv(series.string());
-    const std::map<std::string, double> thresholds = Thresholds(folder / "report.json");
-    std::vector<double> t, e, s;
-    for (const SeriesPoint& p : points) {
-      t.push_back(p.time_s);
-      e.push_back(1e3 * p.position_error_m);
-      s.push_back(1e3 * p.slip_mps);
-    }
-    auto threshold = [&](const char* name) -> std::optional<double> {
-      const auto it = thresholds.find(name);
-      if (it == thresholds.end()) return std::nullopt;
-      return 1e3 * it->second;
-    };
-    html += "<div class=\"figs\">";
-    html += SvgLinePlot("tracking error (tractor rear axle)", "replay time (s)", "mm", t, e,
-                        threshold("max_position_error"), "#1565c0");
-    html += SvgLinePlot("wheel slip (largest, any wheel)", "replay time (s)", "mm/s", t, s,
-                        threshold("max_slip"), "#ef6c00");
-    html += "</div>";
+  if (!IsFile(series)) return "";
+  const std::vector<SeriesPoint> points = ReadSeriesCsv(series.string());
+  const std::map<std::string, double> thresholds = Thresholds(folder / "report.json");
+  std::vector<double> t, e, s;
+  for (const SeriesPoint& p : points) {
+    t.push_back(p.time_s);
+    e.push_back(1e3 * p.position_error_m);
+    s.push_back(1e3 * p.slip_mps);
   }
+  auto threshold = [&](const char* name) -> std::optional<double> {
+    const auto it = thresholds.find(name);
+    if (it == thresholds.end()) return std::nullopt;
+    return 1e3 * it->second;
+  };
+  std::string html = "<div class=\"figs\">";
+  html += SvgLinePlot("tracking error (tractor rear axle)", "replay time (s)", "mm", t, e,
+                      threshold("max_position_error"), "#1565c0");
+  html += SvgLinePlot("wheel slip (largest, any wheel)", "replay time (s)", "mm/s", t, s,
+                      threshold("max_slip"), "#ef6c00");
+  return html + "</div>";
+}
 
-  // validation figures, videos and any other images (e.g. histograms)
-  if (IsFile(folder / "validation.json")) html += ValidationHtml(folder / "validation.json");
+// links to the videos and the images PlanFiguresHtml did not show (e.g.
+// histograms), one format per figure
+std::string OtherFilesHtml(const fs::path& folder, bool top_level) {
+  const std::set<std::string> used = {"path.svg", "path.png", "angles.svg", "angles.png",
+                                      "replay_final.png"};
+  std::error_code ec;
   std::vector<fs::path> files;
   for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
     if (entry.is_regular_file()) files.push_back(entry.path());
@@ -447,8 +476,28 @@ std::string ScenarioSection(const BatchRow& row, const fs::path& folder, bool to
       others += Figure(f, f.stem().string());
     }
   }
+  std::string html;
   if (!videos.empty()) html += "<h3>Videos</h3><ul>" + videos + "</ul>";
   if (!others.empty()) html += "<h3>More figures</h3><div class=\"figs\">" + others + "</div>";
+  return html;
+}
+
+// the scenario's folder as HTML (figures, plots, videos, validation)
+std::string ScenarioSection(const BatchRow& row, const fs::path& folder, bool top_level) {
+  std::string html =
+      "<section id=\"" + AnchorId(row.scenario) + "\"><h2>" + Escape(row.scenario) + "</h2>";
+  html += "<p class=\"note\">" + Escape(row.file) +
+          (row.verdict.empty() ? "" : " &middot; " + Escape(row.verdict)) + "</p>";
+  if (!row.error.empty()) html += "<p class=\"error\">" + Escape(row.error) + "</p>";
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) {
+    return html + "<p class=\"note\">no output folder " + Escape(folder.string()) +
+           "</p></section>";
+  }
+  html += PlanFiguresHtml(folder);
+  html += SeriesPlotsHtml(folder);
+  if (IsFile(folder / "validation.json")) html += ValidationHtml(folder / "validation.json");
+  html += OtherFilesHtml(folder, top_level);
   return html + "</section>";
 }
 
@@ -485,16 +534,96 @@ std::string BaselineCell(const BatchRow& row, const Baseline* baseline,
          "</td>";
 }
 
+// the one row of a validation folder: the folder itself, named after the
+// scenario in validation.json, its success probability as the verdict
+BatchRow ValidationFolderRow(const std::string& dir) {
+  const fs::path root(dir);
+  BatchRow row;
+  row.file = dir;
+  row.scenario =
+      root.filename().empty() ? root.parent_path().filename().string() : root.filename().string();
+  const Json j = ReadJson(root / "validation.json");
+  if (j.is_object() && j.contains("scenario") && j["scenario"].is_string()) {
+    row.scenario = j["scenario"].get<std::string>();
+  }
+  row.status = "";
+  if (j.is_object() && j.contains("success_probability") && j["success_probability"].is_number()) {
+    row.verdict = "success probability " + Percent(j["success_probability"]);
+  }
+  return row;
+}
+
+// "N scenarios: P passed (...), F not, E with errors. Baseline: ..."
+std::string TotalsHtml(const std::vector<BatchRow>& rows, const Baseline* baseline,
+                       const BaselineComparison& comparison) {
+  int passed = 0, errors = 0;
+  for (const BatchRow& row : rows) {
+    passed += row.Passed() ? 1 : 0;
+    errors += row.error.empty() ? 0 : 1;
+  }
+  std::string html =
+      "<p id=\"totals\">" + std::to_string(rows.size()) + " scenarios: " + std::to_string(passed) +
+      " passed (converged, replayed, feasible), " + std::to_string(rows.size() - passed) + " not" +
+      (errors ? ", " + std::to_string(errors) + " with errors" : std::string()) + ".";
+  if (baseline) {
+    html += " Baseline: " +
+            (comparison.Passed() ? std::string("no regressions")
+                                 : std::to_string(comparison.regressions.size()) + " regression" +
+                                       (comparison.regressions.size() == 1 ? "" : "s")) +
+            ".";
+  }
+  return html + "</p>\n";
+}
+
+// one row of the summary table, coloured by its verdict
+std::string SummaryRowHtml(const BatchRow& row, const Baseline* baseline,
+                           const BaselineComparison& comparison) {
+  std::vector<const Regression*> regressions;
+  for (const Regression& r : comparison.regressions) {
+    if (r.scenario == row.scenario) regressions.push_back(&r);
+  }
+  const char* cls = !row.error.empty() ? "error" : row.Passed() ? "pass" : "fail";
+  std::string verdict = row.verdict;
+  if (verdict.empty()) verdict = !row.error.empty() ? "error" : "not replayed";
+  std::string html = std::string("<tr class=\"") + cls + "\" data-scenario=\"" +
+                     Escape(row.scenario) + "\"><td class=\"name\"><a href=\"#" +
+                     AnchorId(row.scenario) + "\">" + Escape(row.scenario) +
+                     "</a></td><td class=\"text verdict\">" + Escape(verdict) +
+                     "</td><td class=\"text\">" + Escape(row.status) + "</td>";
+  html += "<td>" + (row.planned ? std::to_string(row.iterations) : "&ndash;") + "</td>";
+  html += "<td>" + (row.planned ? Format(row.solve_time_ms, "%.1f") : "&ndash;") + "</td>";
+  html += "<td>" + (row.replayed ? Format(1e3 * row.tracking_error_m) : "&ndash;") + "</td>";
+  html += "<td>" + (row.replayed ? Format(1e3 * row.final_error_m) : "&ndash;") + "</td>";
+  html += "<td>" + (row.replayed ? Format(1e3 * row.slip_mps) : "&ndash;") + "</td>";
+  html += "<td>" + (row.replayed ? std::to_string(row.collisions) : "&ndash;") + "</td>";
+  html += BaselineCell(row, baseline, regressions);
+  return html + "</tr>\n";
+}
+
+// the summary table, then the baseline comparison's notes
+std::string SummaryTableHtml(const std::vector<BatchRow>& rows, const Baseline* baseline,
+                             const BaselineComparison& comparison) {
+  std::string html =
+      "<table id=\"summary\"><thead><tr><th>scenario</th><th>verdict</th><th>planner</th>"
+      "<th>iterations</th><th>solve time (ms)</th><th>tracking error (mm)</th>"
+      "<th>final error (mm)</th><th>slip (mm/s)</th><th>collisions</th>";
+  if (baseline) html += "<th>against the baseline</th>";
+  html += "</tr></thead><tbody>\n";
+  for (const BatchRow& row : rows) html += SummaryRowHtml(row, baseline, comparison);
+  html += "</tbody></table>\n";
+  if (baseline && !comparison.notes.empty()) {
+    html += "<ul class=\"note\">";
+    for (const std::string& note : comparison.notes) html += "<li>" + Escape(note) + "</li>";
+    html += "</ul>\n";
+  }
+  return html;
+}
+
 }  // namespace
 
 std::vector<BatchRow> ReadBatchSummary(const std::string& path) {
   const SummaryReader r(path);
-  Json j;
-  try {
-    j = Json::parse(ReadTextFile(path));
-  } catch (const Json::exception& e) {
-    throw InputError(path, "", std::string("invalid JSON: ") + e.what());
-  }
+  const Json j = ReadJson(path);
   if (!j.is_object()) r.Fail("", "expected a JSON object");
   if (r.Text(j, "format", "format") != kSummaryFormat) {
     r.Fail("format", std::string("expected \"") + kSummaryFormat + "\", got " + j["format"].dump());
@@ -540,33 +669,9 @@ std::string BatchReportHtml(const std::string& dir) {
                      "no summary.json (pathwarp batch) or validation.json (pathwarp validate) in "
                      "this folder");
   }
-
-  std::vector<BatchRow> rows;
-  if (have_summary) {
-    rows = ReadBatchSummary((root / "summary.json").string());
-  } else {
-    // a validation folder: one row for the folder itself
-    BatchRow row;
-    row.file = dir;
-    row.scenario =
-        root.filename().empty() ? root.parent_path().filename().string() : root.filename().string();
-    Json j;
-    try {
-      j = Json::parse(ReadTextFile((root / "validation.json").string()));
-    } catch (const Json::exception& e) {
-      throw InputError((root / "validation.json").string(), "",
-                       std::string("invalid JSON: ") + e.what());
-    }
-    if (j.is_object() && j.contains("scenario") && j["scenario"].is_string()) {
-      row.scenario = j["scenario"].get<std::string>();
-    }
-    row.status = "";
-    if (j.is_object() && j.contains("success_probability") &&
-        j["success_probability"].is_number()) {
-      row.verdict = "success probability " + Percent(j["success_probability"]);
-    }
-    rows.push_back(row);
-  }
+  const std::vector<BatchRow> rows = have_summary
+                                         ? ReadBatchSummary((root / "summary.json").string())
+                                         : std::vector<BatchRow>{ValidationFolderRow(dir)};
 
   // the baseline the batch was compared with
   std::optional<Baseline> baseline;
@@ -576,69 +681,15 @@ std::string BatchReportHtml(const std::string& dir) {
     comparison = CompareWithBaseline(*baseline, rows);
   }
 
-  int passed = 0, errors = 0;
-  for (const BatchRow& row : rows) {
-    passed += row.Passed() ? 1 : 0;
-    errors += row.error.empty() ? 0 : 1;
-  }
-
+  // the head, the totals, the summary table, one section per scenario
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
       "<meta name=\"viewport\" content=\"width=device-width\">"
       "<link rel=\"icon\" href=\"data:,\"><title>pathwarp report: " +
       Escape(dir) + "</title><style>" + kStyle + "</style></head><body>\n";
   html += "<h1>pathwarp report</h1><p class=\"note\">" + Escape(dir) + "</p>";
-  if (have_summary) {
-    html += "<p id=\"totals\">" + std::to_string(rows.size()) +
-            " scenarios: " + std::to_string(passed) + " passed (converged, replayed, feasible), " +
-            std::to_string(rows.size() - passed) + " not" +
-            (errors ? ", " + std::to_string(errors) + " with errors" : std::string()) + ".";
-    if (baseline) {
-      html += " Baseline: " +
-              (comparison.Passed() ? std::string("no regressions")
-                                   : std::to_string(comparison.regressions.size()) + " regression" +
-                                         (comparison.regressions.size() == 1 ? "" : "s")) +
-              ".";
-    }
-    html += "</p>\n";
-  }
-
-  // summary table
-  html +=
-      "<table id=\"summary\"><thead><tr><th>scenario</th><th>verdict</th><th>planner</th>"
-      "<th>iterations</th><th>solve time (ms)</th><th>tracking error (mm)</th>"
-      "<th>final error (mm)</th><th>slip (mm/s)</th><th>collisions</th>";
-  if (baseline) html += "<th>against the baseline</th>";
-  html += "</tr></thead><tbody>\n";
-  for (const BatchRow& row : rows) {
-    std::vector<const Regression*> regressions;
-    for (const Regression& r : comparison.regressions) {
-      if (r.scenario == row.scenario) regressions.push_back(&r);
-    }
-    const char* cls = !row.error.empty() ? "error" : row.Passed() ? "pass" : "fail";
-    std::string verdict = row.verdict;
-    if (verdict.empty()) verdict = !row.error.empty() ? "error" : "not replayed";
-    html += std::string("<tr class=\"") + cls + "\" data-scenario=\"" + Escape(row.scenario) +
-            "\"><td class=\"name\"><a href=\"#" + AnchorId(row.scenario) + "\">" +
-            Escape(row.scenario) + "</a></td><td class=\"text verdict\">" + Escape(verdict) +
-            "</td><td class=\"text\">" + Escape(row.status) + "</td>";
-    html += "<td>" + (row.planned ? std::to_string(row.iterations) : "&ndash;") + "</td>";
-    html += "<td>" + (row.planned ? Format(row.solve_time_ms, "%.1f") : "&ndash;") + "</td>";
-    html += "<td>" + (row.replayed ? Format(1e3 * row.tracking_error_m) : "&ndash;") + "</td>";
-    html += "<td>" + (row.replayed ? Format(1e3 * row.final_error_m) : "&ndash;") + "</td>";
-    html += "<td>" + (row.replayed ? Format(1e3 * row.slip_mps) : "&ndash;") + "</td>";
-    html += "<td>" + (row.replayed ? std::to_string(row.collisions) : "&ndash;") + "</td>";
-    html += BaselineCell(row, baseline ? &*baseline : nullptr, regressions);
-    html += "</tr>\n";
-  }
-  html += "</tbody></table>\n";
-  if (baseline && !comparison.notes.empty()) {
-    html += "<ul class=\"note\">";
-    for (const std::string& note : comparison.notes) html += "<li>" + Escape(note) + "</li>";
-    html += "</ul>\n";
-  }
-
-  // one section per scenario
+  if (have_summary) html += TotalsHtml(rows, baseline ? &*baseline : nullptr, comparison);
+  html += SummaryTableHtml(rows, baseline ? &*baseline : nullptr, comparison);
   for (const BatchRow& row : rows) {
     html += have_summary ? ScenarioSection(row, root / row.scenario, false)
                          : ScenarioSection(row, root, true);
