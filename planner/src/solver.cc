@@ -187,6 +187,84 @@ LineSearchResult LineSearch(const PathProblem& problem, const Eigen::VectorXd& s
   return best;
 }
 
+// throws std::invalid_argument unless lambda (P) and the workspace fit `problem`
+void CheckSizes(const PathProblem& problem, const Eigen::VectorXd& lambda,
+                const SolverWorkspace& ws) {
+  const int P = problem.num_parameters();
+  if (lambda.size() != P) {
+    throw std::invalid_argument("NewtonSolver: lambda has " + std::to_string(lambda.size()) +
+                                " entries, expected " + std::to_string(P));
+  }
+  if (ws.num_residuals != problem.num_residuals() || ws.num_parameters != P) {
+    throw std::invalid_argument(
+        "NewtonSolver: the workspace was made for " + std::to_string(ws.num_residuals) +
+        " residuals and " + std::to_string(ws.num_parameters) + " parameters, expected " +
+        std::to_string(problem.num_residuals()) + " and " + std::to_string(P));
+  }
+}
+
+// projects *lambda onto E lambda = 0 (minimum change in scaled coordinates)
+void ProjectOntoLinearEqualities(const PathProblem& problem, const Eigen::VectorXd& scale,
+                                 Eigen::VectorXd* lambda) {
+  if (problem.num_linear_rows() == 0) return;
+  const Eigen::MatrixXd Es = problem.linear_equalities() * scale.asDiagonal();
+  const Eigen::VectorXd ls = lambda->cwiseQuotient(scale);
+  const Eigen::VectorXd mult = (Es * Es.transpose()).ldlt().solve(Es * ls);
+  *lambda -= scale.cwiseProduct(Es.transpose() * mult);
+}
+
+// appends the record of `iteration` (at `metrics`, after a step of length
+// alpha) to summary->history and hands it to the callback
+void Record(const PathMetrics& metrics, int iteration, double alpha, bool damped,
+            const SolverOptions& options, SolverSummary* summary) {
+  IterationRecord rec;
+  rec.iteration = iteration;
+  rec.end_point_error = metrics.end_point_error;
+  rec.max_violation = metrics.max_violation;
+  rec.max_hard_violation = metrics.max_hard_violation;
+  rec.max_hard_value = metrics.max_hard_value;
+  rec.residual_norm = metrics.residual_norm;
+  rec.step = alpha;
+  rec.damped = damped;
+  summary->history.push_back(rec);
+  if (options.callback) options.callback(rec);
+}
+
+bool Converged(const PathMetrics& metrics, const SolverOptions& options) {
+  const double vt =
+      options.violation_tolerance > 0 ? options.violation_tolerance : options.tolerance;
+  return metrics.end_point_error <= options.tolerance && metrics.max_violation <= vt &&
+         metrics.max_hard_violation <= 0 && metrics.max_hard_value <= -options.hard_clearance;
+}
+
+// The stop tests before an iteration: not finite, converged, iteration
+// limit, time limit. True when one holds, with its status and message in
+// *summary.
+bool Stops(const PathMetrics& metrics, int iteration, std::chrono::steady_clock::time_point t_start,
+           const SolverOptions& options, SolverSummary* summary) {
+  if (!std::isfinite(metrics.residual_norm)) {
+    summary->status = SolverStatus::kStalled;
+    summary->message = "the residual is not finite";
+    return true;
+  }
+  if (Converged(metrics, options)) {
+    summary->status = SolverStatus::kConverged;
+    summary->message = "end-point error and violation within tolerance, no overlap";
+    return true;
+  }
+  if (iteration >= options.max_iterations) {
+    summary->message = "iteration limit reached";
+    return true;
+  }
+  if (options.time_limit_s > 0 &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() >
+          options.time_limit_s) {
+    summary->message = "time limit reached";
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 SolverWorkspace::SolverWorkspace(const PathProblem& problem)
@@ -217,75 +295,20 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda) const {
 SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io, SolverWorkspace* ws) const {
   const auto t_start = std::chrono::steady_clock::now();
   const PathProblem& problem = *problem_;
-  const int P = problem.num_parameters();
-  if (lambda_io->size() != P) {
-    throw std::invalid_argument("NewtonSolver: lambda has " + std::to_string(lambda_io->size()) +
-                                " entries, expected " + std::to_string(P));
-  }
-  if (ws->num_residuals != problem.num_residuals() || ws->num_parameters != P) {
-    throw std::invalid_argument(
-        "NewtonSolver: the workspace was made for " + std::to_string(ws->num_residuals) +
-        " residuals and " + std::to_string(ws->num_parameters) + " parameters, expected " +
-        std::to_string(problem.num_residuals()) + " and " + std::to_string(P));
-  }
+  CheckSizes(problem, *lambda_io, *ws);
   Eigen::VectorXd& lambda = *lambda_io;
-
-  // project onto E lambda = 0 (minimum change in scaled coordinates)
-  if (problem.num_linear_rows() > 0) {
-    const Eigen::MatrixXd Es = problem.linear_equalities() * scale_.asDiagonal();
-    const Eigen::VectorXd ls = lambda.cwiseQuotient(scale_);
-    const Eigen::VectorXd mult = (Es * Es.transpose()).ldlt().solve(Es * ls);
-    lambda -= scale_.cwiseProduct(Es.transpose() * mult);
-  }
+  ProjectOntoLinearEqualities(problem, scale_, &lambda);
 
   SolverSummary summary;
   summary.history.reserve(options_.max_iterations + 1);
   PathMetrics metrics = problem.ResidualAndJacobian(lambda, &ws->path, ws->r, ws->G);
-  auto record = [&](int iteration, double alpha, bool damped) {
-    IterationRecord rec;
-    rec.iteration = iteration;
-    rec.end_point_error = metrics.end_point_error;
-    rec.max_violation = metrics.max_violation;
-    rec.max_hard_violation = metrics.max_hard_violation;
-    rec.max_hard_value = metrics.max_hard_value;
-    rec.residual_norm = metrics.residual_norm;
-    rec.step = alpha;
-    rec.damped = damped;
-    summary.history.push_back(rec);
-    if (options_.callback) options_.callback(rec);
-  };
-  auto converged = [&]() {
-    const double vt =
-        options_.violation_tolerance > 0 ? options_.violation_tolerance : options_.tolerance;
-    return metrics.end_point_error <= options_.tolerance && metrics.max_violation <= vt &&
-           metrics.max_hard_violation <= 0 && metrics.max_hard_value <= -options_.hard_clearance;
-  };
-  record(0, 0.0, false);
+  Record(metrics, 0, 0.0, false, options_, &summary);
 
   summary.status = SolverStatus::kMaxIterations;
   int iteration = 0;
   while (true) {
     // stop tests: not finite, converged, iteration limit, time limit
-    if (!std::isfinite(metrics.residual_norm)) {
-      summary.status = SolverStatus::kStalled;
-      summary.message = "the residual is not finite";
-      break;
-    }
-    if (converged()) {
-      summary.status = SolverStatus::kConverged;
-      summary.message = "end-point error and violation within tolerance, no overlap";
-      break;
-    }
-    if (iteration >= options_.max_iterations) {
-      summary.message = "iteration limit reached";
-      break;
-    }
-    if (options_.time_limit_s > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() >
-            options_.time_limit_s) {
-      summary.message = "time limit reached";
-      break;
-    }
+    if (Stops(metrics, iteration, t_start, options_, &summary)) break;
     ++iteration;
 
     // the step: decomposition of G G^T, then the line search over directions
@@ -300,7 +323,7 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io, SolverWorkspace* w
     }
     lambda = ws->best;
     metrics = problem.ResidualAndJacobian(lambda, &ws->path, ws->r, ws->G);
-    record(iteration, step.alpha, step.damped);
+    Record(metrics, iteration, step.alpha, step.damped, options_, &summary);
   }
 
   summary.iterations = iteration;
