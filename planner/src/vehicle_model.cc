@@ -13,6 +13,90 @@ using PlanarScratch = Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, kMaxStates>
 inline Eigen::Vector2d E(double a) { return {std::cos(a), std::sin(a)}; }
 inline Eigen::Vector2d N(double a) { return {-std::sin(a), std::cos(a)}; }
 
+// One body's axle velocity P and yaw rate w per unit front-wheel speed, and
+// their derivatives dP (2 x n) and dw (1 x n) by the state (when A is wanted).
+struct BodyRates {
+  explicit BodyRates(int n) : dP(2, n), dw(1, n) {}
+  Eigen::Vector2d P;
+  double w = 0;
+  PlanarScratch dP;
+  RowScratch dw;
+};
+
+// The tractor: P0' = cos(phi) e(theta0), w0 = sin(phi) / L, into `body`,
+// xdot (zeroed first) and, when A is not null, A's rows.
+void TractorRates(const Eigen::Ref<const Eigen::VectorXd>& x, double wheelbase, BodyRates* body_io,
+                  Eigen::Ref<Eigen::VectorXd> xdot, Eigen::MatrixXd* A) {
+  using M = TractorTrailerModel;
+  BodyRates& body = *body_io;
+  const bool want_a = A != nullptr;
+  const double phi = x[M::kSteering], th0 = x[M::kHeading];
+  const double cphi = std::cos(phi), sphi = std::sin(phi);
+  Eigen::Vector2d e0 = E(th0), n0 = N(th0);
+  body.P = cphi * e0;         // axle velocity of the current body
+  body.w = sphi / wheelbase;  // yaw rate of the current body
+  if (want_a) {
+    body.dP.setZero();
+    body.dw.setZero();
+    body.dP.col(M::kSteering) = -sphi * e0;
+    body.dP.col(M::kHeading) = cphi * n0;
+    body.dw(M::kSteering) = cphi / wheelbase;
+  }
+  xdot.setZero();
+  xdot[M::kX] = body.P.x();
+  xdot[M::kY] = body.P.y();
+  xdot[M::kHeading] = body.w;
+  if (want_a) {
+    A->row(M::kX) = body.dP.row(0);
+    A->row(M::kY) = body.dP.row(1);
+    A->row(M::kHeading) = body.dw;
+  }
+}
+
+// The trailer behind `body` (hitch offset d, length l, heading state ih,
+// wheel angle state ia or -1; the body ahead's heading state prev): `body`
+// becomes the trailer's, and, when A is not null, the trailer's row of A
+// is written.
+void TrailerRates(const Eigen::Ref<const Eigen::VectorXd>& x, double d, double l, int prev, int ih,
+                  int ia, BodyRates* body_io, Eigen::MatrixXd* A) {
+  BodyRates& body = *body_io;
+  const bool want_a = A != nullptr;
+  const int n = static_cast<int>(body.dw.cols());
+  const Eigen::Vector2d& P = body.P;
+  const double w = body.w;
+  const double thp = x[prev], th = x[ih], alpha = ia >= 0 ? x[ia] : 0.0;
+  const Eigen::Vector2d np = N(thp), ep = E(thp);
+  // hitch velocity V = P' - d w n(theta_prev)
+  const Eigen::Vector2d V = P - d * w * np;
+  PlanarScratch dV(2, n);
+  if (want_a) {
+    dV = body.dP - d * np * body.dw;
+    dV.col(prev) += d * w * ep;
+  }
+  // w_k = n(beta) . V / (l cos alpha), beta = theta + alpha
+  const double beta = th + alpha, ca = std::cos(alpha), sa = std::sin(alpha);
+  const Eigen::Vector2d nb = N(beta), eb = E(beta);
+  const double nv = nb.dot(V);
+  const double wk = nv / (l * ca);
+  // P'_k = V - l w_k n(theta)
+  const Eigen::Vector2d nt = N(th), et = E(th);
+  const Eigen::Vector2d Pk = V - l * wk * nt;
+  if (want_a) {
+    RowScratch dnv = nb.transpose() * dV;
+    const double ev = eb.dot(V);
+    dnv(ih) -= ev;
+    if (ia >= 0) dnv(ia) -= ev;
+    RowScratch dwk = dnv / (l * ca);
+    if (ia >= 0) dwk(ia) += nv * sa / (l * ca * ca);
+    body.dP = dV - l * nt * dwk;
+    body.dP.col(ih) += l * wk * et;
+    body.dw = dwk;
+    A->row(ih) = dwk;
+  }
+  body.P = Pk;
+  body.w = wk;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- unicycle
@@ -72,73 +156,19 @@ void TractorTrailerModel::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
                                    Eigen::Ref<Eigen::VectorXd> xdot, Eigen::MatrixXd* A,
                                    Eigen::MatrixXd* B) const {
   const int n = num_states_;
-  const bool want_a = A != nullptr;
   // everything below is per unit front-wheel speed (u1 = 1): f1(x) and its
   // Jacobian J1; then x' = u1 f1 + u2 e_phi + sum u_s e_alpha_s and A = u1 J1.
-  if (want_a) A->setZero();
+  if (A) A->setZero();
 
-  // tractor: P0' = cos(phi) e(theta0), w0 = sin(phi) / L
-  const double phi = x[kSteering], th0 = x[kHeading];
-  const double cphi = std::cos(phi), sphi = std::sin(phi);
-  Eigen::Vector2d e0 = E(th0), n0 = N(th0);
-  Eigen::Vector2d P = cphi * e0;  // axle velocity of the current body
-  double w = sphi / wheelbase_;   // yaw rate of the current body
-  PlanarScratch dP(2, n);
-  RowScratch dw(1, n);
-  if (want_a) {
-    dP.setZero();
-    dw.setZero();
-    dP.col(kSteering) = -sphi * e0;
-    dP.col(kHeading) = cphi * n0;
-    dw(kSteering) = cphi / wheelbase_;
-  }
-  xdot.setZero();
-  xdot[kX] = P.x();
-  xdot[kY] = P.y();
-  xdot[kHeading] = w;
-  if (want_a) {
-    A->row(kX) = dP.row(0);
-    A->row(kY) = dP.row(1);
-    A->row(kHeading) = dw;
-  }
-
+  // the tractor, then each trailer from the body ahead of it
+  BodyRates body(n);
+  TractorRates(x, wheelbase_, &body, xdot, A);
   int prev = kHeading;  // heading index of the preceding body
   for (int k = 0; k < num_trailers(); ++k) {
-    const Trailer& tr = trailers_[k];
-    const int ih = kHeading + 1 + k, ia = steer_state_[k];
-    const double d = tr.hitch_offset, l = tr.length;
-    const double thp = x[prev], th = x[ih], alpha = ia >= 0 ? x[ia] : 0.0;
-    const Eigen::Vector2d np = N(thp), ep = E(thp);
-    // hitch velocity V = P' - d w n(theta_prev)
-    const Eigen::Vector2d V = P - d * w * np;
-    PlanarScratch dV(2, n);
-    if (want_a) {
-      dV = dP - d * np * dw;
-      dV.col(prev) += d * w * ep;
-    }
-    // w_k = n(beta) . V / (l cos alpha), beta = theta + alpha
-    const double beta = th + alpha, ca = std::cos(alpha), sa = std::sin(alpha);
-    const Eigen::Vector2d nb = N(beta), eb = E(beta);
-    const double nv = nb.dot(V);
-    const double wk = nv / (l * ca);
-    // P'_k = V - l w_k n(theta)
-    const Eigen::Vector2d nt = N(th), et = E(th);
-    const Eigen::Vector2d Pk = V - l * wk * nt;
-    if (want_a) {
-      RowScratch dnv = nb.transpose() * dV;
-      const double ev = eb.dot(V);
-      dnv(ih) -= ev;
-      if (ia >= 0) dnv(ia) -= ev;
-      RowScratch dwk = dnv / (l * ca);
-      if (ia >= 0) dwk(ia) += nv * sa / (l * ca * ca);
-      dP = dV - l * nt * dwk;
-      dP.col(ih) += l * wk * et;
-      dw = dwk;
-      A->row(ih) = dwk;
-    }
-    xdot[ih] = wk;
-    P = Pk;
-    w = wk;
+    const int ih = kHeading + 1 + k;
+    TrailerRates(x, trailers_[k].hitch_offset, trailers_[k].length, prev, ih, steer_state_[k],
+                 &body, A);
+    xdot[ih] = body.w;
     prev = ih;
   }
 
@@ -150,7 +180,7 @@ void TractorTrailerModel::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
     (*B)(kSteering, 1) = 1;
   }
   xdot *= u1;
-  if (want_a) *A *= u1;
+  if (A) *A *= u1;
   xdot[kSteering] = u[1];
   for (int k = 0; k < num_trailers(); ++k) {
     const int ia = steer_state_[k];
