@@ -119,10 +119,269 @@ Eigen::VectorXd EnvelopeCaps(const Scenario& s, const Eigen::VectorXd& peaks) {
   return caps;
 }
 
+// The cusp terms of path `d` into t->cusps and t->cusp_sharpness: the
+// changes of the direction indicator s_j = tanh(u1_j / speed_eps) between
+// path points, alone and times the steering angle's square; when
+// `want_gradient`, fc and fs times their gradients are added to *gradient
+// (phi: basis scratch, M).
+void CuspTerms(const PathIntegrator& integ, const PathData& d, double speed_eps, double fc,
+               double fs, bool want_gradient, Eigen::VectorXd* phi, Eigen::VectorXd* gradient,
+               ObjectiveTerms* t) {
+  const int N = integ.path_points(), M = integ.basis().size();
+  for (int j = 0; j + 1 < N; ++j) {
+    const double s0 = std::tanh(d.inputs(0, j) / speed_eps);
+    const double s1 = std::tanh(d.inputs(0, j + 1) / speed_eps);
+    const double delta = s1 - s0;
+    const double c = 0.5 * Smooth(delta * delta, kCuspDelta);
+    const double phi0 = d.states(TractorTrailerModel::kSteering, j);
+    const double phi1 = d.states(TractorTrailerModel::kSteering, j + 1);
+    const double q = 0.5 * (phi0 * phi0 + phi1 * phi1);
+    t->cusps += c;
+    t->cusp_sharpness += c * q;
+    if (!want_gradient) continue;
+    // dc/ds1 = -dc/ds0 = delta / (2 sqrt(delta^2 + delta_c^2))
+    const double dc = 0.5 * delta / std::sqrt(delta * delta + kCuspDelta * kCuspDelta);
+    const double k = (fc + fs * q) * dc;  // d(fc c + fs c q)/d(s1)
+    integ.basis().Evaluate(integ.path_time(j + 1), *phi);
+    gradient->head(M) += k * (1 - s1 * s1) / speed_eps * *phi;
+    integ.basis().Evaluate(integ.path_time(j), *phi);
+    gradient->head(M) -= k * (1 - s0 * s0) / speed_eps * *phi;
+    if (fs != 0) {
+      gradient->noalias() += fs * c *
+                             (phi0 * d.sensitivity[j].row(TractorTrailerModel::kSteering) +
+                              phi1 * d.sensitivity[j + 1].row(TractorTrailerModel::kSteering))
+                                 .transpose();
+    }
+  }
+}
+
+// The steering-rate terms of path `d` into t->steering_effort (the
+// trapezoidal integral of the rates' squares) and t->peak_steering_rate
+// (their smooth maximum); when `want_gradient`, fe and fp times their
+// gradients are added to *gradient (phi: basis scratch, M).
+void SteeringRateTerms(const PathIntegrator& integ, const PathData& d, double fe, double fp,
+                       bool want_gradient, Eigen::VectorXd* phi, Eigen::VectorXd* gradient,
+                       ObjectiveTerms* t) {
+  const int N = integ.path_points(), M = integ.basis().size(), m = integ.num_inputs();
+  const double h = 1.0 / (N - 1);
+  double q_sum = 0;
+  for (int j = 0; j < N; ++j) {
+    const double wj = (j == 0 || j == N - 1) ? 0.5 * h : h;
+    for (int i = 1; i < m; ++i) {
+      const double u = d.inputs(i, j);
+      t->steering_effort += wj * u * u;
+      q_sum += wj * std::pow(u * u + kPeakEps * kPeakEps, 0.5 * kPeakExponent);
+    }
+  }
+  t->peak_steering_rate = std::pow(q_sum, 1.0 / kPeakExponent);
+  if (!want_gradient) return;
+  // d peak / du_ij = Q^(1/p - 1) w_j (u^2 + e^2)^(p/2 - 1) u
+  const double peak_scale = std::pow(q_sum, 1.0 / kPeakExponent - 1.0);
+  for (int j = 0; j < N; ++j) {
+    const double wj = (j == 0 || j == N - 1) ? 0.5 * h : h;
+    integ.basis().Evaluate(integ.path_time(j), *phi);
+    for (int i = 1; i < m; ++i) {
+      const double u = d.inputs(i, j);
+      const double du =
+          fe * 2 * wj * u +
+          fp * peak_scale * wj * std::pow(u * u + kPeakEps * kPeakEps, 0.5 * kPeakExponent - 1) * u;
+      gradient->segment(i * M, M) += du * *phi;
+    }
+  }
+}
+
 using Clock = std::chrono::steady_clock;
 double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+
+// why OptimizePath stops before a trial step, or null
+const char* StopReason(double left, int iterations, double step, const OptimizeOptions& options) {
+  if (left <= 0) return "time budget reached";
+  if (iterations >= options.max_iterations) return "iteration limit reached";
+  if (step < options.min_step) return "no step length decreased the cost";
+  return nullptr;
+}
+
+// The L-BFGS two-loop recursion on the accepted steps memory_s and their
+// gradient changes memory_y (not empty), applied to *dir.
+void LbfgsDirection(const std::vector<Eigen::VectorXd>& memory_s,
+                    const std::vector<Eigen::VectorXd>& memory_y, Eigen::VectorXd* dir_io) {
+  Eigen::VectorXd& dir = *dir_io;
+  const int h = static_cast<int>(memory_s.size());
+  std::vector<double> alpha(h);
+  for (int i = h - 1; i >= 0; --i) {
+    alpha[i] = memory_s[i].dot(dir) / memory_s[i].dot(memory_y[i]);
+    dir -= alpha[i] * memory_y[i];
+  }
+  dir *= memory_s.back().dot(memory_y.back()) / memory_y.back().squaredNorm();
+  for (int i = 0; i < h; ++i) {
+    const double beta = memory_y[i].dot(dir) / memory_s[i].dot(memory_y[i]);
+    dir += (alpha[i] - beta) * memory_s[i];
+  }
+}
+
+// Appends `v` normalized to `list` (when not zero), keeping the latest `keep`.
+void PushNormalized(const Eigen::VectorXd& v, int keep, std::vector<Eigen::VectorXd>* list) {
+  if (!(v.norm() > 0)) return;
+  list->push_back(v.normalized());
+  if (static_cast<int>(list->size()) > keep) list->erase(list->begin());
+}
+
+// The state of OptimizePath's descent, in scaled coefficients (the solver's
+// lambda_i / s_i): the directions the refiner's Newton pushed rejected
+// trials back along (unit length: the normals of the limits and obstacles
+// the descent runs into; the step keeps clear of the latest kMaxBlocking),
+// the L-BFGS memory (accepted steps and gradient changes), the current cost
+// and step length, and every buffer.
+struct Descent {
+  Descent(const PathRefiner& refiner, const PathCost& cost, const PathProblem& equalities,
+          const Eigen::VectorXd& lambda, double initial_step)
+      : refiner(refiner),
+        cost(cost),
+        equalities(equalities),
+        R(equalities.num_residuals()),
+        P(refiner.integrator().num_parameters()),
+        ws(cost.CreateWorkspace()),
+        pws(equalities.CreateWorkspace()),
+        r(R),
+        y(R),
+        gs(P),
+        dir(P),
+        grad(P),
+        trial_grad(P),
+        trial(P),
+        before_refine(P),
+        scale(P),
+        G(R, P),
+        Gs(R, P),
+        GGt(R, R),
+        step(initial_step) {
+    const int M = refiner.integrator().basis().size();
+    const Eigen::VectorXd input_scale = refiner.model().InputScale();
+    for (int i = 0; i < input_scale.size(); ++i)
+      scale.segment(i * M, M).setConstant(input_scale[i]);
+    current = cost.Evaluate(lambda, &ws, &grad);
+    caps = EnvelopeCaps(refiner.scenario(), EnvelopePeaks(refiner.model(), ws.path.states));
+  }
+
+  // The direction into dir and its length: the quasi-Newton direction
+  // (L-BFGS on the accepted steps) projected onto the null space of G and of
+  // the blocking directions, -(I - A^T (A A^T)^-1 A) H gs; the projected
+  // gradient when that is no descent.
+  double Direction(const Eigen::VectorXd& lambda) {
+    equalities.ResidualAndJacobian(lambda, &pws, r, G);
+    const int nb = static_cast<int>(blocking.size());
+    A.resize(R + nb, P);
+    A.topRows(R).noalias() = G * scale.asDiagonal();
+    for (int b = 0; b < nb; ++b) A.row(R + b) = blocking[b].transpose();
+    gs = grad.cwiseProduct(scale);
+    AAt.noalias() = A * A.transpose();
+    AAt.diagonal().array() += 1e-12 * std::max(AAt.trace(), 1e-300);
+    const auto ldlt = AAt.ldlt();
+    dir = -gs;
+    if (!memory_s.empty()) LbfgsDirection(memory_s, memory_y, &dir);
+    dir -= A.transpose() * ldlt.solve(A * dir);
+    if (!(dir.dot(gs) < 0)) {
+      memory_s.clear();
+      memory_y.clear();
+      dir = -gs;
+      dir -= A.transpose() * ldlt.solve(A * dir);
+    }
+    return dir.norm();
+  }
+
+  // The trial point: the quasi-Newton step, or the steepest one of length
+  // `step`, capped at `step`; then back onto the equality rows by Newton with
+  // the minimum-norm step (the paper's iteration on the end point alone), to
+  // well inside the tolerance: the refiner's Newton then has no end-point
+  // error to remove (it would stop at the tolerance's edge, and the next step
+  // would cross it again), and acts only where a limit or an obstacle needs it.
+  void Trial(const Eigen::VectorXd& lambda, double norm, double tolerance) {
+    const double length = memory_s.empty() ? step : std::min(step, norm);
+    trial = lambda + (length / norm) * dir.cwiseProduct(scale);
+    for (int k = 0; k < kEqualityNewtonSteps; ++k) {
+      const PathMetrics pm = equalities.ResidualAndJacobian(trial, &pws, r, G);
+      if (pm.end_point_error <= kEqualityShare * tolerance) break;
+      Gs.noalias() = G * scale.asDiagonal();
+      GGt.noalias() = Gs * Gs.transpose();
+      GGt.diagonal().array() += 1e-12 * std::max(GGt.trace(), 1e-300);
+      y = GGt.ldlt().solve(r);
+      dir.noalias() = Gs.transpose() * y;
+      trial -= dir.cwiseProduct(scale);
+    }
+    before_refine = trial;
+  }
+
+  // The verdict on the refined trial (rs): accepted into *lambda when it
+  // converged, lowers the cost and keeps within the envelope; the step grows
+  // after an acceptance and shrinks otherwise, and what blocked the trial
+  // joins the blocking directions.
+  void Judge(const RefineSummary& rs, const OptimizeOptions& options, Eigen::VectorXd* lambda,
+             OptimizeSummary* out) {
+    const bool converged = rs.solver.status == SolverStatus::kConverged;
+    bool accepted = false;
+    if (converged) {
+      const ObjectiveTerms t = cost.Evaluate(trial, &ws, &trial_grad);
+      int angle = 0, point = 0;
+      const bool outside =
+          WorstEnvelopeExcess(refiner.model(), ws.path.states, caps, &angle, &point);
+      // the angle's gradient where it left the envelope blocks the next steps
+      if (outside) {
+        PushNormalized(EnvelopeGradient(refiner.model(), ws.path, angle, point).cwiseProduct(scale),
+                       kMaxBlocking, &blocking);
+      }
+      if (t.cost < current.cost && !outside) {
+        Accept(t, rs, options, lambda, out);
+        accepted = true;
+      }
+    }
+    if (!accepted) step *= 0.3;
+    // a converged trial that the refiner's Newton had to push back, and that
+    // lost more than it gained: the push is the normal of a limit or an
+    // obstacle in the way, and the next steps keep clear of it
+    if (!accepted && converged && rs.solver.iterations > 0)
+      PushNormalized((trial - before_refine).cwiseQuotient(scale), kMaxBlocking, &blocking);
+  }
+
+  // takes the trial (cost terms t) as the new iterate
+  void Accept(const ObjectiveTerms& t, const RefineSummary& rs, const OptimizeOptions& options,
+              Eigen::VectorXd* lambda, OptimizeSummary* out) {
+    const double improvement = (current.cost - t.cost) / std::max(current.cost, 1e-12);
+    // the curvature pair of this step (scaled coefficients)
+    Eigen::VectorXd ds = (trial - *lambda).cwiseQuotient(scale);
+    Eigen::VectorXd dg = trial_grad.cwiseProduct(scale) - gs;
+    if (ds.dot(dg) > 1e-12 * ds.norm() * dg.norm()) {
+      memory_s.push_back(std::move(ds));
+      memory_y.push_back(std::move(dg));
+      if (static_cast<int>(memory_s.size()) > kMemory) {
+        memory_s.erase(memory_s.begin());
+        memory_y.erase(memory_y.begin());
+      }
+    }
+    *lambda = trial;
+    current = t;
+    grad.swap(trial_grad);
+    out->end_point_error = rs.solver.end_point_error;
+    out->max_violation = rs.solver.max_violation;
+    ++out->accepted;
+    step *= 1.5;
+    small = improvement < options.min_relative_improvement ? small + 1 : 0;
+  }
+
+  const PathRefiner& refiner;
+  const PathCost& cost;
+  const PathProblem& equalities;
+  const int R, P;
+  PathCostWorkspace ws;
+  PathWorkspace pws;
+  Eigen::VectorXd r, y, gs, dir, grad, trial_grad, trial, before_refine, scale, caps;
+  Eigen::MatrixXd G, Gs, GGt, A, AAt;
+  std::vector<Eigen::VectorXd> blocking, memory_s, memory_y;
+  ObjectiveTerms current;
+  double step;
+  int small = 0;  // accepted steps in a row that improved too little
+};
 
 }  // namespace
 
@@ -193,7 +452,6 @@ double PathCost::BodyLength(int body, PathCostWorkspace* ws, double weight,
 ObjectiveTerms PathCost::Terms(const Eigen::VectorXd& lambda, PathCostWorkspace* ws,
                                Eigen::VectorXd* gradient) const {
   const PathIntegrator& integ = *integrator_;
-  const int N = integ.path_points(), M = integ.basis().size(), m = integ.num_inputs();
   if (gradient) {
     integ.IntegrateWithSensitivity(x0_, lambda, &ws->path);
   } else {
@@ -213,64 +471,14 @@ ObjectiveTerms PathCost::Terms(const Eigen::VectorXd& lambda, PathCostWorkspace*
                                 wants(w.trailer_length) ? gradient : nullptr);
 
   // direction indicator s_j and its changes
-  const double fc = factor(w.cusps, norm_.cusps);
-  const double fs = factor(w.cusp_sharpness, norm_.cusp_sharpness);
-  const bool cusp_grad = wants(w.cusps) || wants(w.cusp_sharpness);
-  for (int j = 0; j + 1 < N; ++j) {
-    const double s0 = std::tanh(d.inputs(0, j) / speed_eps_);
-    const double s1 = std::tanh(d.inputs(0, j + 1) / speed_eps_);
-    const double delta = s1 - s0;
-    const double c = 0.5 * Smooth(delta * delta, kCuspDelta);
-    const double phi0 = d.states(TractorTrailerModel::kSteering, j);
-    const double phi1 = d.states(TractorTrailerModel::kSteering, j + 1);
-    const double q = 0.5 * (phi0 * phi0 + phi1 * phi1);
-    t.cusps += c;
-    t.cusp_sharpness += c * q;
-    if (!cusp_grad) continue;
-    // dc/ds1 = -dc/ds0 = delta / (2 sqrt(delta^2 + delta_c^2))
-    const double dc = 0.5 * delta / std::sqrt(delta * delta + kCuspDelta * kCuspDelta);
-    const double k = (fc + fs * q) * dc;  // d(fc c + fs c q)/d(s1)
-    integ.basis().Evaluate(integ.path_time(j + 1), ws->phi);
-    gradient->head(M) += k * (1 - s1 * s1) / speed_eps_ * ws->phi;
-    integ.basis().Evaluate(integ.path_time(j), ws->phi);
-    gradient->head(M) -= k * (1 - s0 * s0) / speed_eps_ * ws->phi;
-    if (fs != 0) {
-      gradient->noalias() += fs * c *
-                             (phi0 * d.sensitivity[j].row(TractorTrailerModel::kSteering) +
-                              phi1 * d.sensitivity[j + 1].row(TractorTrailerModel::kSteering))
-                                 .transpose();
-    }
-  }
-
+  CuspTerms(integ, d, speed_eps_, factor(w.cusps, norm_.cusps),
+            factor(w.cusp_sharpness, norm_.cusp_sharpness),
+            wants(w.cusps) || wants(w.cusp_sharpness), &ws->phi, gradient, &t);
   // the steering-rate inputs: effort and smooth peak
-  const double h = 1.0 / (N - 1);
-  double q_sum = 0;
-  for (int j = 0; j < N; ++j) {
-    const double wj = (j == 0 || j == N - 1) ? 0.5 * h : h;
-    for (int i = 1; i < m; ++i) {
-      const double u = d.inputs(i, j);
-      t.steering_effort += wj * u * u;
-      q_sum += wj * std::pow(u * u + kPeakEps * kPeakEps, 0.5 * kPeakExponent);
-    }
-  }
-  t.peak_steering_rate = std::pow(q_sum, 1.0 / kPeakExponent);
-  const double fe = factor(w.steering_effort, norm_.steering_effort);
-  const double fp = factor(w.peak_steering_rate, norm_.peak_steering_rate);
-  if (wants(w.steering_effort) || wants(w.peak_steering_rate)) {
-    // d peak / du_ij = Q^(1/p - 1) w_j (u^2 + e^2)^(p/2 - 1) u
-    const double peak_scale = std::pow(q_sum, 1.0 / kPeakExponent - 1.0);
-    for (int j = 0; j < N; ++j) {
-      const double wj = (j == 0 || j == N - 1) ? 0.5 * h : h;
-      integ.basis().Evaluate(integ.path_time(j), ws->phi);
-      for (int i = 1; i < m; ++i) {
-        const double u = d.inputs(i, j);
-        const double du = fe * 2 * wj * u +
-                          fp * peak_scale * wj *
-                              std::pow(u * u + kPeakEps * kPeakEps, 0.5 * kPeakExponent - 1) * u;
-        gradient->segment(i * M, M) += du * ws->phi;
-      }
-    }
-  }
+  SteeringRateTerms(integ, d, factor(w.steering_effort, norm_.steering_effort),
+                    factor(w.peak_steering_rate, norm_.peak_steering_rate),
+                    wants(w.steering_effort) || wants(w.peak_steering_rate), &ws->phi, gradient,
+                    &t);
   return t;
 }
 
@@ -332,7 +540,6 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
   OptimizeSummary out;
   out.ran = true;
   const PathCost cost(refiner.model(), integ, weights, s.start, *lambda);
-  PathCostWorkspace ws = cost.CreateWorkspace();
 
   // the equality rows: the end point and, for rest to rest, u1(0) = u1(1) = 0
   // (the refiner's own linear equality)
@@ -342,157 +549,33 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
     E.row(0).head(M) = integ.basis().EndValueFunctional();
     equalities.SetLinearEqualities(E);
   }
-  const int R = equalities.num_residuals();
-  PathWorkspace pws = equalities.CreateWorkspace();
-  Eigen::VectorXd r(R), y(R), gs(P), dir(P), grad(P), trial_grad(P), trial(P);
-  Eigen::MatrixXd G(R, P), Gs(R, P), GGt(R, R), A, AAt;
-  Eigen::VectorXd before_refine(P);
-  // directions the refiner's Newton pushed rejected trials back along (scaled
-  // coefficients, unit length): the normals of the limits and obstacles the
-  // descent runs into; the step keeps clear of the latest kMaxBlocking
-  std::vector<Eigen::VectorXd> blocking;
-  // L-BFGS memory: accepted steps and gradient changes (scaled coefficients)
-  std::vector<Eigen::VectorXd> memory_s, memory_y;
-  const Eigen::VectorXd input_scale = refiner.model().InputScale();
-  Eigen::VectorXd scale(P);
-  for (int i = 0; i < input_scale.size(); ++i) scale.segment(i * M, M).setConstant(input_scale[i]);
-
-  out.before = cost.Evaluate(*lambda, &ws, &grad);
-  const Eigen::VectorXd caps = EnvelopeCaps(s, EnvelopePeaks(refiner.model(), ws.path.states));
-  ObjectiveTerms current = out.before;
-  double step = options.initial_step;
-  int small = 0;
+  Descent descent(refiner, cost, equalities, *lambda, options.initial_step);
+  out.before = descent.current;
   while (true) {
+    // stop tests: time budget, iteration limit, step length
     const double left = options.time_budget_s - SecondsSince(t0);
-    if (left <= 0) {
-      out.message = "time budget reached";
+    if (const char* why = StopReason(left, out.iterations, descent.step, options)) {
+      out.message = why;
       break;
     }
-    if (out.iterations >= options.max_iterations) {
-      out.message = "iteration limit reached";
-      break;
-    }
-    if (step < options.min_step) {
-      out.message = "no step length decreased the cost";
-      break;
-    }
-    // the gradient projected onto the null space of G and of the blocking
-    // directions, in scaled coefficients: -(I - A^T (A A^T)^-1 A) gs
-    equalities.ResidualAndJacobian(*lambda, &pws, r, G);
-    const int nb = static_cast<int>(blocking.size());
-    A.resize(R + nb, P);
-    A.topRows(R).noalias() = G * scale.asDiagonal();
-    for (int b = 0; b < nb; ++b) A.row(R + b) = blocking[b].transpose();
-    gs = grad.cwiseProduct(scale);
-    AAt.noalias() = A * A.transpose();
-    AAt.diagonal().array() += 1e-12 * std::max(AAt.trace(), 1e-300);
-    const auto ldlt = AAt.ldlt();
-    // the quasi-Newton direction (L-BFGS two-loop recursion on the accepted
-    // steps), projected; the projected gradient when it is no descent
-    dir = -gs;
-    if (!memory_s.empty()) {
-      const int h = static_cast<int>(memory_s.size());
-      std::vector<double> alpha(h);
-      for (int i = h - 1; i >= 0; --i) {
-        alpha[i] = memory_s[i].dot(dir) / memory_s[i].dot(memory_y[i]);
-        dir -= alpha[i] * memory_y[i];
-      }
-      dir *= memory_s.back().dot(memory_y.back()) / memory_y.back().squaredNorm();
-      for (int i = 0; i < h; ++i) {
-        const double beta = memory_y[i].dot(dir) / memory_s[i].dot(memory_y[i]);
-        dir += (alpha[i] - beta) * memory_s[i];
-      }
-    }
-    dir -= A.transpose() * ldlt.solve(A * dir);
-    if (!(dir.dot(gs) < 0)) {
-      memory_s.clear();
-      memory_y.clear();
-      dir = -gs;
-      dir -= A.transpose() * ldlt.solve(A * dir);
-    }
-    const double norm = dir.norm();
+    // the direction, a step along it back onto the equality rows, the
+    // refiner's Newton from there, and the verdict on the trial
+    const double norm = descent.Direction(*lambda);
     if (!(norm > 0) || !std::isfinite(norm)) {
       out.message = "the cost gradient vanishes in the null space";
       break;
     }
     ++out.iterations;
-    // the quasi-Newton step, or the steepest one of length `step`, capped at `step`
-    const double length = memory_s.empty() ? step : std::min(step, norm);
-    trial = *lambda + (length / norm) * dir.cwiseProduct(scale);
-    // back onto the equality rows by Newton with the minimum-norm step (the
-    // paper's iteration on the end point alone), to well inside the
-    // tolerance: the refiner's Newton then has no end-point error to remove
-    // (it would stop at the tolerance's edge, and the next step would cross it
-    // again), and acts only where a limit or an obstacle needs it
-    for (int k = 0; k < kEqualityNewtonSteps; ++k) {
-      const PathMetrics pm = equalities.ResidualAndJacobian(trial, &pws, r, G);
-      if (pm.end_point_error <= kEqualityShare * s.planner.tolerance) break;
-      Gs.noalias() = G * scale.asDiagonal();
-      GGt.noalias() = Gs * Gs.transpose();
-      GGt.diagonal().array() += 1e-12 * std::max(GGt.trace(), 1e-300);
-      y = GGt.ldlt().solve(r);
-      dir.noalias() = Gs.transpose() * y;
-      trial -= dir.cwiseProduct(scale);
-    }
-    before_refine = trial;
-    const RefineSummary rs = refiner.Refine(&trial, left);
+    descent.Trial(*lambda, norm, s.planner.tolerance);
+    const RefineSummary rs = refiner.Refine(&descent.trial, left);
     out.newton_iterations += rs.solver.iterations;
-    bool accepted = false;
-    if (rs.solver.status == SolverStatus::kConverged) {
-      const ObjectiveTerms t = cost.Evaluate(trial, &ws, &trial_grad);
-      int angle = 0, point = 0;
-      const bool outside =
-          WorstEnvelopeExcess(refiner.model(), ws.path.states, caps, &angle, &point);
-      if (outside) {
-        // the angle's gradient where it left the envelope blocks the next steps
-        const Eigen::VectorXd normal =
-            EnvelopeGradient(refiner.model(), ws.path, angle, point).cwiseProduct(scale);
-        if (normal.norm() > 0) {
-          blocking.push_back(normal.normalized());
-          if (static_cast<int>(blocking.size()) > kMaxBlocking) blocking.erase(blocking.begin());
-        }
-      }
-      if (t.cost < current.cost && !outside) {
-        const double improvement = (current.cost - t.cost) / std::max(current.cost, 1e-12);
-        // the curvature pair of this step (scaled coefficients)
-        Eigen::VectorXd ds = (trial - *lambda).cwiseQuotient(scale);
-        Eigen::VectorXd dg = trial_grad.cwiseProduct(scale) - gs;
-        if (ds.dot(dg) > 1e-12 * ds.norm() * dg.norm()) {
-          memory_s.push_back(std::move(ds));
-          memory_y.push_back(std::move(dg));
-          if (static_cast<int>(memory_s.size()) > kMemory) {
-            memory_s.erase(memory_s.begin());
-            memory_y.erase(memory_y.begin());
-          }
-        }
-        *lambda = trial;
-        current = t;
-        grad.swap(trial_grad);
-        out.end_point_error = rs.solver.end_point_error;
-        out.max_violation = rs.solver.max_violation;
-        ++out.accepted;
-        accepted = true;
-        step *= 1.5;
-        small = improvement < options.min_relative_improvement ? small + 1 : 0;
-      }
-    }
-    if (!accepted) step *= 0.3;
-    // a converged trial that the refiner's Newton had to push back, and that
-    // lost more than it gained: the push is the normal of a limit or an
-    // obstacle in the way, and the next steps keep clear of it
-    if (!accepted && rs.solver.status == SolverStatus::kConverged && rs.solver.iterations > 0) {
-      const Eigen::VectorXd push = (trial - before_refine).cwiseQuotient(scale);
-      if (push.norm() > 0) {
-        blocking.push_back(push.normalized());
-        if (static_cast<int>(blocking.size()) > kMaxBlocking) blocking.erase(blocking.begin());
-      }
-    }
-    if (small >= options.patience) {
+    descent.Judge(rs, options, lambda, &out);
+    if (descent.small >= options.patience) {
       out.message = "the cost stopped improving";
       break;
     }
   }
-  out.after = current;
+  out.after = descent.current;
   out.time_ms = 1e3 * SecondsSince(t0);
   return out;
 }
