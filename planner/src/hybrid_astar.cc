@@ -111,6 +111,7 @@ HybridAStar::HybridAStar(const Scenario& scenario, const TractorTrailerModel& mo
     throw std::invalid_argument("HybridAStar: start and goal must have " + std::to_string(n_) +
                                 " components (the model's state)");
   }
+  // lengths per tractor width, and the limits backed off
   width_ = s.vehicle.tractor.width;
   cell_ = options_.cell_per_width * width_;
   step_ = options_.step_per_width * width_;
@@ -122,11 +123,17 @@ HybridAStar::HybridAStar(const Scenario& scenario, const TractorTrailerModel& mo
   trailer_steering_max_ = s.limits.trailer_steering
                               ? *s.limits.trailer_steering - options_.limit_backoff
                               : 30.0 * kPi / 180.0;
+  MakePrimitives();
+  MakeBodies();
+  MakeGrid();
+  AllocateBuffers();
+}
 
-  // primitives: both directions x steering values x trailer wheel angles
+// primitives: both directions x steering values x trailer wheel angles
+void HybridAStar::MakePrimitives() {
   const int half = options_.steering_values / 2;
   const int thalf = options_.trailer_steering_values / 2;
-  const int ns = model.num_steerable();
+  const int ns = model_->num_steerable();
   int combos = 1;
   for (int k = 0; k < ns; ++k) combos *= options_.trailer_steering_values;
   for (int dir : {1, -1}) {
@@ -143,9 +150,11 @@ HybridAStar::HybridAStar(const Scenario& scenario, const TractorTrailerModel& mo
       }
     }
   }
+}
 
-  // bodies, inflated by the clearance
-  for (const BodyRectangle& r : BodyRectangles(s.vehicle)) {
+// bodies, inflated by the clearance
+void HybridAStar::MakeBodies() {
+  for (const BodyRectangle& r : BodyRectangles(scenario_->vehicle)) {
     Body b;
     b.rear = r.rear - clearance_;
     b.front = r.front + clearance_;
@@ -154,8 +163,13 @@ HybridAStar::HybridAStar(const Scenario& scenario, const TractorTrailerModel& mo
     b.radius = std::hypot(0.5 * (b.front - b.rear), b.half_width);
     bodies_.push_back(b);
   }
+}
 
-  // the search region: start, goal and obstacles, padded by the vehicle's length
+// the search region (start, goal and obstacles, padded by the vehicle's
+// length), the obstacles' convex parts, the grid and its heuristic
+void HybridAStar::MakeGrid() {
+  const Scenario& s = *scenario_;
+  const TractorTrailerModel& model = *model_;
   Eigen::AlignedBox2d region;
   region.extend(s.start.head<2>());
   region.extend(s.goal.head<2>());
@@ -192,8 +206,10 @@ HybridAStar::HybridAStar(const Scenario& scenario, const TractorTrailerModel& mo
     model.BodyPose(s.goal, model.num_bodies() - 1, &p, &heading);
     last_goal_ = {p.x(), p.y(), heading};
   }
+}
 
-  // buffers
+// the node pool, the table, the heap and the scratch, for the node budget
+void HybridAStar::AllocateBuffers() {
   const int cap = options_.max_expansions * 2 + 16;
   capacity_ = cap;
   node_state_.Allocate(static_cast<size_t>(cap) * n_);
@@ -209,7 +225,7 @@ HybridAStar::HybridAStar(const Scenario& scenario, const TractorTrailerModel& mo
   table_mask_ = tsize - 1;
   heap_.reserve(static_cast<size_t>(cap) * 4);
   for (Eigen::VectorXd* v : {&x_, &xs_, &k1_, &k2_, &k3_, &k4_, &child_}) v->setZero(n_);
-  u_.setZero(model.num_inputs());
+  u_.setZero(model_->num_inputs());
   rect_.assign(4, Eigen::Vector2d::Zero());
   expansion_.reserve(16);
 }
@@ -362,12 +378,29 @@ bool HybridAStar::AnalyticExpansion(int node) {
   return AtGoal(x_, nullptr);
 }
 
-HybridAStarResult HybridAStar::Search() {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  HybridAStarResult result;
-  const Scenario& s = *scenario_;
-  const int cap = capacity_;
+Eigen::Map<Eigen::VectorXd> HybridAStar::NodeState(int i) {
+  return Eigen::Map<Eigen::VectorXd>(&node_state_[static_cast<size_t>(i) * n_], n_);
+}
+
+std::uint64_t HybridAStar::FindSlot(std::uint64_t key) const {
+  std::uint64_t i = key & table_mask_;
+  while (table_node_[i] != 0 && table_key_[i] != key) i = (i + 1) & table_mask_;
+  return i;
+}
+
+// costs on a grid of 1e-9 tractor widths, equal costs to the node made
+// first: the order of expansion does not depend on the unit's rounding
+double HybridAStar::Quantize(double c) const {
+  const double quantum = 1e-9 * width_;
+  return std::round(c / quantum) * quantum;
+}
+
+void HybridAStar::Push(double f, int node) {
+  heap_.push_back({-Quantize(f), -node});
+  std::push_heap(heap_.begin(), heap_.end());
+}
+
+void HybridAStar::ResetSearch() {
   // empty the table: only the slots of the last search's nodes are in use
   for (int i = 0; i < last_count_; ++i) {
     std::uint64_t slot = node_key_[i] & table_mask_;
@@ -377,29 +410,105 @@ HybridAStarResult HybridAStar::Search() {
   last_count_ = 0;
   heap_.clear();
   expansion_.clear();
-  int count = 0;
-  auto state = [&](int i) {
-    return Eigen::Map<Eigen::VectorXd>(&node_state_[static_cast<size_t>(i) * n_], n_);
-  };
-  auto find_slot = [&](std::uint64_t key) {
-    std::uint64_t i = key & table_mask_;
-    while (table_node_[i] != 0 && table_key_[i] != key) i = (i + 1) & table_mask_;
-    return i;
-  };
-  // costs on a grid of 1e-9 tractor widths, equal costs to the node made
-  // first: the order of expansion does not depend on the unit's rounding
-  const double quantum = 1e-9 * width_;
-  auto quantize = [&](double c) { return std::round(c / quantum) * quantum; };
-  auto push = [&](double f, int node) {
-    heap_.push_back({-quantize(f), -node});
-    std::push_heap(heap_.begin(), heap_.end());
-  };
+}
+
+void HybridAStar::AddStartNode() {
+  const Eigen::VectorXd& start = scenario_->start;
+  NodeState(0) = start;
+  node_g_[0] = 0;
+  node_parent_[0] = -1;
+  node_primitive_[0] = -1;
+  node_closed_[0] = 0;
+  node_key_[0] = Key(start);
+  const std::uint64_t slot = FindSlot(node_key_[0]);
+  table_key_[slot] = node_key_[0];
+  table_node_[slot] = 1;
+  last_count_ = 1;
+  Push(Heuristic(start), 0);
+}
+
+bool HybridAStar::ExpandNode(int node, HybridAStarResult* result) {
+  const double switch_cost = options_.switch_per_width * width_;
+  const double change_cost = options_.steering_change_per_width * width_;
+  x_ = NodeState(node);
+  const int parent_prim = node_primitive_[node];
+  for (size_t pi = 0; pi < primitives_.size(); ++pi) {
+    const Primitive& p = primitives_[pi];
+    if (!Drive(x_, p, step_, child_)) continue;
+    double g = node_g_[node] + step_ * (p.direction > 0 ? 1.0 : options_.reverse_cost) +
+               options_.steering_cost * step_ * std::abs(p.steering) / steering_max_;
+    if (parent_prim >= 0) {
+      const Primitive& q = primitives_[parent_prim];
+      if (q.direction != p.direction) g += switch_cost;
+      if (q.steering_index != p.steering_index) g += change_cost;
+    }
+    g = Quantize(g);
+    const std::uint64_t key = Key(child_);
+    const std::uint64_t slot = FindSlot(key);
+    int target = table_node_[slot] - 1;
+    if (target >= 0) {
+      if (node_closed_[target] || g >= node_g_[target]) continue;
+    } else {
+      if (last_count_ >= capacity_ || heap_.size() + 1 >= heap_.capacity()) return false;
+      target = last_count_++;
+      table_key_[slot] = key;
+      table_node_[slot] = target + 1;
+      node_key_[target] = key;
+      node_closed_[target] = 0;
+    }
+    NodeState(target) = child_;
+    node_g_[target] = g;
+    node_parent_[target] = node;
+    node_primitive_[target] = static_cast<int>(pi);
+    ++result->generated;
+    Push(g + Heuristic(child_), target);
+  }
+  return true;
+}
+
+void HybridAStar::TracePath(int goal_node, HybridAStarResult* result) {
+  // primitives from the start to goal_node, then the expansion
+  std::vector<int> chain;
+  for (int i = goal_node; i >= 0; i = node_parent_[i]) chain.push_back(i);
+  std::reverse(chain.begin(), chain.end());
+  std::vector<std::pair<Primitive, double>> pieces;
+  for (size_t c = 1; c < chain.size(); ++c)
+    pieces.push_back({primitives_[node_primitive_[chain[c]]], step_});
+  for (const auto& e : expansion_) pieces.push_back(e);
+  result->states.resize(n_, static_cast<int>(chain.size()) + (expansion_.empty() ? 0 : 1));
+  for (size_t c = 0; c < chain.size(); ++c) result->states.col(c) = NodeState(chain[c]);
+  if (!expansion_.empty()) result->states.col(result->states.cols() - 1) = x_;
+  // consecutive equal pieces merged into segments
+  for (const auto& [p, len] : pieces) {
+    if (!result->segments.empty()) {
+      SearchSegment& last = result->segments.back();
+      if (last.direction == p.direction && last.steering == p.steering &&
+          last.trailer_steering == p.trailer_steering) {
+        last.length += len;
+        continue;
+      }
+      if (last.direction != p.direction) ++result->cusps;
+    }
+    result->segments.push_back({p.direction, p.steering, p.trailer_steering, len});
+  }
+  for (const SearchSegment& seg : result->segments) result->length += seg.length;
+  AtGoal(result->states.col(result->states.cols() - 1), &result->end_error);
+  result->found = true;
+}
+
+HybridAStarResult HybridAStar::Search() {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  HybridAStarResult result;
+  const Scenario& s = *scenario_;
   auto finish = [&](const std::string& message) {
     result.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     result.message = message;
     return result;
   };
+  ResetSearch();
 
+  // the start: clear of the obstacles and joined to the goal
   if (!StateValid(s.start)) {
     return finish("the start collides with an obstacle (with a clearance of " +
                   FormatNumber(clearance_) + ") or exceeds a limit");
@@ -410,24 +519,9 @@ HybridAStarResult HybridAStar::Search() {
         "obstacles (2-D grid of " +
         std::to_string(grid_.corners()) + " corners)");
   }
-  // the start node
-  state(0) = s.start;
-  node_g_[0] = 0;
-  node_parent_[0] = -1;
-  node_primitive_[0] = -1;
-  node_closed_[0] = 0;
-  node_key_[0] = Key(s.start);
-  {
-    const std::uint64_t slot = find_slot(node_key_[0]);
-    table_key_[slot] = node_key_[0];
-    table_node_[slot] = 1;
-  }
-  count = 1;
-  last_count_ = 1;
-  push(Heuristic(s.start), 0);
+  AddStartNode();
 
-  const double switch_cost = options_.switch_per_width * width_;
-  const double change_cost = options_.steering_change_per_width * width_;
+  // best first, until the goal, the node budget or the time limit
   int goal_node = -1;
   bool budget = false, timeout = false;
   while (!heap_.empty()) {
@@ -442,7 +536,7 @@ HybridAStarResult HybridAStar::Search() {
       timeout = true;
       break;
     }
-    if (AtGoal(state(node), nullptr)) {
+    if (AtGoal(NodeState(node), nullptr)) {
       goal_node = node;
       break;
     }
@@ -452,48 +546,10 @@ HybridAStarResult HybridAStar::Search() {
       break;
     }
     expansion_.clear();
-    if (result.expansions >= options_.max_expansions) {
+    if (result.expansions >= options_.max_expansions || !ExpandNode(node, &result)) {
       budget = true;
       break;
     }
-    x_ = state(node);
-    const int parent_prim = node_primitive_[node];
-    for (size_t pi = 0; pi < primitives_.size(); ++pi) {
-      const Primitive& p = primitives_[pi];
-      if (!Drive(x_, p, step_, child_)) continue;
-      double g = node_g_[node] + step_ * (p.direction > 0 ? 1.0 : options_.reverse_cost) +
-                 options_.steering_cost * step_ * std::abs(p.steering) / steering_max_;
-      if (parent_prim >= 0) {
-        const Primitive& q = primitives_[parent_prim];
-        if (q.direction != p.direction) g += switch_cost;
-        if (q.steering_index != p.steering_index) g += change_cost;
-      }
-      g = quantize(g);
-      const std::uint64_t key = Key(child_);
-      const std::uint64_t slot = find_slot(key);
-      int target = table_node_[slot] - 1;
-      if (target >= 0) {
-        if (node_closed_[target] || g >= node_g_[target]) continue;
-      } else {
-        if (count >= cap || heap_.size() + 1 >= heap_.capacity()) {
-          budget = true;
-          break;
-        }
-        target = count++;
-        last_count_ = count;
-        table_key_[slot] = key;
-        table_node_[slot] = target + 1;
-        node_key_[target] = key;
-        node_closed_[target] = 0;
-      }
-      state(target) = child_;
-      node_g_[target] = g;
-      node_parent_[target] = node;
-      node_primitive_[target] = static_cast<int>(pi);
-      ++result.generated;
-      push(g + Heuristic(child_), target);
-    }
-    if (budget) break;
   }
 
   if (goal_node < 0) {
@@ -506,33 +562,7 @@ HybridAStarResult HybridAStar::Search() {
     return finish("searched " + std::to_string(result.expansions) + " states in " +
                   FormatNumber(std::round(ms)) + " ms: " + why);
   }
-
-  // the path: primitives from the start to goal_node, then the expansion
-  std::vector<int> chain;
-  for (int i = goal_node; i >= 0; i = node_parent_[i]) chain.push_back(i);
-  std::reverse(chain.begin(), chain.end());
-  std::vector<std::pair<Primitive, double>> pieces;
-  for (size_t c = 1; c < chain.size(); ++c)
-    pieces.push_back({primitives_[node_primitive_[chain[c]]], step_});
-  for (const auto& e : expansion_) pieces.push_back(e);
-  result.states.resize(n_, static_cast<int>(chain.size()) + (expansion_.empty() ? 0 : 1));
-  for (size_t c = 0; c < chain.size(); ++c) result.states.col(c) = state(chain[c]);
-  if (!expansion_.empty()) result.states.col(result.states.cols() - 1) = x_;
-  for (const auto& [p, len] : pieces) {
-    if (!result.segments.empty()) {
-      SearchSegment& last = result.segments.back();
-      if (last.direction == p.direction && last.steering == p.steering &&
-          last.trailer_steering == p.trailer_steering) {
-        last.length += len;
-        continue;
-      }
-      if (last.direction != p.direction) ++result.cusps;
-    }
-    result.segments.push_back({p.direction, p.steering, p.trailer_steering, len});
-  }
-  for (const SearchSegment& seg : result.segments) result.length += seg.length;
-  AtGoal(result.states.col(result.states.cols() - 1), &result.end_error);
-  result.found = true;
+  TracePath(goal_node, &result);
   return finish("found " + std::to_string(result.segments.size()) + " segments, " +
                 std::to_string(result.cusps) + " cusps, length " + FormatNumber(result.length) +
                 " after " + std::to_string(result.expansions) + " expansions");

@@ -132,6 +132,26 @@ class HybridAStar {
   // primitives to expansion_ and returns true
   bool AnalyticExpansion(int node);
 
+  // construction stages: the primitives, the inflated bodies, the obstacle
+  // grid with its heuristic, the buffers for the node budget
+  void MakePrimitives();
+  void MakeBodies();
+  void MakeGrid();
+  void AllocateBuffers();
+  // search stages: empty the last search's table and heap; the start as
+  // node 0; the children of `node` (false when the node pool is full); the
+  // path to `goal_node` into *result
+  void ResetSearch();
+  void AddStartNode();
+  bool ExpandNode(int node, HybridAStarResult* result);
+  void TracePath(int goal_node, HybridAStarResult* result);
+  // node i's state (n), its table slot, a cost on the cost grid, and a push
+  // onto the open heap
+  Eigen::Map<Eigen::VectorXd> NodeState(int i);
+  std::uint64_t FindSlot(std::uint64_t key) const;
+  double Quantize(double c) const;
+  void Push(double f, int node);
+
   const Scenario* scenario_;
   const TractorTrailerModel* model_;
   HybridAStarOptions options_;
