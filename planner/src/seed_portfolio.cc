@@ -151,6 +151,89 @@ Outcome RunSeed(const PathRefiner& refiner, SeedKind kind, const Eigen::VectorXd
   return o;
 }
 
+// throws std::invalid_argument for RunPortfolio's misuse
+void CheckPortfolio(const PathRefiner& refiner, const std::vector<SeedKind>& ranks,
+                    const Eigen::VectorXd* given, const PortfolioOptions& options,
+                    const PathRefiner* search_refiner) {
+  if (search_refiner &&
+      search_refiner->integrator().num_parameters() != refiner.integrator().num_parameters())
+    throw std::invalid_argument("RunPortfolio: the search refiner has another basis");
+  if (std::string e; !options.IsValid(&e)) throw std::invalid_argument("PortfolioOptions: " + e);
+  if (ranks.empty()) throw std::invalid_argument("RunPortfolio: no seeds");
+  for (SeedKind k : ranks) {
+    if (k == SeedKind::kGiven && (!given || given->size() != refiner.integrator().num_parameters()))
+      throw std::invalid_argument("RunPortfolio: the given seed is missing or has the wrong size");
+  }
+}
+
+// The seeds of a portfolio in rank order, each run with its refiner (the
+// search's for the searched seeds when there is one).
+struct Seeds {
+  const PathRefiner& refiner;
+  const PathRefiner* search_refiner;
+  const std::vector<SeedKind>& ranks;
+  const Eigen::VectorXd* given;
+
+  Outcome Run(int r, double time_limit_s) const {
+    const SeedKind k = ranks[r];
+    const bool search = k == SeedKind::kSearch || k == SeedKind::kSearchGreedy;
+    return RunSeed(search && search_refiner ? *search_refiner : refiner, k, given, time_limit_s);
+  }
+};
+
+// Ranks 1 and up on options.threads threads (this one among them) into
+// *outcomes; a worker skips ranks above the best success so far (*best:
+// they could not win). An exception in a worker (a bug, or std::bad_alloc)
+// is rethrown here after every thread has joined.
+template <class TimeLeft>
+void RunOnPool(const Seeds& seeds, const PortfolioOptions& options, const TimeLeft& left,
+               std::atomic<int>* best, std::vector<Outcome>* outcomes) {
+  const int R = static_cast<int>(seeds.ranks.size());
+  std::atomic<int> next(1);
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  auto worker = [&] {
+    for (int r = next++; r < R; r = next++) {
+      if (r > best->load() || left() <= 0) continue;
+      Outcome o;
+      try {
+        o = seeds.Run(r, left());
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = R;  // stop the others too
+        return;
+      }
+      if (o.attempt.status == SolverStatus::kConverged) {
+        int b = best->load();
+        while (r < b && !best->compare_exchange_weak(b, r)) {
+        }
+      }
+      (*outcomes)[r] = std::move(o);
+    }
+  };
+  const int threads = std::min(options.threads, R - 1);
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+// "no seed converged: SEED: STATUS (MESSAGE); ..."
+std::string NoneConvergedMessage(const std::vector<SeedAttempt>& attempts) {
+  std::ostringstream m;
+  m << "no seed converged:";
+  for (const SeedAttempt& a : attempts) {
+    m << " " << a.seed << ": " << SolverStatusName(a.status);
+    if (!a.message.empty()) m << " (" << a.message << ")";
+    m << ";";
+  }
+  std::string text = m.str();
+  text.pop_back();
+  return text;
+}
+
 }  // namespace
 
 const char* SeedKindName(SeedKind kind) {
@@ -203,62 +286,19 @@ std::vector<SeedKind> SeedRanks(const Scenario& s, bool given) {
 PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedKind>& ranks,
                              const Eigen::VectorXd* given, const PortfolioOptions& options,
                              const PathRefiner* search_refiner) {
-  if (search_refiner &&
-      search_refiner->integrator().num_parameters() != refiner.integrator().num_parameters())
-    throw std::invalid_argument("RunPortfolio: the search refiner has another basis");
-  auto refiner_for = [&](SeedKind k) -> const PathRefiner& {
-    const bool search = k == SeedKind::kSearch || k == SeedKind::kSearchGreedy;
-    return search && search_refiner ? *search_refiner : refiner;
-  };
-  if (std::string e; !options.IsValid(&e)) throw std::invalid_argument("PortfolioOptions: " + e);
-  if (ranks.empty()) throw std::invalid_argument("RunPortfolio: no seeds");
-  for (SeedKind k : ranks) {
-    if (k == SeedKind::kGiven && (!given || given->size() != refiner.integrator().num_parameters()))
-      throw std::invalid_argument("RunPortfolio: the given seed is missing or has the wrong size");
-  }
+  CheckPortfolio(refiner, ranks, given, options, search_refiner);
+  const Seeds seeds{refiner, search_refiner, ranks, given};
   const auto t0 = Clock::now();
   const int R = static_cast<int>(ranks.size());
   std::vector<Outcome> outcomes(R);
   auto left = [&] { return options.time_limit_s - SecondsSince(t0); };
 
-  // rank 0 alone, then the rest on the pool; a worker skips ranks above the
-  // best success so far (they could not win)
-  outcomes[0] = RunSeed(refiner_for(ranks[0]), ranks[0], given, left());
+  // rank 0 alone, then the rest on the pool
+  outcomes[0] = seeds.Run(0, left());
   std::atomic<int> best(outcomes[0].attempt.status == SolverStatus::kConverged ? 0 : R);
-  if (best.load() == R && R > 1) {
-    std::atomic<int> next(1);
-    // an exception in a worker (a bug, or std::bad_alloc) is rethrown here
-    // after every thread has joined
-    std::mutex error_mutex;
-    std::exception_ptr error;
-    auto worker = [&] {
-      for (int r = next++; r < R; r = next++) {
-        if (r > best.load() || left() <= 0) continue;
-        Outcome o;
-        try {
-          o = RunSeed(refiner_for(ranks[r]), ranks[r], given, left());
-        } catch (...) {
-          const std::lock_guard<std::mutex> lock(error_mutex);
-          if (!error) error = std::current_exception();
-          next = R;  // stop the others too
-          return;
-        }
-        if (o.attempt.status == SolverStatus::kConverged) {
-          int b = best.load();
-          while (r < b && !best.compare_exchange_weak(b, r)) {
-          }
-        }
-        outcomes[r] = std::move(o);
-      }
-    };
-    const int threads = std::min(options.threads, R - 1);
-    std::vector<std::thread> pool;
-    for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-    worker();
-    for (std::thread& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
-  }
+  if (best.load() == R && R > 1) RunOnPool(seeds, options, left, &best, &outcomes);
 
+  // the winner and what each seed up to it did
   PortfolioResult result;
   const int winner = best.load() < R ? best.load() : 0;
   for (int r = 0; r < R; ++r) {
@@ -276,16 +316,7 @@ PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedK
       w.lambda.size() ? w.lambda : Eigen::VectorXd::Zero(refiner.integrator().num_parameters());
   if (best.load() == R) {
     // none converged: say what each seed did, in one line
-    std::ostringstream m;
-    m << "no seed converged:";
-    for (const SeedAttempt& a : result.attempts) {
-      m << " " << a.seed << ": " << SolverStatusName(a.status);
-      if (!a.message.empty()) m << " (" << a.message << ")";
-      m << ";";
-    }
-    std::string text = m.str();
-    text.pop_back();
-    result.refine.solver.message = text;
+    result.refine.solver.message = NoneConvergedMessage(result.attempts);
     if (w.attempt.status == SolverStatus::kInfeasible)
       result.refine.solver.status = SolverStatus::kInfeasible;
   }
