@@ -270,13 +270,104 @@ void RefineInterval(const Checker& checker, const Checker& collisions, const Pas
   if (overlap) iv->open = motion > checker.clearance;
 }
 
+// The first pass on the grid of `first` (`factor` samples per path
+// interval): every check at every sample into *r, the samples to add into
+// *found, and, when the checker checks obstacles, each interval's bound (an
+// interval is open when that does not certify it).
+std::vector<OpenInterval> FirstPass(const Checker& checker, const Pass& first, int factor,
+                                    double limit_threshold, DenseCheckResult* r,
+                                    std::vector<std::pair<int, int>>* found) {
+  const int points = first.points();
+  const bool certify = checker.checks_obstacles();
+  const int bodies = checker.model.num_bodies();
+  std::vector<BodySample> prev(bodies), cur(bodies);
+  std::vector<OpenInterval> intervals(certify ? points - 1 : 0);
+  for (int j = 0; j < points; ++j) {
+    const Eigen::VectorXd x = first.state(j);
+    DenseCheckResult one;
+    checker.Check(x, first.time(j), &one);
+    if (one.max_penetration > 0 || one.max_clearance_shortfall > 0 ||
+        one.max_limit_excursion > limit_threshold)
+      found->emplace_back(j, factor);
+    Accumulate(one, r);
+    if (!certify) continue;
+    for (int b = 0; b < bodies; ++b) checker.Sample(x, b, &cur[b]);
+    if (j > 0) {
+      OpenInterval& iv = intervals[j - 1];
+      iv.j = j - 1;
+      iv.open = false;
+      BoundInterval(prev, cur, first.time(j - 1), first.time(j), &iv, &r->max_step_motion);
+      // an overlap measured at an end: nothing to refine
+      for (int b = 0; b < bodies; ++b)
+        if (prev[b].clearance < 0 || cur[b].clearance < 0) iv.open = false;
+    }
+    std::swap(prev, cur);
+  }
+  return intervals;
+}
+
+// The open intervals bounded again on grids 2, 4, ... times finer, while
+// any is open and within the refinements' budget (collisions only there:
+// the limits and the clearance requirement are judged on the first grid).
+void RefineOpenIntervals(const Scenario& scenario, const TractorTrailerModel& model,
+                         const Eigen::VectorXd& lambda, const Checker& checker, int factor,
+                         std::vector<OpenInterval>* intervals, DenseCheckResult* r) {
+  const Checker collisions(scenario, model, 0, /*check_limits=*/false);
+  for (int level = 1; level <= kMaxDenseRefinements; ++level) {
+    const int fine_factor = factor << level;
+    if (fine_factor * (scenario.planner.path_points - 1) + 1 > kMaxDenseSamples) break;
+    const bool any_open = std::any_of(intervals->begin(), intervals->end(),
+                                      [](const OpenInterval& iv) { return iv.open; });
+    if (!any_open) break;
+    const Pass fine(scenario, model, lambda, fine_factor);
+    r->finest_factor = fine_factor;
+    const int sub = 1 << level;
+    for (OpenInterval& iv : *intervals) {
+      if (!iv.open) continue;
+      RefineInterval(checker, collisions, fine, sub, &iv, r);
+      iv.level = level;
+    }
+  }
+}
+
+// The samples the intervals still need into *found, and the smallest
+// clearance bound into *r.
+void CollectIntervals(const std::vector<OpenInterval>& intervals, int factor, DenseCheckResult* r,
+                      std::vector<std::pair<int, int>>* found) {
+  for (const OpenInterval& iv : intervals) {
+    if (iv.open && iv.uncertified.empty()) {
+      // not refined (no finer grid within the budget): both ends
+      found->emplace_back(iv.j, factor);
+      found->emplace_back(iv.j + 1, factor);
+    }
+    // not certified on the finest grid: both ends of each such sub-interval
+    const int grid = factor * (1 << iv.level);
+    for (int i : iv.uncertified) {
+      found->emplace_back(i, grid);
+      found->emplace_back(i + 1, grid);
+    }
+    if (iv.bound < r->min_clearance_bound) {
+      r->min_clearance_bound = iv.bound;
+      r->bound_time = iv.time;
+      r->bound_body = PairName(iv.body, iv.obstacle);
+    }
+  }
+}
+
+// the found samples as indices on the finest grid (finest_factor samples
+// per path interval), sorted and unique, into *violating
+void ReportViolating(const std::vector<std::pair<int, int>>& found, int finest_factor,
+                     std::vector<int>* violating) {
+  for (const auto& [k, grid] : found) violating->push_back(k * (finest_factor / grid));
+  std::sort(violating->begin(), violating->end());
+  violating->erase(std::unique(violating->begin(), violating->end()), violating->end());
+}
+
 }  // namespace
 
 DenseCheckResult DenseCheck(const Scenario& scenario, const TractorTrailerModel& model,
                             const Eigen::VectorXd& lambda, int factor, std::vector<int>* violating,
                             double limit_threshold, double clearance) {
-  const Pass first(scenario, model, lambda, factor);
-  const int points = first.points();
   const Checker checker(scenario, model, clearance);
   DenseCheckResult r;
   r.finest_factor = factor;
@@ -286,79 +377,14 @@ DenseCheckResult DenseCheck(const Scenario& scenario, const TractorTrailerModel&
   std::vector<std::pair<int, int>> found;
 
   // first pass: every check at every sample, and each interval's bound
-  const bool certify = checker.checks_obstacles();
-  const int bodies = model.num_bodies();
-  std::vector<BodySample> prev(bodies), cur(bodies);
-  std::vector<OpenInterval> intervals(certify ? points - 1 : 0);
-  for (int j = 0; j < points; ++j) {
-    const Eigen::VectorXd x = first.state(j);
-    DenseCheckResult one;
-    checker.Check(x, first.time(j), &one);
-    if (one.max_penetration > 0 || one.max_clearance_shortfall > 0 ||
-        one.max_limit_excursion > limit_threshold)
-      found.emplace_back(j, factor);
-    Accumulate(one, &r);
-    if (!certify) continue;
-    for (int b = 0; b < bodies; ++b) checker.Sample(x, b, &cur[b]);
-    if (j > 0) {
-      OpenInterval& iv = intervals[j - 1];
-      iv.j = j - 1;
-      iv.open = false;
-      BoundInterval(prev, cur, first.time(j - 1), first.time(j), &iv, &r.max_step_motion);
-      // an overlap measured at an end: nothing to refine
-      for (int b = 0; b < bodies; ++b)
-        if (prev[b].clearance < 0 || cur[b].clearance < 0) iv.open = false;
-    }
-    std::swap(prev, cur);
+  std::vector<OpenInterval> intervals = FirstPass(checker, Pass(scenario, model, lambda, factor),
+                                                  factor, limit_threshold, &r, &found);
+  if (checker.checks_obstacles()) {
+    // the uncertified intervals again on finer grids, then what they found
+    RefineOpenIntervals(scenario, model, lambda, checker, factor, &intervals, &r);
+    CollectIntervals(intervals, factor, &r, &found);
   }
-  auto report = [&] {
-    if (!violating) return;
-    for (const auto& [k, grid] : found) violating->push_back(k * (r.finest_factor / grid));
-    std::sort(violating->begin(), violating->end());
-    violating->erase(std::unique(violating->begin(), violating->end()), violating->end());
-  };
-  if (!certify) {
-    report();
-    return r;
-  }
-
-  // the uncertified intervals again on finer grids (collisions only there:
-  // the limits and the clearance requirement are judged on the first grid)
-  const Checker collisions(scenario, model, 0, /*check_limits=*/false);
-  for (int level = 1; level <= kMaxDenseRefinements; ++level) {
-    const int fine_factor = factor << level;
-    if (fine_factor * (scenario.planner.path_points - 1) + 1 > kMaxDenseSamples) break;
-    const bool any_open = std::any_of(intervals.begin(), intervals.end(),
-                                      [](const OpenInterval& iv) { return iv.open; });
-    if (!any_open) break;
-    const Pass fine(scenario, model, lambda, fine_factor);
-    r.finest_factor = fine_factor;
-    const int sub = 1 << level;
-    for (OpenInterval& iv : intervals) {
-      if (!iv.open) continue;
-      RefineInterval(checker, collisions, fine, sub, &iv, &r);
-      iv.level = level;
-    }
-  }
-  for (const OpenInterval& iv : intervals) {
-    if (iv.open && iv.uncertified.empty()) {
-      // not refined (no finer grid within the budget): both ends
-      found.emplace_back(iv.j, factor);
-      found.emplace_back(iv.j + 1, factor);
-    }
-    // not certified on the finest grid: both ends of each such sub-interval
-    const int grid = factor * (1 << iv.level);
-    for (int i : iv.uncertified) {
-      found.emplace_back(i, grid);
-      found.emplace_back(i + 1, grid);
-    }
-    if (iv.bound < r.min_clearance_bound) {
-      r.min_clearance_bound = iv.bound;
-      r.bound_time = iv.time;
-      r.bound_body = PairName(iv.body, iv.obstacle);
-    }
-  }
-  report();
+  if (violating) ReportViolating(found, r.finest_factor, violating);
   return r;
 }
 
