@@ -60,6 +60,38 @@ std::string DenseFinding(const DenseCheckResult& d, double clearance) {
          " at t = " + FormatNumber(d.shortfall_time);
 }
 
+// The verdict on a refinement: a plan is converged only when the dense
+// check agrees (dense_ok); the message says what the dense check found.
+void DenseVerdict(bool dense_ok, double clearance, RefineSummary* out) {
+  out->solver.max_violation = out->dense.max_violation;
+  if (out->solver.status == SolverStatus::kConverged && !dense_ok) {
+    out->solver.status = SolverStatus::kStalled;
+    out->solver.message =
+        "converged at the path points, but the dense check found " +
+        DenseFinding(out->dense, clearance) +
+        (out->exchange_rounds > 0
+             ? " after " + std::to_string(out->exchange_rounds) + " rounds of added samples"
+             : "");
+  } else if (out->solver.status != SolverStatus::kConverged && !dense_ok &&
+             out->exchange_rounds > 0) {
+    // the exchange rounds ran out of iterations or time: say what they were fixing
+    out->solver.message += " in round " + std::to_string(out->exchange_rounds) +
+                           " of added samples (the dense check found " +
+                           DenseFinding(out->dense, clearance) + ")";
+  }
+}
+
+// appends the iterations of one exchange round (`round`, without its
+// record 0) to `history`, numbered on
+void AppendHistory(const std::vector<IterationRecord>& round,
+                   std::vector<IterationRecord>* history) {
+  for (size_t h = 1; h < round.size(); ++h) {
+    IterationRecord r = round[h];
+    r.iteration = static_cast<int>(history->size());
+    history->push_back(r);
+  }
+}
+
 using Clock = std::chrono::steady_clock;
 double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -211,11 +243,7 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) 
       if (left <= 0) break;
       out.solver = NewtonSolver(*problem, Options(left)).Solve(lambda);
       iterations += out.solver.iterations;
-      for (size_t h = 1; h < out.solver.history.size(); ++h) {
-        IterationRecord r = out.solver.history[h];
-        r.iteration = static_cast<int>(history.size());
-        history.push_back(r);
-      }
+      AppendHistory(out.solver.history, &history);
       out.dense = DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold,
                              clearance);
       if (out.solver.status != SolverStatus::kConverged || dense_ok()) break;
@@ -225,22 +253,7 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) 
   }
 
   // the verdict: a plan is converged only when the dense check agrees
-  out.solver.max_violation = out.dense.max_violation;
-  if (out.solver.status == SolverStatus::kConverged && !dense_ok()) {
-    out.solver.status = SolverStatus::kStalled;
-    out.solver.message =
-        "converged at the path points, but the dense check found " +
-        DenseFinding(out.dense, clearance) +
-        (out.exchange_rounds > 0
-             ? " after " + std::to_string(out.exchange_rounds) + " rounds of added samples"
-             : "");
-  } else if (out.solver.status != SolverStatus::kConverged && !dense_ok() &&
-             out.exchange_rounds > 0) {
-    // the exchange rounds ran out of iterations or time: say what they were fixing
-    out.solver.message += " in round " + std::to_string(out.exchange_rounds) +
-                          " of added samples (the dense check found " +
-                          DenseFinding(out.dense, clearance) + ")";
-  }
+  DenseVerdict(dense_ok(), clearance, &out);
   out.solver.solve_time_ms = 1e3 * SecondsSince(t0);
   return out;
 }
