@@ -69,10 +69,79 @@ void CheckShapes(const Plan& plan) {
   }
 }
 
+OrderedJson Numbers(const Eigen::VectorXd& values) {
+  OrderedJson out = OrderedJson::array();
+  for (Eigen::Index i = 0; i < values.size(); ++i) out.push_back(JsonNumber(values(i)));
+  return out;
+}
+
+OrderedJson HistoryJson(const std::vector<IterationRecord>& records) {
+  OrderedJson history = OrderedJson::array();
+  for (const IterationRecord& r : records) {
+    OrderedJson h = OrderedJson::object();
+    h["iteration"] = r.iteration;
+    h["end_point_error"] = JsonNumber(r.end_point_error);
+    h["max_violation"] = JsonNumber(r.max_violation);
+    h["residual_norm"] = JsonNumber(r.residual_norm);
+    h["step"] = JsonNumber(r.step);
+    h["damped"] = r.damped;
+    history.push_back(std::move(h));
+  }
+  return history;
+}
+
+OrderedJson SearchJson(const SearchReport& r) {
+  return {{"found", r.found},
+          {"nodes", r.expansions},
+          {"generated", r.generated},
+          {"time_ms", JsonNumber(r.time_ms)},
+          {"length", JsonNumber(r.length)},
+          {"cusps", r.cusps},
+          {"message", r.message}};
+}
+
+OrderedJson SeedsJson(const std::vector<SeedAttempt>& attempts) {
+  OrderedJson seeds = OrderedJson::array();
+  for (const SeedAttempt& a : attempts) {
+    seeds.push_back({{"seed", a.seed},
+                     {"status", SolverStatusName(a.status)},
+                     {"iterations", a.iterations},
+                     {"time_ms", JsonNumber(a.time_ms)},
+                     {"message", a.message}});
+  }
+  return seeds;
+}
+
+OrderedJson TermsJson(const ObjectiveTerms& t) {
+  return {{"cost", JsonNumber(t.cost)},
+          {"length", JsonNumber(t.length)},
+          {"trailer_length", JsonNumber(t.trailer_length)},
+          {"cusps", JsonNumber(t.cusps)},
+          {"cusp_sharpness", JsonNumber(t.cusp_sharpness)},
+          {"steering_effort", JsonNumber(t.steering_effort)},
+          {"peak_steering_rate", JsonNumber(t.peak_steering_rate)}};
+}
+
+// the optimization stage (planner.objective): cost terms before and after
+// and the feasibility-only plan it started from
+OrderedJson OptimizationJson(const Plan& plan) {
+  const OptimizeSummary& o = plan.optimization;
+  return {{"message", o.message},
+          {"iterations", o.iterations},
+          {"accepted", o.accepted},
+          {"newton_iterations", o.newton_iterations},
+          {"time_ms", JsonNumber(o.time_ms)},
+          {"before", TermsJson(o.before)},
+          {"after", TermsJson(o.after)},
+          {"feasible_coefficients", Rows(plan.feasible_coefficients)},
+          {"feasible_states", Rows(plan.feasible_states)}};
+}
+
 OrderedJson PlanToJsonValue(const Plan& plan) {
   CheckShapes(plan);
   const SolverSummary& s = plan.summary;
   OrderedJson j = OrderedJson::object();
+  // what was planned, and the solver's summary
   j["format"] = kPlanFormat;
   j["scenario"] = plan.scenario;
   if (!plan.scenario_file.empty()) j["scenario_file"] = plan.scenario_file;
@@ -83,73 +152,20 @@ OrderedJson PlanToJsonValue(const Plan& plan) {
   j["solve_time_ms"] = JsonNumber(s.solve_time_ms);
   j["end_point_error"] = JsonNumber(s.end_point_error);
   j["max_violation"] = JsonNumber(s.max_violation);
+  // the path: basis, coefficients and samples
   j["state_names"] = plan.state_names;
   j["input_names"] = plan.input_names;
   j["basis"] = {{"type", "fourier"}, {"harmonics", plan.harmonics}};
   j["coefficients"] = Rows(plan.coefficients);
-  OrderedJson t = OrderedJson::array();
-  for (Eigen::Index i = 0; i < plan.t.size(); ++i) t.push_back(JsonNumber(plan.t(i)));
-  j["t"] = std::move(t);
+  j["t"] = Numbers(plan.t);
   j["states"] = Rows(plan.states);
   j["inputs"] = Rows(plan.inputs);
-  OrderedJson history = OrderedJson::array();
-  for (const IterationRecord& r : s.history) {
-    OrderedJson h = OrderedJson::object();
-    h["iteration"] = r.iteration;
-    h["end_point_error"] = JsonNumber(r.end_point_error);
-    h["max_violation"] = JsonNumber(r.max_violation);
-    h["residual_norm"] = JsonNumber(r.residual_norm);
-    h["step"] = JsonNumber(r.step);
-    h["damped"] = r.damped;
-    history.push_back(std::move(h));
-  }
-  j["history"] = std::move(history);
+  j["history"] = HistoryJson(s.history);
   // the seed that won, the search's figures, and every seed tried
   if (!plan.seed.empty()) j["seed"] = plan.seed;
-  if (plan.search.ran) {
-    const SearchReport& r = plan.search;
-    j["search"] = {{"found", r.found},
-                   {"nodes", r.expansions},
-                   {"generated", r.generated},
-                   {"time_ms", JsonNumber(r.time_ms)},
-                   {"length", JsonNumber(r.length)},
-                   {"cusps", r.cusps},
-                   {"message", r.message}};
-  }
-  if (!plan.attempts.empty()) {
-    OrderedJson seeds = OrderedJson::array();
-    for (const SeedAttempt& a : plan.attempts) {
-      seeds.push_back({{"seed", a.seed},
-                       {"status", SolverStatusName(a.status)},
-                       {"iterations", a.iterations},
-                       {"time_ms", JsonNumber(a.time_ms)},
-                       {"message", a.message}});
-    }
-    j["seeds"] = std::move(seeds);
-  }
-  // the optimization stage (planner.objective): cost terms before and after
-  // and the feasibility-only plan it started from
-  if (plan.optimization.ran) {
-    const OptimizeSummary& o = plan.optimization;
-    const auto terms = [](const ObjectiveTerms& t) {
-      return OrderedJson{{"cost", JsonNumber(t.cost)},
-                         {"length", JsonNumber(t.length)},
-                         {"trailer_length", JsonNumber(t.trailer_length)},
-                         {"cusps", JsonNumber(t.cusps)},
-                         {"cusp_sharpness", JsonNumber(t.cusp_sharpness)},
-                         {"steering_effort", JsonNumber(t.steering_effort)},
-                         {"peak_steering_rate", JsonNumber(t.peak_steering_rate)}};
-    };
-    j["optimization"] = {{"message", o.message},
-                         {"iterations", o.iterations},
-                         {"accepted", o.accepted},
-                         {"newton_iterations", o.newton_iterations},
-                         {"time_ms", JsonNumber(o.time_ms)},
-                         {"before", terms(o.before)},
-                         {"after", terms(o.after)},
-                         {"feasible_coefficients", Rows(plan.feasible_coefficients)},
-                         {"feasible_states", Rows(plan.feasible_states)}};
-  }
+  if (plan.search.ran) j["search"] = SearchJson(plan.search);
+  if (!plan.attempts.empty()) j["seeds"] = SeedsJson(plan.attempts);
+  if (plan.optimization.ran) j["optimization"] = OptimizationJson(plan);
   return j;
 }
 
@@ -343,6 +359,206 @@ class PlanReader {
   std::string path_;
 };
 
+// ---------------------------------------------------------------- reading stages
+
+// the JSON object of the file; the parser names the line and column of a
+// syntax error
+json ParsePlanText(const std::string& text, const PlanReader& r) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {  // also out_of_range: a number too large for a double
+    std::string what = e.what();
+    const size_t bracket = what.find("] ");
+    if (what.rfind("[json.exception", 0) == 0 && bracket != std::string::npos) {
+      what = what.substr(bracket + 2);
+    }
+    throw InputError(r.path(), "", "invalid JSON: " + what);
+  }
+  if (!j.is_object()) r.Fail("", "expected a JSON object, got " + PlanReader::Describe(j));
+  return j;
+}
+
+// format, scenario, scenario_file and units
+void ReadIdentity(const PlanReader& r, const json& j, Plan* plan) {
+  const std::string format = r.String(r.Field(j, "format"), "format");
+  if (format != kPlanFormat) {
+    r.Fail("format", std::string("expected \"") + kPlanFormat + "\", got \"" + format + "\"");
+  }
+  plan->scenario = r.String(r.Field(j, "scenario"), "scenario");
+  if (j.contains("scenario_file"))
+    plan->scenario_file = r.String(j["scenario_file"], "scenario_file");
+  const std::string units = r.String(r.Field(j, "units"), "units");
+  if (units == "inch") {
+    plan->units = LengthUnit::kInch;
+  } else if (units == "m") {
+    plan->units = LengthUnit::kMeter;
+  } else {
+    r.Fail("units", "expected \"inch\" or \"m\", got \"" + units + "\"");
+  }
+}
+
+// status, message, iterations and the final figures
+void ReadSummary(const PlanReader& r, const json& j, SolverSummary* s) {
+  const std::string status = r.String(r.Field(j, "status"), "status");
+  bool known_status = false;
+  for (SolverStatus candidate : kAllStatuses) {
+    if (status == SolverStatusName(candidate)) {
+      s->status = candidate;
+      known_status = true;
+    }
+  }
+  if (!known_status) {
+    std::string names;
+    for (SolverStatus candidate : kAllStatuses) {
+      names += std::string(names.empty() ? "" : ", ") + SolverStatusName(candidate);
+    }
+    r.Fail("status", "expected one of " + names + ", got \"" + status + "\"");
+  }
+  if (j.contains("message")) s->message = r.String(j["message"], "message");
+  s->iterations = r.Int(r.Field(j, "iterations"), "iterations", 0);
+  s->solve_time_ms = r.Double(r.Field(j, "solve_time_ms"), "solve_time_ms");
+  s->end_point_error = r.Double(r.Field(j, "end_point_error"), "end_point_error");
+  s->max_violation = r.Double(r.Field(j, "max_violation"), "max_violation");
+}
+
+// state and input names, and the basis
+void ReadBasis(const PlanReader& r, const json& j, Plan* plan) {
+  plan->state_names = r.Strings(r.Field(j, "state_names"), "state_names");
+  plan->input_names = r.Strings(r.Field(j, "input_names"), "input_names");
+  const json& basis = r.Field(j, "basis");
+  if (!basis.is_object()) r.Fail("basis", "expected an object, got " + PlanReader::Describe(basis));
+  if (!basis.contains("type")) r.Fail("basis.type", "missing required key");
+  const std::string type = r.String(basis["type"], "basis.type");
+  if (type != "fourier") r.Fail("basis.type", "expected \"fourier\", got \"" + type + "\"");
+  if (!basis.contains("harmonics")) r.Fail("basis.harmonics", "missing required key");
+  plan->harmonics = r.Int(basis["harmonics"], "basis.harmonics", 1);
+}
+
+// m x (2 harmonics + 1) coefficients at `key` (the names and basis read)
+Eigen::MatrixXd ReadCoefficients(const PlanReader& r, const json& j, const std::string& key,
+                                 const Plan& plan) {
+  const size_t num_terms = 2 * static_cast<size_t>(plan.harmonics) + 1;
+  return r.Matrix(j, key, plan.input_names.size(), num_terms, "one per input", "2 * harmonics + 1");
+}
+
+// N x n states at `key`, one row per entry of t (t read)
+Eigen::MatrixXd ReadStates(const PlanReader& r, const json& j, const std::string& key,
+                           const Plan& plan) {
+  return r.Matrix(j, key, static_cast<size_t>(plan.t.size()), plan.state_names.size(),
+                  "one per entry of t", "one per state name");
+}
+
+// coefficients, t, states and inputs, of the shapes the names and basis give
+void ReadArrays(const PlanReader& r, const json& j, Plan* plan) {
+  const json& coefficients = r.Field(j, "coefficients");
+  if (coefficients.is_array() && coefficients.empty()) {
+    plan->coefficients.resize(0, 0);  // no solution was written
+  } else {
+    plan->coefficients = ReadCoefficients(r, coefficients, "coefficients", *plan);
+  }
+  plan->t = r.Vector(r.Field(j, "t"), "t");
+  plan->states = ReadStates(r, r.Field(j, "states"), "states", *plan);
+  plan->inputs = r.Matrix(r.Field(j, "inputs"), "inputs", static_cast<size_t>(plan->t.size()),
+                          plan->input_names.size(), "one per entry of t", "one per input name");
+}
+
+// the solver's iterations, one object each
+void ReadHistory(const PlanReader& r, const json& j, std::vector<IterationRecord>* out) {
+  const json& history = r.Field(j, "history");
+  if (!history.is_array()) {
+    r.Fail("history", "expected an array of objects, got " + PlanReader::Describe(history));
+  }
+  for (size_t i = 0; i < history.size(); ++i) {
+    const std::string key = "history[" + std::to_string(i) + "]";
+    const json& h = history[i];
+    if (!h.is_object()) r.Fail(key, "expected an object, got " + PlanReader::Describe(h));
+    auto field = [&](const char* name) -> const json& {
+      if (!h.contains(name)) r.Fail(key + "." + name, "missing required key");
+      return h[name];
+    };
+    IterationRecord record;
+    record.iteration = r.Int(field("iteration"), key + ".iteration", 0);
+    record.end_point_error = r.Double(field("end_point_error"), key + ".end_point_error");
+    record.max_violation = r.Double(field("max_violation"), key + ".max_violation");
+    record.step = r.Double(field("step"), key + ".step");
+    if (h.contains("residual_norm")) {
+      record.residual_norm = r.Double(h["residual_norm"], key + ".residual_norm");
+    }
+    if (h.contains("damped")) {
+      if (!h["damped"].is_boolean()) {
+        r.Fail(key + ".damped", "expected true or false, got " + PlanReader::Describe(h["damped"]));
+      }
+      record.damped = h["damped"].get<bool>();
+    }
+    out->push_back(record);
+  }
+}
+
+// the seed and the search (optional; older plans have neither)
+void ReadSeedAndSearch(const PlanReader& r, const json& j, Plan* plan) {
+  if (const auto it = j.find("seed"); it != j.end()) plan->seed = r.String(*it, "seed");
+  const auto it = j.find("search");
+  if (it == j.end()) return;
+  if (!it->is_object()) r.Fail("search", "expected an object, got " + PlanReader::Describe(*it));
+  SearchReport& sr = plan->search;
+  sr.ran = true;
+  if (it->contains("found")) {
+    if (!(*it)["found"].is_boolean()) r.Fail("search.found", "expected true or false");
+    sr.found = (*it)["found"].get<bool>();
+  }
+  if (it->contains("nodes")) sr.expansions = r.Int((*it)["nodes"], "search.nodes", 0);
+  if (it->contains("generated")) sr.generated = r.Int((*it)["generated"], "search.generated", 0);
+  if (it->contains("time_ms")) sr.time_ms = r.Double((*it)["time_ms"], "search.time_ms");
+  if (it->contains("length")) sr.length = r.Double((*it)["length"], "search.length");
+  if (it->contains("cusps")) sr.cusps = r.Int((*it)["cusps"], "search.cusps", 0);
+  if (it->contains("message")) sr.message = r.String((*it)["message"], "search.message");
+}
+
+// parent[name] into *value when present
+void ReadOptionalNumber(const PlanReader& r, const json& parent, const std::string& key,
+                        const char* name, double* value) {
+  if (parent.contains(name)) *value = r.Double(parent[name], key + "." + name);
+}
+
+// the cost terms at `key` (optimization.before or .after)
+void ReadTerms(const PlanReader& r, const json& terms, const std::string& key, ObjectiveTerms* t) {
+  if (!terms.is_object()) r.Fail(key, "expected an object, got " + PlanReader::Describe(terms));
+  ReadOptionalNumber(r, terms, key, "cost", &t->cost);
+  ReadOptionalNumber(r, terms, key, "length", &t->length);
+  ReadOptionalNumber(r, terms, key, "trailer_length", &t->trailer_length);
+  ReadOptionalNumber(r, terms, key, "cusps", &t->cusps);
+  ReadOptionalNumber(r, terms, key, "cusp_sharpness", &t->cusp_sharpness);
+  ReadOptionalNumber(r, terms, key, "steering_effort", &t->steering_effort);
+  ReadOptionalNumber(r, terms, key, "peak_steering_rate", &t->peak_steering_rate);
+}
+
+// the optimization stage (optional): figures, cost terms and the feasible plan
+void ReadOptimization(const PlanReader& r, const json& j, Plan* plan) {
+  const auto it = j.find("optimization");
+  if (it == j.end()) return;
+  if (!it->is_object())
+    r.Fail("optimization", "expected an object, got " + PlanReader::Describe(*it));
+  OptimizeSummary& o = plan->optimization;
+  o.ran = true;
+  if (it->contains("message")) o.message = r.String((*it)["message"], "optimization.message");
+  if (it->contains("iterations"))
+    o.iterations = r.Int((*it)["iterations"], "optimization.iterations", 0);
+  if (it->contains("accepted")) o.accepted = r.Int((*it)["accepted"], "optimization.accepted", 0);
+  ReadOptionalNumber(r, *it, "optimization", "time_ms", &o.time_ms);
+  for (const auto& [name, t] : {std::pair{"before", &o.before}, std::pair{"after", &o.after}}) {
+    if (it->contains(name)) ReadTerms(r, (*it)[name], std::string("optimization.") + name, t);
+  }
+  if (it->contains("feasible_coefficients")) {
+    plan->feasible_coefficients = ReadCoefficients(r, (*it)["feasible_coefficients"],
+                                                   "optimization.feasible_coefficients", *plan);
+  }
+  if (it->contains("feasible_states")) {
+    plan->feasible_states =
+        ReadStates(r, (*it)["feasible_states"], "optimization.feasible_states", *plan);
+  }
+}
+
 }  // namespace
 
 std::string PlanToJson(const Plan& plan) {
@@ -388,177 +604,16 @@ void WritePlanCsv(const Plan& plan, const std::string& path) {
 }
 
 Plan ReadPlanJson(const std::string& path) {
-  const std::string text = ReadTextFile(path);
   const PlanReader r(path);
-
-  // parse; the parser names the line and column of a syntax error
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {  // also out_of_range: a number too large for a double
-    std::string what = e.what();
-    const size_t bracket = what.find("] ");
-    if (what.rfind("[json.exception", 0) == 0 && bracket != std::string::npos) {
-      what = what.substr(bracket + 2);
-    }
-    throw InputError(path, "", "invalid JSON: " + what);
-  }
-  if (!j.is_object()) r.Fail("", "expected a JSON object, got " + PlanReader::Describe(j));
-
-  const std::string format = r.String(r.Field(j, "format"), "format");
-  if (format != kPlanFormat) {
-    r.Fail("format", std::string("expected \"") + kPlanFormat + "\", got \"" + format + "\"");
-  }
-
+  const json j = ParsePlanText(ReadTextFile(path), r);
   Plan plan;
-  plan.scenario = r.String(r.Field(j, "scenario"), "scenario");
-  if (j.contains("scenario_file"))
-    plan.scenario_file = r.String(j["scenario_file"], "scenario_file");
-  const std::string units = r.String(r.Field(j, "units"), "units");
-  if (units == "inch") {
-    plan.units = LengthUnit::kInch;
-  } else if (units == "m") {
-    plan.units = LengthUnit::kMeter;
-  } else {
-    r.Fail("units", "expected \"inch\" or \"m\", got \"" + units + "\"");
-  }
-
-  // summary
-  SolverSummary& s = plan.summary;
-  const std::string status = r.String(r.Field(j, "status"), "status");
-  bool known_status = false;
-  for (SolverStatus candidate : kAllStatuses) {
-    if (status == SolverStatusName(candidate)) {
-      s.status = candidate;
-      known_status = true;
-    }
-  }
-  if (!known_status) {
-    std::string names;
-    for (SolverStatus candidate : kAllStatuses) {
-      names += std::string(names.empty() ? "" : ", ") + SolverStatusName(candidate);
-    }
-    r.Fail("status", "expected one of " + names + ", got \"" + status + "\"");
-  }
-  if (j.contains("message")) s.message = r.String(j["message"], "message");
-  s.iterations = r.Int(r.Field(j, "iterations"), "iterations", 0);
-  s.solve_time_ms = r.Double(r.Field(j, "solve_time_ms"), "solve_time_ms");
-  s.end_point_error = r.Double(r.Field(j, "end_point_error"), "end_point_error");
-  s.max_violation = r.Double(r.Field(j, "max_violation"), "max_violation");
-
-  // names and basis
-  plan.state_names = r.Strings(r.Field(j, "state_names"), "state_names");
-  plan.input_names = r.Strings(r.Field(j, "input_names"), "input_names");
-  const json& basis = r.Field(j, "basis");
-  if (!basis.is_object()) r.Fail("basis", "expected an object, got " + PlanReader::Describe(basis));
-  if (!basis.contains("type")) r.Fail("basis.type", "missing required key");
-  const std::string type = r.String(basis["type"], "basis.type");
-  if (type != "fourier") r.Fail("basis.type", "expected \"fourier\", got \"" + type + "\"");
-  if (!basis.contains("harmonics")) r.Fail("basis.harmonics", "missing required key");
-  plan.harmonics = r.Int(basis["harmonics"], "basis.harmonics", 1);
-
-  // arrays
-  const size_t n = plan.state_names.size();
-  const size_t m = plan.input_names.size();
-  const size_t num_terms = 2 * static_cast<size_t>(plan.harmonics) + 1;
-  const json& coefficients = r.Field(j, "coefficients");
-  if (coefficients.is_array() && coefficients.empty()) {
-    plan.coefficients.resize(0, 0);  // no solution was written
-  } else {
-    plan.coefficients =
-        r.Matrix(coefficients, "coefficients", m, num_terms, "one per input", "2 * harmonics + 1");
-  }
-  plan.t = r.Vector(r.Field(j, "t"), "t");
-  const size_t num_points = static_cast<size_t>(plan.t.size());
-  plan.states = r.Matrix(r.Field(j, "states"), "states", num_points, n, "one per entry of t",
-                         "one per state name");
-  plan.inputs = r.Matrix(r.Field(j, "inputs"), "inputs", num_points, m, "one per entry of t",
-                         "one per input name");
-
-  // history
-  const json& history = r.Field(j, "history");
-  if (!history.is_array()) {
-    r.Fail("history", "expected an array of objects, got " + PlanReader::Describe(history));
-  }
-  for (size_t i = 0; i < history.size(); ++i) {
-    const std::string key = "history[" + std::to_string(i) + "]";
-    const json& h = history[i];
-    if (!h.is_object()) r.Fail(key, "expected an object, got " + PlanReader::Describe(h));
-    auto field = [&](const char* name) -> const json& {
-      if (!h.contains(name)) r.Fail(key + "." + name, "missing required key");
-      return h[name];
-    };
-    IterationRecord record;
-    record.iteration = r.Int(field("iteration"), key + ".iteration", 0);
-    record.end_point_error = r.Double(field("end_point_error"), key + ".end_point_error");
-    record.max_violation = r.Double(field("max_violation"), key + ".max_violation");
-    record.step = r.Double(field("step"), key + ".step");
-    if (h.contains("residual_norm")) {
-      record.residual_norm = r.Double(h["residual_norm"], key + ".residual_norm");
-    }
-    if (h.contains("damped")) {
-      if (!h["damped"].is_boolean()) {
-        r.Fail(key + ".damped", "expected true or false, got " + PlanReader::Describe(h["damped"]));
-      }
-      record.damped = h["damped"].get<bool>();
-    }
-    s.history.push_back(record);
-  }
-  // the seed and the search (optional; older plans have neither)
-  if (const auto it = j.find("seed"); it != j.end()) plan.seed = r.String(*it, "seed");
-  if (const auto it = j.find("search"); it != j.end()) {
-    if (!it->is_object()) r.Fail("search", "expected an object, got " + PlanReader::Describe(*it));
-    SearchReport& sr = plan.search;
-    sr.ran = true;
-    if (it->contains("found")) {
-      if (!(*it)["found"].is_boolean()) r.Fail("search.found", "expected true or false");
-      sr.found = (*it)["found"].get<bool>();
-    }
-    if (it->contains("nodes")) sr.expansions = r.Int((*it)["nodes"], "search.nodes", 0);
-    if (it->contains("generated")) sr.generated = r.Int((*it)["generated"], "search.generated", 0);
-    if (it->contains("time_ms")) sr.time_ms = r.Double((*it)["time_ms"], "search.time_ms");
-    if (it->contains("length")) sr.length = r.Double((*it)["length"], "search.length");
-    if (it->contains("cusps")) sr.cusps = r.Int((*it)["cusps"], "search.cusps", 0);
-    if (it->contains("message")) sr.message = r.String((*it)["message"], "search.message");
-  }
-  // the optimization stage (optional)
-  if (const auto it = j.find("optimization"); it != j.end()) {
-    if (!it->is_object())
-      r.Fail("optimization", "expected an object, got " + PlanReader::Describe(*it));
-    OptimizeSummary& o = plan.optimization;
-    o.ran = true;
-    const auto number = [&](const json& parent, const std::string& key, const char* name,
-                            double* value) {
-      if (parent.contains(name)) *value = r.Double(parent[name], key + "." + name);
-    };
-    if (it->contains("message")) o.message = r.String((*it)["message"], "optimization.message");
-    if (it->contains("iterations"))
-      o.iterations = r.Int((*it)["iterations"], "optimization.iterations", 0);
-    if (it->contains("accepted")) o.accepted = r.Int((*it)["accepted"], "optimization.accepted", 0);
-    number(*it, "optimization", "time_ms", &o.time_ms);
-    for (const auto& [name, t] : {std::pair{"before", &o.before}, std::pair{"after", &o.after}}) {
-      if (!it->contains(name)) continue;
-      const json& terms = (*it)[name];
-      const std::string key = std::string("optimization.") + name;
-      if (!terms.is_object()) r.Fail(key, "expected an object, got " + PlanReader::Describe(terms));
-      number(terms, key, "cost", &t->cost);
-      number(terms, key, "length", &t->length);
-      number(terms, key, "trailer_length", &t->trailer_length);
-      number(terms, key, "cusps", &t->cusps);
-      number(terms, key, "cusp_sharpness", &t->cusp_sharpness);
-      number(terms, key, "steering_effort", &t->steering_effort);
-      number(terms, key, "peak_steering_rate", &t->peak_steering_rate);
-    }
-    if (it->contains("feasible_coefficients")) {
-      plan.feasible_coefficients =
-          r.Matrix((*it)["feasible_coefficients"], "optimization.feasible_coefficients", m,
-                   num_terms, "one per input", "2 * harmonics + 1");
-    }
-    if (it->contains("feasible_states")) {
-      plan.feasible_states = r.Matrix((*it)["feasible_states"], "optimization.feasible_states",
-                                      num_points, n, "one per entry of t", "one per state name");
-    }
-  }
+  ReadIdentity(r, j, &plan);
+  ReadSummary(r, j, &plan.summary);
+  ReadBasis(r, j, &plan);
+  ReadArrays(r, j, &plan);
+  ReadHistory(r, j, &plan.summary.history);
+  ReadSeedAndSearch(r, j, &plan);
+  ReadOptimization(r, j, &plan);
   CheckPlanLimits(plan, path);  // finite, and of a size the model can integrate (issue 13)
   return plan;
 }
