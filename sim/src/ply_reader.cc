@@ -270,6 +270,190 @@ bool IsFaceList(const Property& p) {
   return p.count_type != nullptr && (p.name == "vertex_indices" || p.name == "vertex_index");
 }
 
+// the elements and properties the geometry is read from
+struct Geometry {
+  const Element* vertex = nullptr;
+  const Element* face = nullptr;
+  int xyz[3] = {-1, -1, -1};  // the vertex element's x, y and z properties
+  int indices = -1;           // the face element's vertex_indices property
+  uint64_t num_vertices = 0;
+  uint64_t max_triangles = 0;
+};
+
+// the vertex element's x, y and z; checks its count against the limit
+void FindVertexProperties(const Element& e, uint64_t max_triangles, Geometry* g) {
+  const uint64_t max_vertices = 3 * max_triangles;
+  g->vertex = &e;
+  for (int k = 0; k < 3; ++k) {
+    const char* axis = k == 0 ? "x" : k == 1 ? "y" : "z";
+    for (size_t i = 0; i < e.properties.size(); ++i) {
+      if (e.properties[i].name == axis) g->xyz[k] = static_cast<int>(i);
+    }
+    if (g->xyz[k] < 0 || e.properties[g->xyz[k]].count_type != nullptr) {
+      throw MeshError(std::string("PLY element vertex: no scalar property ") + axis);
+    }
+  }
+  if (e.count > max_vertices) {
+    throw MeshError("PLY element vertex: " + std::to_string(e.count) +
+                    " vertices, more than the limit of " + std::to_string(max_vertices) +
+                    " (3 x the limit of " + std::to_string(max_triangles) + " triangles)");
+  }
+}
+
+// the face element's list of vertex indices; checks its count against the limit
+void FindFaceProperties(const Element& e, uint64_t max_triangles, Geometry* g) {
+  g->face = &e;
+  for (size_t i = 0; i < e.properties.size(); ++i) {
+    if (IsFaceList(e.properties[i])) g->indices = static_cast<int>(i);
+  }
+  if (g->indices < 0) throw MeshError("PLY element face: no list property vertex_indices");
+  if (!e.properties[g->indices].type->integer) {
+    throw MeshError("PLY element face: vertex_indices of type " +
+                    std::string(e.properties[g->indices].type->name) +
+                    ": expected an integer type");
+  }
+  if (e.count > max_triangles) {
+    throw MeshError("PLY element face: " + std::to_string(e.count) +
+                    " faces, more than the limit of " + std::to_string(max_triangles) +
+                    " triangles");
+  }
+}
+
+// the elements the geometry needs, checked against the header
+Geometry FindGeometry(const Header& h, const MeshImportOptions& options) {
+  Geometry g;
+  g.max_triangles = static_cast<uint64_t>(std::max(options.max_triangles, 0));
+  for (const Element& e : h.elements) {
+    if (e.name == "tristrips" && e.count > 0) {
+      throw MeshError("PLY element tristrips: not supported (write faces)");
+    }
+    if (e.name == "vertex") {
+      FindVertexProperties(e, g.max_triangles, &g);
+    } else if (e.name == "face") {
+      FindFaceProperties(e, g.max_triangles, &g);
+    }
+  }
+  if (g.face == nullptr || g.face->count == 0) throw MeshError("no triangles (empty geometry)");
+  g.num_vertices = g.vertex != nullptr ? g.vertex->count : 0;
+  return g;
+}
+
+// the geometry read from the body
+struct Polygons {
+  std::vector<float> positions;  // 3 per vertex
+  std::vector<uint32_t> sizes;   // vertices of each polygon
+  std::vector<uint32_t> indices;
+  uint64_t triangles = 0;  // after triangulation
+};
+
+// checks that e.count instances of `e` fit in the rest of the file
+void CheckElementFits(const Header& h, const BodyReader& body, const Element& e) {
+  // every instance takes at least this many bytes: the element count must fit
+  uint64_t bytes_each = 0;
+  for (const Property& p : e.properties) {
+    bytes_each += p.count_type != nullptr ? p.count_type->bytes : p.type->bytes;
+  }
+  const uint64_t fits =
+      h.encoding == Encoding::kAscii ? body.Fits(1) / e.properties.size() : body.Fits(bytes_each);
+  if (e.count > fits) {
+    throw MeshError("PLY element " + e.name + ": " + std::to_string(e.count) +
+                    " declared, more than the rest of the file can hold");
+  }
+}
+
+// a scalar property; a vertex coordinate goes to p_V
+void ReadScalar(BodyReader& body, const Geometry& g, const Element& e, size_t k, const Where& where,
+                float p_V[3]) {
+  const double value = body.Read(*e.properties[k].type, where);
+  if (&e != g.vertex) return;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (g.xyz[axis] != static_cast<int>(k)) continue;
+    // (a double beyond the float range must not be converted)
+    if (!(std::abs(value) <= std::numeric_limits<float>::max())) {
+      throw MeshError(where.ToString() + ": " + FormatNumber(value) + ", not a finite float");
+    }
+    p_V[axis] = static_cast<float>(value);
+  }
+}
+
+// a list property; the face's vertex indices (3 or more) become a polygon
+void ReadList(BodyReader& body, const Geometry& g, const Element& e, size_t k, const Where& where,
+              Polygons* out) {
+  const Property& p = e.properties[k];
+  const double length = body.Read(*p.count_type, where);
+  if (length < 0 || static_cast<uint64_t>(length) > body.Fits(p.type->bytes)) {
+    throw MeshError(where.ToString() + ": a list of " + Integer(length) +
+                    " values, more than the rest of the file holds");
+  }
+  const auto n = static_cast<uint32_t>(length);
+  const bool polygon = &e == g.face && static_cast<int>(k) == g.indices && n >= 3;
+  if (polygon) {
+    out->triangles += n - 2;
+    if (out->triangles > g.max_triangles) {
+      throw MeshError("PLY element face: more than the limit of " +
+                      std::to_string(g.max_triangles) + " triangles");
+    }
+    out->sizes.push_back(n);
+  }
+  for (uint32_t j = 0; j < n; ++j) {
+    const double value = body.Read(*p.type, where);
+    if (!polygon) continue;
+    if (value < 0 || value >= static_cast<double>(g.num_vertices)) {
+      throw MeshError(where.ToString() + ": vertex index " + Integer(value) + " out of range (" +
+                      std::to_string(g.num_vertices) + " vertices)");
+    }
+    out->indices.push_back(static_cast<uint32_t>(value));
+  }
+}
+
+// every element of the body in order, keeping the vertices and polygons
+Polygons ReadBody(const std::string& bytes, const Header& h, const Geometry& g) {
+  Polygons out;
+  BodyReader body(bytes, h.body, h.encoding);
+  for (const Element& e : h.elements) {
+    if (e.properties.empty()) continue;  // nothing to read
+    CheckElementFits(h, body, e);
+    if (&e == g.vertex) out.positions.reserve(3 * e.count);
+    if (&e == g.face) out.sizes.reserve(e.count);
+    for (uint64_t i = 0; i < e.count; ++i) {
+      float p_V[3] = {0, 0, 0};
+      for (size_t k = 0; k < e.properties.size(); ++k) {
+        const Where where{&e.name, i, &e.properties[k].name};
+        if (e.properties[k].count_type == nullptr) {
+          ReadScalar(body, g, e, k, where, p_V);
+        } else {
+          ReadList(body, g, e, k, where, &out);
+        }
+      }
+      if (&e == g.vertex) out.positions.insert(out.positions.end(), p_V, p_V + 3);
+    }
+  }
+  return out;
+}
+
+// the canonical text for assimp
+std::string CanonicalPly(uint64_t num_vertices, const Polygons& polygons) {
+  std::string out = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(num_vertices) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+                    std::to_string(polygons.sizes.size()) +
+                    "\nproperty list uint uint vertex_indices\nend_header\n";
+  out.reserve(out.size() + 40 * num_vertices + 12 * polygons.indices.size());
+  const std::vector<float>& positions = polygons.positions;
+  char text[64];
+  for (size_t v = 0; v < positions.size(); v += 3) {
+    const int n = std::snprintf(text, sizeof(text), "%.9g %.9g %.9g\n", positions[v],
+                                positions[v + 1], positions[v + 2]);
+    out.append(text, static_cast<size_t>(n));
+  }
+  size_t next = 0;
+  for (const uint32_t n : polygons.sizes) {
+    out += std::to_string(n);
+    for (uint32_t j = 0; j < n; ++j) out += " " + std::to_string(polygons.indices[next++]);
+    out += '\n';
+  }
+  return out;
+}
+
 }  // namespace
 
 bool LooksLikePly(const std::string& bytes) {
@@ -281,143 +465,10 @@ bool LooksLikePly(const std::string& bytes) {
 
 std::string NormalizePly(const std::string& bytes, const MeshImportOptions& options) {
   const Header h = ReadHeader(bytes);
-  const uint64_t max_triangles = static_cast<uint64_t>(std::max(options.max_triangles, 0));
-  const uint64_t max_vertices = 3 * max_triangles;
-
-  // the elements the geometry needs
-  const Element* vertex = nullptr;
-  const Element* face = nullptr;
-  int xyz[3] = {-1, -1, -1};
-  int indices = -1;
-  for (const Element& e : h.elements) {
-    if (e.name == "tristrips" && e.count > 0) {
-      throw MeshError("PLY element tristrips: not supported (write faces)");
-    }
-    if (e.name == "vertex") {
-      vertex = &e;
-      for (int k = 0; k < 3; ++k) {
-        const char* axis = k == 0 ? "x" : k == 1 ? "y" : "z";
-        for (size_t i = 0; i < e.properties.size(); ++i) {
-          if (e.properties[i].name == axis) xyz[k] = static_cast<int>(i);
-        }
-        if (xyz[k] < 0 || e.properties[xyz[k]].count_type != nullptr) {
-          throw MeshError(std::string("PLY element vertex: no scalar property ") + axis);
-        }
-      }
-      if (e.count > max_vertices) {
-        throw MeshError("PLY element vertex: " + std::to_string(e.count) +
-                        " vertices, more than the limit of " + std::to_string(max_vertices) +
-                        " (3 x the limit of " + std::to_string(max_triangles) + " triangles)");
-      }
-    } else if (e.name == "face") {
-      face = &e;
-      for (size_t i = 0; i < e.properties.size(); ++i) {
-        if (IsFaceList(e.properties[i])) indices = static_cast<int>(i);
-      }
-      if (indices < 0) throw MeshError("PLY element face: no list property vertex_indices");
-      if (!e.properties[indices].type->integer) {
-        throw MeshError("PLY element face: vertex_indices of type " +
-                        std::string(e.properties[indices].type->name) +
-                        ": expected an integer type");
-      }
-      if (e.count > max_triangles) {
-        throw MeshError("PLY element face: " + std::to_string(e.count) +
-                        " faces, more than the limit of " + std::to_string(max_triangles) +
-                        " triangles");
-      }
-    }
-  }
-  if (face == nullptr || face->count == 0) throw MeshError("no triangles (empty geometry)");
-  const uint64_t num_vertices = vertex != nullptr ? vertex->count : 0;
-
-  std::vector<float> positions;  // 3 per vertex
-  std::vector<uint32_t> polygon_sizes;
-  std::vector<uint32_t> polygon_indices;
-  uint64_t triangles = 0;
-  BodyReader body(bytes, h.body, h.encoding);
-  for (const Element& e : h.elements) {
-    if (e.properties.empty()) continue;  // nothing to read
-    // every instance takes at least this many bytes: the element count must fit
-    uint64_t bytes_each = 0;
-    for (const Property& p : e.properties) {
-      bytes_each += p.count_type != nullptr ? p.count_type->bytes : p.type->bytes;
-    }
-    const uint64_t fits =
-        h.encoding == Encoding::kAscii ? body.Fits(1) / e.properties.size() : body.Fits(bytes_each);
-    if (e.count > fits) {
-      throw MeshError("PLY element " + e.name + ": " + std::to_string(e.count) +
-                      " declared, more than the rest of the file can hold");
-    }
-    if (&e == vertex) positions.reserve(3 * e.count);
-    if (&e == face) polygon_sizes.reserve(e.count);
-    for (uint64_t i = 0; i < e.count; ++i) {
-      float p_V[3] = {0, 0, 0};
-      for (size_t k = 0; k < e.properties.size(); ++k) {
-        const Property& p = e.properties[k];
-        const Where where{&e.name, i, &p.name};
-        if (p.count_type == nullptr) {
-          const double value = body.Read(*p.type, where);
-          if (&e != vertex) continue;
-          for (int axis = 0; axis < 3; ++axis) {
-            if (xyz[axis] != static_cast<int>(k)) continue;
-            // (a double beyond the float range must not be converted)
-            if (!(std::abs(value) <= std::numeric_limits<float>::max())) {
-              throw MeshError(where.ToString() + ": " + FormatNumber(value) +
-                              ", not a finite float");
-            }
-            p_V[axis] = static_cast<float>(value);
-          }
-          continue;
-        }
-        const double length = body.Read(*p.count_type, where);
-        if (length < 0 || static_cast<uint64_t>(length) > body.Fits(p.type->bytes)) {
-          throw MeshError(where.ToString() + ": a list of " + Integer(length) +
-                          " values, more than the rest of the file holds");
-        }
-        const auto n = static_cast<uint32_t>(length);
-        const bool polygon = &e == face && static_cast<int>(k) == indices && n >= 3;
-        if (polygon) {
-          triangles += n - 2;
-          if (triangles > max_triangles) {
-            throw MeshError("PLY element face: more than the limit of " +
-                            std::to_string(max_triangles) + " triangles");
-          }
-          polygon_sizes.push_back(n);
-        }
-        for (uint32_t j = 0; j < n; ++j) {
-          const double value = body.Read(*p.type, where);
-          if (!polygon) continue;
-          if (value < 0 || value >= static_cast<double>(num_vertices)) {
-            throw MeshError(where.ToString() + ": vertex index " + Integer(value) +
-                            " out of range (" + std::to_string(num_vertices) + " vertices)");
-          }
-          polygon_indices.push_back(static_cast<uint32_t>(value));
-        }
-      }
-      if (&e == vertex) positions.insert(positions.end(), p_V, p_V + 3);
-    }
-  }
-  if (polygon_sizes.empty()) throw MeshError("no triangles (empty geometry)");
-
-  // the canonical text for assimp
-  std::string out = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(num_vertices) +
-                    "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
-                    std::to_string(polygon_sizes.size()) +
-                    "\nproperty list uint uint vertex_indices\nend_header\n";
-  out.reserve(out.size() + 40 * num_vertices + 12 * polygon_indices.size());
-  char text[64];
-  for (size_t v = 0; v < positions.size(); v += 3) {
-    const int n = std::snprintf(text, sizeof(text), "%.9g %.9g %.9g\n", positions[v],
-                                positions[v + 1], positions[v + 2]);
-    out.append(text, static_cast<size_t>(n));
-  }
-  size_t next = 0;
-  for (const uint32_t n : polygon_sizes) {
-    out += std::to_string(n);
-    for (uint32_t j = 0; j < n; ++j) out += " " + std::to_string(polygon_indices[next++]);
-    out += '\n';
-  }
-  return out;
+  const Geometry g = FindGeometry(h, options);
+  const Polygons polygons = ReadBody(bytes, h, g);
+  if (polygons.sizes.empty()) throw MeshError("no triangles (empty geometry)");
+  return CanonicalPly(g.num_vertices, polygons);
 }
 
 }  // namespace pathwarp
