@@ -215,6 +215,110 @@ std::string LowerExtension(const std::string& path) {
   return ext;
 }
 
+// "path: problem"
+MeshError PathError(const std::string& path, const std::string& problem) {
+  return MeshError(path + ": " + problem);
+}
+
+// scale and up must describe the file's coordinates
+void CheckImportOptions(const std::string& path, const MeshImportOptions& options) {
+  if (!(options.scale > 0) || !std::isfinite(options.scale)) {
+    throw PathError(path,
+                    "scale: expected a positive number, got " + std::to_string(options.scale));
+  }
+  if (!IsMeshUpAxis(options.up)) {
+    throw PathError(path, "up: expected x, y, z, -x, -y or -z, got \"" + options.up + "\"");
+  }
+}
+
+// the size of the readable, non-empty file at `path`, at most the limit
+std::uintmax_t CheckMeshFile(const std::string& path, const MeshImportOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw PathError(path, "no such file");
+  if (!std::ifstream(path, std::ios::binary)) throw PathError(path, "cannot open file for reading");
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (ec) throw PathError(path, "cannot read the file size: " + ec.message());
+  if (bytes == 0) throw PathError(path, "empty file");
+  if (bytes > options.max_file_bytes) {
+    throw PathError(path, std::to_string(bytes) + " bytes, larger than the maximum of " +
+                              std::to_string(options.max_file_bytes >> 20) + " MiB");
+  }
+  return bytes;
+}
+
+// the file's scene as assimp reads it (owned by `importer`)
+const aiScene* ReadScene(const std::string& path, std::uintmax_t bytes,
+                         const MeshImportOptions& options, Assimp::Importer* importer) {
+  // the file's coordinates as stored: `up` and `scale` describe them
+  importer->SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+#ifdef AI_CONFIG_IMPORT_COLLADA_IGNORE_UNIT_SIZE
+  importer->SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UNIT_SIZE, true);
+#endif
+  // points and lines are dropped; polygons become triangles
+  importer->SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const unsigned flags =
+      aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
+
+  // assimp picks its reader by the extension, else by the content: PLY files
+  // are read by ply_reader.h, and assimp gets the checked geometry from memory
+  const std::string ext = LowerExtension(path);
+  const bool known = !ext.empty() && importer->IsExtensionSupported(ext);
+  const aiScene* scene = nullptr;
+  if (ext == ".ply" || (!known && LooksLikePly(ReadBytes(path, 3)))) {
+    std::string ply;
+    try {
+      ply = NormalizePly(ReadBytes(path, static_cast<size_t>(bytes)), options);
+    } catch (const MeshError& e) {
+      throw PathError(path, e.what());
+    }
+    scene = importer->ReadFileFromMemory(ply.data(), ply.size(), flags, "ply");
+  } else {
+    if (ext == ".stl" || !known) {
+      if (const std::string problem = BinaryStlProblem(path, bytes, options); !problem.empty()) {
+        throw PathError(path, problem);
+      }
+    }
+    scene = importer->ReadFile(path, flags);
+  }
+  if (!scene || !scene->mRootNode) {
+    throw PathError(path, std::string("cannot read mesh: ") + importer->GetErrorString());
+  }
+  return scene;
+}
+
+// the scene's triangles, scaled and rotated to z up, within the limits
+TriangleMesh CollectMesh(const std::string& path, const aiScene* scene,
+                         const MeshImportOptions& options) {
+  Eigen::Matrix4d T_root = Eigen::Matrix4d::Identity();
+  T_root.topLeftCorner<3, 3>() = options.scale * UpRotation(options.up);
+  Collector collector(scene, T_root);
+  collector.Visit(scene->mRootNode, Eigen::Matrix4d::Identity());
+  if (collector.raw_triangles == 0) throw PathError(path, "no triangles (empty geometry)");
+  if (collector.raw_triangles > options.max_triangles) {
+    throw PathError(path, std::to_string(collector.raw_triangles) +
+                              " triangles, more than the limit of " +
+                              std::to_string(options.max_triangles));
+  }
+  collector.Finish();
+  TriangleMesh mesh = std::move(collector.mesh);
+  if (mesh.parts.empty()) {
+    throw PathError(path, "degenerate geometry: all " + std::to_string(collector.raw_triangles) +
+                              " triangles have zero area");
+  }
+  const Eigen::Vector3d size = mesh.Bounds().sizes();
+  if (!size.allFinite()) throw PathError(path, "non-finite vertex coordinates");
+  if (size.maxCoeff() > options.max_extent) {
+    char text[160];
+    std::snprintf(text, sizeof(text),
+                  "mesh is %.6g scenario units across, larger than the limit of %.6g (check "
+                  "scale and units)",
+                  size.maxCoeff(), options.max_extent);
+    throw PathError(path, text);
+  }
+  return mesh;
+}
+
 }  // namespace
 
 bool IsMeshUpAxis(const std::string& up) {
@@ -222,89 +326,11 @@ bool IsMeshUpAxis(const std::string& up) {
 }
 
 TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options) {
-  const auto fail = [&path](const std::string& problem) -> MeshError {
-    return MeshError(path + ": " + problem);
-  };
-  if (!(options.scale > 0) || !std::isfinite(options.scale)) {
-    throw fail("scale: expected a positive number, got " + std::to_string(options.scale));
-  }
-  if (!IsMeshUpAxis(options.up)) {
-    throw fail("up: expected x, y, z, -x, -y or -z, got \"" + options.up + "\"");
-  }
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw fail("no such file");
-  if (!std::ifstream(path, std::ios::binary)) throw fail("cannot open file for reading");
-  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-  if (ec) throw fail("cannot read the file size: " + ec.message());
-  if (bytes == 0) throw fail("empty file");
-  if (bytes > options.max_file_bytes) {
-    throw fail(std::to_string(bytes) + " bytes, larger than the maximum of " +
-               std::to_string(options.max_file_bytes >> 20) + " MiB");
-  }
-
+  CheckImportOptions(path, options);
+  const std::uintmax_t bytes = CheckMeshFile(path, options);
   Assimp::Importer importer;
-  // the file's coordinates as stored: `up` and `scale` describe them
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-#ifdef AI_CONFIG_IMPORT_COLLADA_IGNORE_UNIT_SIZE
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UNIT_SIZE, true);
-#endif
-  // points and lines are dropped; polygons become triangles
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
-                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const unsigned flags =
-      aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
-
-  // assimp picks its reader by the extension, else by the content: PLY files
-  // are read by ply_reader.h, and assimp gets the checked geometry from memory
-  const std::string ext = LowerExtension(path);
-  const bool known = !ext.empty() && importer.IsExtensionSupported(ext);
-  const aiScene* scene = nullptr;
-  if (ext == ".ply" || (!known && LooksLikePly(ReadBytes(path, 3)))) {
-    std::string ply;
-    try {
-      ply = NormalizePly(ReadBytes(path, static_cast<size_t>(bytes)), options);
-    } catch (const MeshError& e) {
-      throw fail(e.what());
-    }
-    scene = importer.ReadFileFromMemory(ply.data(), ply.size(), flags, "ply");
-  } else {
-    if (ext == ".stl" || !known) {
-      if (const std::string problem = BinaryStlProblem(path, bytes, options); !problem.empty()) {
-        throw fail(problem);
-      }
-    }
-    scene = importer.ReadFile(path, flags);
-  }
-  if (!scene || !scene->mRootNode) {
-    throw fail(std::string("cannot read mesh: ") + importer.GetErrorString());
-  }
-
-  Eigen::Matrix4d T_root = Eigen::Matrix4d::Identity();
-  T_root.topLeftCorner<3, 3>() = options.scale * UpRotation(options.up);
-  Collector collector(scene, T_root);
-  collector.Visit(scene->mRootNode, Eigen::Matrix4d::Identity());
-  if (collector.raw_triangles == 0) throw fail("no triangles (empty geometry)");
-  if (collector.raw_triangles > options.max_triangles) {
-    throw fail(std::to_string(collector.raw_triangles) + " triangles, more than the limit of " +
-               std::to_string(options.max_triangles));
-  }
-  collector.Finish();
-  TriangleMesh mesh = std::move(collector.mesh);
-  if (mesh.parts.empty()) {
-    throw fail("degenerate geometry: all " + std::to_string(collector.raw_triangles) +
-               " triangles have zero area");
-  }
-  const Eigen::Vector3d size = mesh.Bounds().sizes();
-  if (!size.allFinite()) throw fail("non-finite vertex coordinates");
-  if (size.maxCoeff() > options.max_extent) {
-    char text[160];
-    std::snprintf(text, sizeof(text),
-                  "mesh is %.6g scenario units across, larger than the limit of %.6g (check "
-                  "scale and units)",
-                  size.maxCoeff(), options.max_extent);
-    throw fail(text);
-  }
-  return mesh;
+  const aiScene* scene = ReadScene(path, bytes, options, &importer);
+  return CollectMesh(path, scene, options);
 }
 
 }  // namespace pathwarp
