@@ -135,11 +135,8 @@ void Merge(const TriangleMesh& mesh, Map map, std::vector<Eigen::Vector3d>* vert
   }
 }
 
-VehicleLayout BuildLayout(const Scenario& s, const MjcfOptions& opt, const World& world) {
-  const std::vector<std::vector<Polygon>>& parts = world.parts;
-  std::string error;
-  if (!opt.IsValid(&error)) throw std::invalid_argument("MjcfOptions: " + error);
-  const TractorGeometry& tg = s.vehicle.tractor;
+// the tractor's dimensions must be usable lengths
+void CheckTractor(const TractorGeometry& tg) {
   RequirePositive("tractor.wheelbase", tg.wheelbase);
   RequirePositive("tractor.length", tg.length);
   RequirePositive("tractor.width", tg.width);
@@ -149,19 +146,25 @@ VehicleLayout BuildLayout(const Scenario& s, const MjcfOptions& opt, const World
     throw std::invalid_argument("vehicle.tractor.rear_overhang: expected a number, got " +
                                 F(tg.rear_overhang));
   }
+}
 
-  const double mpu = MetersPerUnit(s.units);
-  VehicleLayout layout;
-  layout.meters_per_unit = mpu;
-  // MuJoCo's soft contact at rest under gravity g: impedance d = solimp[0]
-  // (0.9 for penetrations well below solimp[2] = 1 mm) and stiffness
-  // 1 / (solimp[1] tc)^2 balance at a penetration (1 - d) / d g (solimp[1] tc)^2
-  layout.contact_time_constant = std::max(opt.contact_time_constant, 2 * s.simulation.timestep);
-  const double d0 = 0.9, dmax = 0.95, g = 9.81;
-  layout.wheel_sink = (1 - d0) / d0 * g * std::pow(dmax * layout.contact_time_constant, 2);
+// trailer k's (0-based) dimensions must be usable lengths; `field` is
+// "trailers[k]."
+void CheckTrailer(const TrailerGeometry& g, const std::string& field) {
+  RequirePositive(field + "length", g.length);
+  RequirePositive(field + "width", g.width);
+  RequireNonNegative(field + "wheel_radius", g.wheel_radius);
+  RequireNonNegative(field + "track", g.track);
+  if (!std::isfinite(g.hitch_offset)) {
+    throw std::invalid_argument("vehicle." + field + "hitch_offset: expected a number, got " +
+                                F(g.hitch_offset));
+  }
+}
 
-  // tractor: front wheels steered and driven, rear wheels passive
-  BodyLayout& tractor = layout.tractor;
+// tractor: front wheels steered and driven, rear wheels passive
+BodyLayout TractorLayout(const Scenario& s, const MjcfOptions& opt, double mpu) {
+  const TractorGeometry& tg = s.vehicle.tractor;
+  BodyLayout tractor;
   tractor.body = "tractor";
   tractor.chassis_geom = "tractor_chassis";
   tractor.axle_site = "tractor_axle";
@@ -193,62 +196,85 @@ VehicleLayout BuildLayout(const Scenario& s, const MjcfOptions& opt, const World
       tractor.wheels.push_back(w);
     }
   }
+  return tractor;
+}
 
-  // trailers: passive wheels, steered by servos when steerable
-  for (int k = 1; k <= s.vehicle.num_trailers(); ++k) {
-    const TrailerGeometry& g = s.vehicle.trailers[k - 1];
-    const std::string field = "trailers[" + std::to_string(k - 1) + "].";
-    RequirePositive(field + "length", g.length);
-    RequirePositive(field + "width", g.width);
-    RequireNonNegative(field + "wheel_radius", g.wheel_radius);
-    RequireNonNegative(field + "track", g.track);
-    if (!std::isfinite(g.hitch_offset)) {
-      throw std::invalid_argument("vehicle." + field + "hitch_offset: expected a number, got " +
-                                  F(g.hitch_offset));
-    }
-    BodyLayout b;
-    const std::string name = "trailer" + std::to_string(k);
-    b.body = name;
-    b.chassis_geom = name + "_chassis";
-    b.axle_site = name + "_axle";
-    b.hitch_joint = "hitch" + std::to_string(k);
-    b.hitch_site = b.hitch_joint;
-    b.wheelbase = g.length * mpu;
-    b.hitch_offset = g.hitch_offset * mpu;
-    b.track = (g.track > 0 ? g.track : tg.track) * mpu;
-    b.wheel_radius = (g.wheel_radius > 0 ? g.wheel_radius : tg.wheel_radius) * mpu;
-    b.steerable = g.steerable;
-    if (g.steerable) {
-      b.steer_range = SteerRange(
-          b.wheelbase, b.track,
-          g.max_steering > 0 ? std::optional<double>(g.max_steering) : s.limits.trailer_steering,
-          opt.steering_margin, opt.unlimited_steering_range);
-    }
-    if (s.limits.jackknife) b.hitch_range = std::abs(*s.limits.jackknife) + opt.hitch_margin;
-    for (const bool left : {true, false}) {
-      const std::string prefix = name + (left ? "_left" : "_right");
-      WheelLayout w;
-      w.body = prefix + "_wheel";
-      w.spin_joint = prefix + "_spin";
-      if (g.steerable) {
-        w.steer_joint = prefix + "_steer";
-        w.steer_actuator = w.steer_joint;
-      }
-      w.p_BW = {0.0, (left ? 0.5 : -0.5) * b.track};
-      w.radius = b.wheel_radius;
-      w.left = left;
-      b.wheels.push_back(w);
-    }
-    layout.trailers.push_back(b);
+// trailer k (1-based): passive wheels, steered by servos when steerable
+BodyLayout TrailerLayout(const Scenario& s, const MjcfOptions& opt, double mpu, int k) {
+  const TractorGeometry& tg = s.vehicle.tractor;
+  const TrailerGeometry& g = s.vehicle.trailers[k - 1];
+  CheckTrailer(g, "trailers[" + std::to_string(k - 1) + "].");
+  BodyLayout b;
+  const std::string name = "trailer" + std::to_string(k);
+  b.body = name;
+  b.chassis_geom = name + "_chassis";
+  b.axle_site = name + "_axle";
+  b.hitch_joint = "hitch" + std::to_string(k);
+  b.hitch_site = b.hitch_joint;
+  b.wheelbase = g.length * mpu;
+  b.hitch_offset = g.hitch_offset * mpu;
+  b.track = (g.track > 0 ? g.track : tg.track) * mpu;
+  b.wheel_radius = (g.wheel_radius > 0 ? g.wheel_radius : tg.wheel_radius) * mpu;
+  b.steerable = g.steerable;
+  if (g.steerable) {
+    b.steer_range = SteerRange(
+        b.wheelbase, b.track,
+        g.max_steering > 0 ? std::optional<double>(g.max_steering) : s.limits.trailer_steering,
+        opt.steering_margin, opt.unlimited_steering_range);
   }
+  if (s.limits.jackknife) b.hitch_range = std::abs(*s.limits.jackknife) + opt.hitch_margin;
+  for (const bool left : {true, false}) {
+    const std::string prefix = name + (left ? "_left" : "_right");
+    WheelLayout w;
+    w.body = prefix + "_wheel";
+    w.spin_joint = prefix + "_spin";
+    if (g.steerable) {
+      w.steer_joint = prefix + "_steer";
+      w.steer_actuator = w.steer_joint;
+    }
+    w.p_BW = {0.0, (left ? 0.5 : -0.5) * b.track};
+    w.radius = b.wheel_radius;
+    w.left = left;
+    b.wheels.push_back(w);
+  }
+  return b;
+}
 
+// "obstacle<i>_part<j>" for each convex part j of obstacle i
+std::vector<std::vector<std::string>> ObstacleGeomNames(
+    const std::vector<std::vector<Polygon>>& parts) {
+  std::vector<std::vector<std::string>> geoms;
   for (size_t i = 0; i < parts.size(); ++i) {
     std::vector<std::string> names;
     for (size_t j = 0; j < parts[i].size(); ++j) {
       names.push_back("obstacle" + std::to_string(i) + "_part" + std::to_string(j));
     }
-    layout.obstacle_geoms.push_back(names);
+    geoms.push_back(names);
   }
+  return geoms;
+}
+
+VehicleLayout BuildLayout(const Scenario& s, const MjcfOptions& opt, const World& world) {
+  std::string error;
+  if (!opt.IsValid(&error)) throw std::invalid_argument("MjcfOptions: " + error);
+  CheckTractor(s.vehicle.tractor);
+
+  const double mpu = MetersPerUnit(s.units);
+  VehicleLayout layout;
+  layout.meters_per_unit = mpu;
+  // MuJoCo's soft contact at rest under gravity g: impedance d = solimp[0]
+  // (0.9 for penetrations well below solimp[2] = 1 mm) and stiffness
+  // 1 / (solimp[1] tc)^2 balance at a penetration (1 - d) / d g (solimp[1] tc)^2
+  layout.contact_time_constant = std::max(opt.contact_time_constant, 2 * s.simulation.timestep);
+  const double d0 = 0.9, dmax = 0.95, g = 9.81;
+  layout.wheel_sink = (1 - d0) / d0 * g * std::pow(dmax * layout.contact_time_constant, 2);
+
+  // the bodies: tractor, then trailers, then the obstacles' geoms
+  layout.tractor = TractorLayout(s, opt, mpu);
+  for (int k = 1; k <= s.vehicle.num_trailers(); ++k) {
+    layout.trailers.push_back(TrailerLayout(s, opt, mpu, k));
+  }
+  layout.obstacle_geoms = ObstacleGeomNames(world.parts);
   return layout;
 }
 
@@ -560,6 +586,150 @@ void WriteObstacles(const World& world, const VehicleLayout& layout, double heig
             " conaffinity=\"0\" material=\"obstacle\"/>\n";
 }
 
+// x0 must be a finite state of the scenario's vehicle
+void CheckInitialState(const Scenario& s, const Eigen::VectorXd& x0) {
+  const int n = s.vehicle.num_states();
+  if (x0.size() != n) {
+    throw std::invalid_argument("initial state: expected " + std::to_string(n) +
+                                " components (x, y, steering, heading, trailer headings, "
+                                "trailer wheel angles), got " +
+                                std::to_string(x0.size()));
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(x0[i])) {
+      throw std::invalid_argument("initial state: component " + std::to_string(i) +
+                                  " is not finite");
+    }
+  }
+}
+
+// the simulation's timestep and friction must be positive
+void CheckSimulation(const Scenario& s) {
+  const double timestep = s.simulation.timestep;
+  if (!(timestep > 0) || !std::isfinite(timestep)) {
+    throw std::invalid_argument("simulation.timestep: expected a positive number, got " +
+                                F(timestep));
+  }
+  if (!(s.simulation.friction > 0) || !std::isfinite(s.simulation.friction)) {
+    throw std::invalid_argument("simulation.friction: expected a positive number, got " +
+                                F(s.simulation.friction));
+  }
+}
+
+// the scene's extent (m), for the statistic, the ground plane and the top camera
+struct Scene {
+  Eigen::Vector2d center;
+  Eigen::Vector2d ground_half;  // half size of the ground plane
+  double extent;                // largest half size of the scene
+};
+
+// obstacles, start, goal, and the vehicle around them
+Scene MakeScene(const Scenario& s, const Eigen::VectorXd& x0, const World& world,
+                const VehicleLayout& layout) {
+  const double mpu = layout.meters_per_unit;
+  Eigen::AlignedBox2d scene;
+  scene.extend(Eigen::Vector2d(x0[0], x0[1]) * mpu);
+  if (s.goal.size() >= 2) scene.extend(Eigen::Vector2d(s.goal[0], s.goal[1]) * mpu);
+  for (const Polygon& p : world.obstacles) {
+    for (const Eigen::Vector2d& v : p) scene.extend(v * mpu);
+  }
+  double reach = s.vehicle.tractor.length * mpu;
+  for (const BodyLayout& b : layout.trailers) reach += b.wheelbase + std::abs(b.hitch_offset);
+  const Eigen::Vector2d half = 0.5 * scene.sizes() + Eigen::Vector2d::Constant(reach);
+  return {scene.center(), half + Eigen::Vector2d::Constant(3.0), half.maxCoeff()};
+}
+
+// the opening tags: compiler, options, visual quality and statistic
+void WriteHeader(const Scenario& s, const Scene& scene, std::ostringstream& xml) {
+  xml << "<!-- generated by pathwarp from scenario '" << s.name << "'; SI units -->\n";
+  xml << "<mujoco model=\"pathwarp " << s.name << "\">\n";
+  xml << "  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n";
+  xml << "  <option timestep=\"" << F(s.simulation.timestep)
+      << "\" integrator=\"Euler\" solver=\"Newton\" cone=\"elliptic\" iterations=\"50\""
+         " tolerance=\"1e-10\"/>\n";
+  xml << "  <visual>\n"
+         "    <global offwidth=\"1920\" offheight=\"1080\"/>\n"
+         "    <quality shadowsize=\"4096\"/>\n"
+         "    <headlight ambient=\"0.25 0.25 0.25\" diffuse=\"0.35 0.35 0.35\""
+         " specular=\"0.05 0.05 0.05\"/>\n"
+         "  </visual>\n";
+  xml << "  <statistic center=\"" << F3(scene.center.x(), scene.center.y(), 0) << "\" extent=\""
+      << F(scene.extent) << "\"/>\n";
+}
+
+// contact defaults: friction mu and the soft contact's time constant
+void WriteDefaults(double mu, double time_constant, std::ostringstream& xml) {
+  // vehicle geoms (contype 2) touch the ground and obstacles (contype 1),
+  // never each other; static geoms never touch each other either
+  xml << "  <default>\n"
+      << "    <geom friction=\"" << F3(mu, 0.005, 0.0001) << "\" solref=\"" << F(time_constant)
+      << " 1\" solimp=\"0.9 0.95 0.001\" condim=\"3\"/>\n"
+      << "    <default class=\"vehicle\">\n"
+         "      <geom contype=\"2\" conaffinity=\"1\"/>\n"
+         "    </default>\n"
+         "    <default class=\"static\">\n"
+         "      <geom contype=\"1\" conaffinity=\"2\" material=\"obstacle\"/>\n"
+         "    </default>\n"
+         "  </default>\n";
+}
+
+// textures and materials, then the meshes `mesh_xml`
+void WriteAssets(const std::string& mesh_xml, std::ostringstream& xml) {
+  xml << "  <asset>\n"
+         "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.55 0.70 0.88\""
+         " rgb2=\"0.95 0.96 0.98\" width=\"64\" height=\"64\"/>\n"
+         "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.82 0.82 0.80\""
+         " rgb2=\"0.66 0.68 0.70\" width=\"512\" height=\"512\" mark=\"edge\""
+         " markrgb=\"0.5 0.5 0.5\"/>\n"
+         "    <material name=\"grid\" texture=\"grid\" texrepeat=\"2 2\" texuniform=\"true\""
+         " reflectance=\"0.05\"/>\n"
+         // chassis half translucent: the wheels sit inside the body box
+         "    <material name=\"tractor\" rgba=\"0.85 0.33 0.18 0.5\" specular=\"0.2\""
+         " shininess=\"0.3\"/>\n"
+         "    <material name=\"trailer\" rgba=\"0.20 0.45 0.80 0.5\" specular=\"0.2\""
+         " shininess=\"0.3\"/>\n"
+         "    <material name=\"tractor_visual\" rgba=\"0.85 0.33 0.18 1\" specular=\"0.2\""
+         " shininess=\"0.3\"/>\n"
+         "    <material name=\"trailer_visual\" rgba=\"0.20 0.45 0.80 1\" specular=\"0.2\""
+         " shininess=\"0.3\"/>\n"
+         "    <material name=\"wheel\" rgba=\"0.03 0.03 0.03 1\" specular=\"0.1\"/>\n"
+         "    <material name=\"obstacle\" rgba=\"0.70 0.62 0.48 1\" specular=\"0.1\"/>\n"
+      << mesh_xml << "  </asset>\n";
+}
+
+// light, ground, top camera, then the obstacles' and vehicle's `bodies_xml`
+void WriteWorldBody(const Scene& scene, const VehicleLayout& layout, const std::string& bodies_xml,
+                    std::ostringstream& xml) {
+  const Eigen::Vector2d& center = scene.center;
+  const double camera_height = 1.1 * scene.extent / std::tan(22.5 * kPi / 180);
+  xml << "  <worldbody>\n"
+      << "    <light name=\"sun\" directional=\"true\" pos=\"" << F3(center.x(), center.y(), 10)
+      << "\" dir=\"0.3 0.2 -1\" diffuse=\"0.55 0.55 0.55\" specular=\"0.2 0.2 0.2\""
+         " castshadow=\"true\"/>\n"
+      << "    <geom name=\"" << layout.ground_geom << "\" class=\"static\" type=\"plane\" pos=\""
+      << F3(center.x(), center.y(), 0) << "\" size=\""
+      << F3(scene.ground_half.x(), scene.ground_half.y(), 0.25) << "\" material=\"grid\"/>\n"
+      << "    <camera name=\"top\" pos=\"" << F3(center.x(), center.y(), camera_height)
+      << "\" xyaxes=\"1 0 0 0 1 0\"/>\n"
+      << bodies_xml << "  </worldbody>\n";
+}
+
+// the actuators, and the start keyframe with the commands that hold the start
+void WriteActuators(const std::vector<Actuator>& actuators, const VehicleLayout& layout,
+                    std::ostringstream& xml) {
+  xml << "  <actuator>\n";
+  std::string ctrl0;
+  for (const Actuator& a : actuators) {
+    xml << a.xml;
+    if (!ctrl0.empty()) ctrl0 += ' ';
+    ctrl0 += F(a.ctrl0);
+  }
+  xml << "  </actuator>\n";
+  xml << "  <keyframe>\n"
+      << "    <key name=\"" << layout.start_key << "\" ctrl=\"" << ctrl0 << "\"/>\n"
+      << "  </keyframe>\n";
+}
+
 }  // namespace
 
 bool MjcfOptions::IsValid(std::string* error) const {
@@ -614,45 +784,11 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& opt) {
 std::string BuildMjcf(const Scenario& s, const Eigen::VectorXd& x0, const MjcfOptions& opt) {
   const World world = MakeWorld(s);
   const VehicleLayout layout = BuildLayout(s, opt, world);
-  const double mpu = layout.meters_per_unit;
-  const double time_constant = layout.contact_time_constant;
-  const int n = s.vehicle.num_states();
-  if (x0.size() != n) {
-    throw std::invalid_argument("initial state: expected " + std::to_string(n) +
-                                " components (x, y, steering, heading, trailer headings, "
-                                "trailer wheel angles), got " +
-                                std::to_string(x0.size()));
-  }
-  for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(x0[i])) {
-      throw std::invalid_argument("initial state: component " + std::to_string(i) +
-                                  " is not finite");
-    }
-  }
-  const double timestep = s.simulation.timestep;
-  if (!(timestep > 0) || !std::isfinite(timestep)) {
-    throw std::invalid_argument("simulation.timestep: expected a positive number, got " +
-                                F(timestep));
-  }
-  if (!(s.simulation.friction > 0) || !std::isfinite(s.simulation.friction)) {
-    throw std::invalid_argument("simulation.friction: expected a positive number, got " +
-                                F(s.simulation.friction));
-  }
+  CheckInitialState(s, x0);
+  CheckSimulation(s);
+  const Scene scene = MakeScene(s, x0, world, layout);
 
-  // scene extent (m): obstacles, start, goal, and the vehicle around them
-  Eigen::AlignedBox2d scene;
-  scene.extend(Eigen::Vector2d(x0[0], x0[1]) * mpu);
-  if (s.goal.size() >= 2) scene.extend(Eigen::Vector2d(s.goal[0], s.goal[1]) * mpu);
-  for (const Polygon& p : world.obstacles) {
-    for (const Eigen::Vector2d& v : p) scene.extend(v * mpu);
-  }
-  double reach = s.vehicle.tractor.length * mpu;
-  for (const BodyLayout& b : layout.trailers) reach += b.wheelbase + std::abs(b.hitch_offset);
-  const Eigen::Vector2d center = scene.center();
-  const Eigen::Vector2d half = 0.5 * scene.sizes() + Eigen::Vector2d::Constant(reach);
-  const Eigen::Vector2d ground_half = half + Eigen::Vector2d::Constant(3.0);
-  const double extent = half.maxCoeff();
-
+  // the bodies first: their assets go into the asset section
   VehicleWriter vehicle(s, opt, layout, x0);
   std::ostringstream vehicle_xml;
   vehicle.Write(vehicle_xml);
@@ -662,75 +798,11 @@ std::string BuildMjcf(const Scenario& s, const Eigen::VectorXd& x0, const MjcfOp
   mesh_xml << vehicle.assets();
 
   std::ostringstream xml;
-  const double mu = s.simulation.friction;
-  xml << "<!-- generated by pathwarp from scenario '" << s.name << "'; SI units -->\n";
-  xml << "<mujoco model=\"pathwarp " << s.name << "\">\n";
-  xml << "  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n";
-  xml << "  <option timestep=\"" << F(timestep)
-      << "\" integrator=\"Euler\" solver=\"Newton\" cone=\"elliptic\" iterations=\"50\""
-         " tolerance=\"1e-10\"/>\n";
-  xml << "  <visual>\n"
-         "    <global offwidth=\"1920\" offheight=\"1080\"/>\n"
-         "    <quality shadowsize=\"4096\"/>\n"
-         "    <headlight ambient=\"0.25 0.25 0.25\" diffuse=\"0.35 0.35 0.35\""
-         " specular=\"0.05 0.05 0.05\"/>\n"
-         "  </visual>\n";
-  xml << "  <statistic center=\"" << F3(center.x(), center.y(), 0) << "\" extent=\"" << F(extent)
-      << "\"/>\n";
-  // vehicle geoms (contype 2) touch the ground and obstacles (contype 1),
-  // never each other; static geoms never touch each other either
-  xml << "  <default>\n"
-      << "    <geom friction=\"" << F3(mu, 0.005, 0.0001) << "\" solref=\"" << F(time_constant)
-      << " 1\" solimp=\"0.9 0.95 0.001\" condim=\"3\"/>\n"
-      << "    <default class=\"vehicle\">\n"
-         "      <geom contype=\"2\" conaffinity=\"1\"/>\n"
-         "    </default>\n"
-         "    <default class=\"static\">\n"
-         "      <geom contype=\"1\" conaffinity=\"2\" material=\"obstacle\"/>\n"
-         "    </default>\n"
-         "  </default>\n";
-  xml << "  <asset>\n"
-         "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.55 0.70 0.88\""
-         " rgb2=\"0.95 0.96 0.98\" width=\"64\" height=\"64\"/>\n"
-         "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.82 0.82 0.80\""
-         " rgb2=\"0.66 0.68 0.70\" width=\"512\" height=\"512\" mark=\"edge\""
-         " markrgb=\"0.5 0.5 0.5\"/>\n"
-         "    <material name=\"grid\" texture=\"grid\" texrepeat=\"2 2\" texuniform=\"true\""
-         " reflectance=\"0.05\"/>\n"
-         // chassis half translucent: the wheels sit inside the body box
-         "    <material name=\"tractor\" rgba=\"0.85 0.33 0.18 0.5\" specular=\"0.2\""
-         " shininess=\"0.3\"/>\n"
-         "    <material name=\"trailer\" rgba=\"0.20 0.45 0.80 0.5\" specular=\"0.2\""
-         " shininess=\"0.3\"/>\n"
-         "    <material name=\"tractor_visual\" rgba=\"0.85 0.33 0.18 1\" specular=\"0.2\""
-         " shininess=\"0.3\"/>\n"
-         "    <material name=\"trailer_visual\" rgba=\"0.20 0.45 0.80 1\" specular=\"0.2\""
-         " shininess=\"0.3\"/>\n"
-         "    <material name=\"wheel\" rgba=\"0.03 0.03 0.03 1\" specular=\"0.1\"/>\n"
-         "    <material name=\"obstacle\" rgba=\"0.70 0.62 0.48 1\" specular=\"0.1\"/>\n"
-      << mesh_xml.str() << "  </asset>\n";
-  const double camera_height = 1.1 * extent / std::tan(22.5 * kPi / 180);
-  xml << "  <worldbody>\n"
-      << "    <light name=\"sun\" directional=\"true\" pos=\"" << F3(center.x(), center.y(), 10)
-      << "\" dir=\"0.3 0.2 -1\" diffuse=\"0.55 0.55 0.55\" specular=\"0.2 0.2 0.2\""
-         " castshadow=\"true\"/>\n"
-      << "    <geom name=\"" << layout.ground_geom << "\" class=\"static\" type=\"plane\" pos=\""
-      << F3(center.x(), center.y(), 0) << "\" size=\"" << F3(ground_half.x(), ground_half.y(), 0.25)
-      << "\" material=\"grid\"/>\n"
-      << "    <camera name=\"top\" pos=\"" << F3(center.x(), center.y(), camera_height)
-      << "\" xyaxes=\"1 0 0 0 1 0\"/>\n"
-      << obstacle_xml.str() << vehicle_xml.str() << "  </worldbody>\n";
-  xml << "  <actuator>\n";
-  std::string ctrl0;
-  for (const Actuator& a : vehicle.actuators()) {
-    xml << a.xml;
-    if (!ctrl0.empty()) ctrl0 += ' ';
-    ctrl0 += F(a.ctrl0);
-  }
-  xml << "  </actuator>\n";
-  xml << "  <keyframe>\n"
-      << "    <key name=\"" << layout.start_key << "\" ctrl=\"" << ctrl0 << "\"/>\n"
-      << "  </keyframe>\n";
+  WriteHeader(s, scene, xml);
+  WriteDefaults(s.simulation.friction, layout.contact_time_constant, xml);
+  WriteAssets(mesh_xml.str(), xml);
+  WriteWorldBody(scene, layout, obstacle_xml.str() + vehicle_xml.str(), xml);
+  WriteActuators(vehicle.actuators(), layout, xml);
   xml << "</mujoco>\n";
   return xml.str();
 }
