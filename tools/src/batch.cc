@@ -9,6 +9,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -139,6 +140,101 @@ void RunTask(const std::vector<std::string>& files, std::vector<Task>& tasks, in
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// loads every file first: bad files become rows with an error
+void LoadTasks(const std::vector<std::string>& files, std::vector<Task>* tasks,
+               std::vector<BatchRow>* rows) {
+  for (size_t i = 0; i < files.size(); ++i) {
+    BatchRow& row = (*rows)[i];
+    row.file = files[i];
+    row.scenario = fs::path(files[i]).stem().string();
+    try {
+      (*tasks)[i].scenario = LoadScenario(files[i]);
+      (*tasks)[i].loaded = true;
+      row.scenario = (*tasks)[i].scenario.name;
+    } catch (const std::exception& e) {
+      row.status = "error";
+      row.error = e.what();
+    }
+  }
+}
+
+// `from` references to files of the batch become edges between the tasks
+void LinkTasks(const std::vector<std::string>& files, std::vector<Task>* tasks_io) {
+  std::vector<Task>& tasks = *tasks_io;
+  const int n = static_cast<int>(files.size());
+  std::map<std::string, int> index;
+  for (int i = 0; i < n; ++i) index.emplace(Identity(files[i]), i);
+  for (int i = 0; i < n; ++i) {
+    if (!tasks[i].loaded || tasks[i].scenario.planner.initial_guess.from_scenario.empty()) continue;
+    const auto it = index.find(Identity(InitialGuessScenarioPath(tasks[i].scenario)));
+    if (it != index.end() && tasks[it->second].loaded) tasks[i].depends_on = it->second;
+  }
+  // a cycle of `from` references: leave it to PlanScenarioFile, which names it
+  for (int i = 0; i < n; ++i) {
+    int j = tasks[i].depends_on;
+    for (int steps = 0; j >= 0 && j != i && steps < n; ++steps) j = tasks[j].depends_on;
+    if (j == i) tasks[i].depends_on = -1;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (tasks[i].depends_on >= 0) tasks[tasks[i].depends_on].dependents.push_back(i);
+  }
+}
+
+// runs the loaded tasks on a pool of workers on a queue of ready tasks; a
+// task becomes ready when its `from` scenario has finished
+void RunTasks(const std::vector<std::string>& files, const BatchOptions& options,
+              std::vector<Task>* tasks_io, std::vector<BatchRow>* rows_io) {
+  std::vector<Task>& tasks = *tasks_io;
+  std::vector<BatchRow>& rows = *rows_io;
+  const int n = static_cast<int>(files.size());
+  std::mutex mutex;  // queue, counters, progress callback
+  std::condition_variable ready_cv;
+  std::deque<int> ready;
+  int pending = 0;  // tasks neither finished nor failed to load
+  int done = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!tasks[i].loaded) continue;
+    ++pending;
+    if (tasks[i].depends_on < 0) ready.push_back(i);
+  }
+  // rows that failed to load are done at once
+  for (int i = 0; i < n; ++i) {
+    if (tasks[i].loaded) continue;
+    ++done;
+    if (options.on_done) options.on_done(rows[i], done, n);
+  }
+
+  int jobs = options.jobs > 0 ? options.jobs
+                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  jobs = std::max(1, std::min(jobs, std::max(1, pending)));
+  auto worker = [&] {
+    std::unique_lock<std::mutex> lock(mutex);
+    while (true) {
+      ready_cv.wait(lock, [&] { return !ready.empty() || pending == 0; });
+      if (ready.empty()) return;
+      const int i = ready.front();
+      ready.pop_front();
+      lock.unlock();
+      RunTask(files, tasks, i, options, &rows[i]);
+      lock.lock();
+      --pending;
+      ++done;
+      for (int k : tasks[i].dependents) ready.push_back(k);
+      if (options.on_done) {
+        try {
+          options.on_done(rows[i], done, n);
+        } catch (...) {
+          // progress output must not stop the batch
+        }
+      }
+      ready_cv.notify_all();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < jobs; ++t) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+}
+
 }  // namespace
 
 bool BatchRow::Passed() const {
@@ -196,85 +292,9 @@ std::vector<BatchRow> RunBatch(const std::vector<std::string>& files, const Batc
   const int n = static_cast<int>(files.size());
   std::vector<BatchRow> rows(n);
   std::vector<Task> tasks(n);
-
-  // load every file first: bad files become rows, `from` references edges
-  std::map<std::string, int> index;
-  for (int i = 0; i < n; ++i) index.emplace(Identity(files[i]), i);
-  for (int i = 0; i < n; ++i) {
-    rows[i].file = files[i];
-    rows[i].scenario = fs::path(files[i]).stem().string();
-    try {
-      tasks[i].scenario = LoadScenario(files[i]);
-      tasks[i].loaded = true;
-      rows[i].scenario = tasks[i].scenario.name;
-    } catch (const std::exception& e) {
-      rows[i].status = "error";
-      rows[i].error = e.what();
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    if (!tasks[i].loaded || tasks[i].scenario.planner.initial_guess.from_scenario.empty()) continue;
-    const auto it = index.find(Identity(InitialGuessScenarioPath(tasks[i].scenario)));
-    if (it != index.end() && tasks[it->second].loaded) tasks[i].depends_on = it->second;
-  }
-  // a cycle of `from` references: leave it to PlanScenarioFile, which names it
-  for (int i = 0; i < n; ++i) {
-    int j = tasks[i].depends_on;
-    for (int steps = 0; j >= 0 && j != i && steps < n; ++steps) j = tasks[j].depends_on;
-    if (j == i) tasks[i].depends_on = -1;
-  }
-  for (int i = 0; i < n; ++i) {
-    if (tasks[i].depends_on >= 0) tasks[tasks[i].depends_on].dependents.push_back(i);
-  }
-
-  // a pool of workers on a queue of ready tasks; a task becomes ready when
-  // its `from` scenario has finished
-  std::mutex mutex;  // queue, counters, progress callback
-  std::condition_variable ready_cv;
-  std::deque<int> ready;
-  int pending = 0;  // tasks neither finished nor failed to load
-  int done = 0;
-  for (int i = 0; i < n; ++i) {
-    if (!tasks[i].loaded) continue;
-    ++pending;
-    if (tasks[i].depends_on < 0) ready.push_back(i);
-  }
-  // rows that failed to load are done at once
-  for (int i = 0; i < n; ++i) {
-    if (tasks[i].loaded) continue;
-    ++done;
-    if (options.on_done) options.on_done(rows[i], done, n);
-  }
-
-  int jobs = options.jobs > 0 ? options.jobs
-                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  jobs = std::max(1, std::min(jobs, std::max(1, pending)));
-  auto worker = [&] {
-    std::unique_lock<std::mutex> lock(mutex);
-    while (true) {
-      ready_cv.wait(lock, [&] { return !ready.empty() || pending == 0; });
-      if (ready.empty()) return;
-      const int i = ready.front();
-      ready.pop_front();
-      lock.unlock();
-      RunTask(files, tasks, i, options, &rows[i]);
-      lock.lock();
-      --pending;
-      ++done;
-      for (int k : tasks[i].dependents) ready.push_back(k);
-      if (options.on_done) {
-        try {
-          options.on_done(rows[i], done, n);
-        } catch (...) {
-          // progress output must not stop the batch
-        }
-      }
-      ready_cv.notify_all();
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 0; t < jobs; ++t) threads.emplace_back(worker);
-  for (std::thread& t : threads) t.join();
+  LoadTasks(files, &tasks, &rows);
+  LinkTasks(files, &tasks);
+  RunTasks(files, options, &tasks, &rows);
   return rows;
 }
 
