@@ -78,41 +78,31 @@ class Progress {
   bool terminal_;
 };
 
-int RunBatchCommand(const BatchCliOptions& options) {
-  if (options.update_baseline && options.baseline.empty()) {
-    std::cerr << "pathwarp batch: --update-baseline needs --baseline FILE\n";
-    return kExitBadInput;
+// the --shard I/N option (none without it)
+std::optional<Shard> ParseShardOption(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  try {
+    return ParseShard(text);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--shard", "", e.what());
   }
-  std::vector<std::string> files = CollectScenarioFiles(options.paths);
-  // a shard: its block of the files; the baseline is compared after the merge
-  std::optional<Shard> shard;
-  const int all_files = static_cast<int>(files.size());
-  if (!options.shard.empty()) {
-    try {
-      shard = ParseShard(options.shard);
-    } catch (const std::invalid_argument& e) {
-      throw InputError("--shard", "", e.what());
-    }
-    if (!options.baseline.empty()) {
-      std::cerr << "pathwarp batch: --shard does not take --baseline (compare the merged run)\n";
-      return kExitBadInput;
-    }
-    files = std::vector<std::string>(files.begin() + shard->begin(all_files),
-                                     files.begin() + shard->end(all_files));
-  }
-  // read the baseline before the long run, so a bad file fails at once
-  Baseline baseline;
-  bool have_baseline = false;
-  if (!options.baseline.empty()) {
-    std::error_code ec;
-    if (options.update_baseline && !std::filesystem::exists(options.baseline, ec)) {
-      // a new baseline with the default tolerances
-    } else {
-      baseline = ReadBaseline(options.baseline);
-      have_baseline = true;
-    }
-  }
+}
 
+// reads the --baseline file before the long run, so a bad file fails at
+// once; false when there is none (or --update-baseline starts a new one)
+bool ReadBaselineOption(const BatchCliOptions& options, Baseline* baseline) {
+  if (options.baseline.empty()) return false;
+  std::error_code ec;
+  if (options.update_baseline && !std::filesystem::exists(options.baseline, ec)) {
+    return false;  // a new baseline with the default tolerances
+  }
+  *baseline = ReadBaseline(options.baseline);
+  return true;
+}
+
+// plans and replays the files, showing the progress
+std::vector<BatchRow> RunWithProgress(const BatchCliOptions& options,
+                                      const std::vector<std::string>& files) {
   BatchOptions batch;
   batch.jobs = options.jobs;
   if (options.report) batch.output_dir = options.output_dir;
@@ -123,9 +113,12 @@ int RunBatchCommand(const BatchCliOptions& options) {
   batch.on_done = [&progress](const BatchRow& row, int done, int total) {
     progress.Update(row, done, total);
   };
-  const std::vector<BatchRow> rows = RunBatch(files, batch);
+  return RunBatch(files, batch);
+}
 
-  // summary table and files
+// the summary table, DIR/summary.json and .csv, and the report
+void WriteSummaries(const BatchCliOptions& options, const std::vector<BatchRow>& rows,
+                    const std::optional<Shard>& shard, int all_files, const Baseline* baseline) {
   std::cout << BatchSummaryTable(rows);
   for (const BatchRow& row : rows) {
     if (!row.error.empty()) std::cout << "error: " << row.scenario << ": " << row.error << "\n";
@@ -136,18 +129,57 @@ int RunBatchCommand(const BatchCliOptions& options) {
   WriteFileAtomically((dir / "summary.csv").string(), BatchSummaryCsv(rows));
   std::cout << "wrote " << (dir / "summary.json").string() << " and "
             << (dir / "summary.csv").string() << "\n";
-  if (options.report) {
-    // the report compares with the baseline this run was compared with
-    std::error_code ec;
-    if (have_baseline) {
-      WriteFileAtomically((dir / "baseline.json").string(), BaselineToJson(baseline));
-    } else {
-      std::filesystem::remove(dir / "baseline.json", ec);
-    }
-    const std::string report = WriteBatchReport(dir.string());  // before any output
-    std::cout << "wrote " << report << "\n";
+  if (!options.report) return;
+  // the report compares with the baseline this run was compared with
+  std::error_code ec;
+  if (baseline != nullptr) {
+    WriteFileAtomically((dir / "baseline.json").string(), BaselineToJson(*baseline));
+  } else {
+    std::filesystem::remove(dir / "baseline.json", ec);
   }
+  const std::string report = WriteBatchReport(dir.string());  // before any output
+  std::cout << "wrote " << report << "\n";
+}
 
+// with a baseline, the comparison decides: known failures are recorded in
+// it (status, verdict), and anything worse than it regresses
+int CompareWithBaselineFile(const std::string& path, const Baseline& baseline,
+                            const std::vector<BatchRow>& rows, bool all_passed) {
+  const BaselineComparison comparison = CompareWithBaseline(baseline, rows);
+  for (const std::string& note : comparison.notes) std::cout << note << "\n";
+  for (const Regression& r : comparison.regressions) std::cout << r.ToString() << "\n";
+  if (comparison.Passed()) {
+    std::cout << "baseline " << path << ": no regressions"
+              << (all_passed ? "" : " (the failures above are recorded in the baseline)") << "\n";
+    return kExitSuccess;
+  }
+  std::cout << "baseline " << path << ": " << comparison.regressions.size()
+            << (comparison.regressions.size() == 1 ? " regression" : " regressions") << "\n";
+  return kExitInfeasible;
+}
+
+int RunBatchCommand(const BatchCliOptions& options) {
+  if (options.update_baseline && options.baseline.empty()) {
+    std::cerr << "pathwarp batch: --update-baseline needs --baseline FILE\n";
+    return kExitBadInput;
+  }
+  std::vector<std::string> files = CollectScenarioFiles(options.paths);
+  // a shard: its block of the files; the baseline is compared after the merge
+  const int all_files = static_cast<int>(files.size());
+  const std::optional<Shard> shard = ParseShardOption(options.shard);
+  if (shard) {
+    if (!options.baseline.empty()) {
+      std::cerr << "pathwarp batch: --shard does not take --baseline (compare the merged run)\n";
+      return kExitBadInput;
+    }
+    files = std::vector<std::string>(files.begin() + shard->begin(all_files),
+                                     files.begin() + shard->end(all_files));
+  }
+  Baseline baseline;
+  const bool have_baseline = ReadBaselineOption(options, &baseline);
+
+  const std::vector<BatchRow> rows = RunWithProgress(options, files);
+  WriteSummaries(options, rows, shard, all_files, have_baseline ? &baseline : nullptr);
   bool all_passed = true;
   for (const BatchRow& row : rows) all_passed = all_passed && row.Passed();
   if (options.update_baseline) {
@@ -159,20 +191,7 @@ int RunBatchCommand(const BatchCliOptions& options) {
     return kExitSuccess;
   }
   if (!have_baseline) return all_passed ? kExitSuccess : kExitInfeasible;
-
-  // with a baseline, the comparison decides: known failures are recorded in
-  // it (status, verdict), and anything worse than it regresses
-  const BaselineComparison comparison = CompareWithBaseline(baseline, rows);
-  for (const std::string& note : comparison.notes) std::cout << note << "\n";
-  for (const Regression& r : comparison.regressions) std::cout << r.ToString() << "\n";
-  if (comparison.Passed()) {
-    std::cout << "baseline " << options.baseline << ": no regressions"
-              << (all_passed ? "" : " (the failures above are recorded in the baseline)") << "\n";
-    return kExitSuccess;
-  }
-  std::cout << "baseline " << options.baseline << ": " << comparison.regressions.size()
-            << (comparison.regressions.size() == 1 ? " regression" : " regressions") << "\n";
-  return kExitInfeasible;
+  return CompareWithBaselineFile(options.baseline, baseline, rows, all_passed);
 }
 
 }  // namespace
