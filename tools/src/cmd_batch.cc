@@ -19,7 +19,7 @@
 #include "pathwarp/tools/html_report.h"
 #include "pathwarp/tools/input_error.h"
 #ifdef PATHWARP_HAVE_SIM
-#include <mujoco/mujoco.h>
+#include "pathwarp/sim/mujoco_model.h"
 #endif
 
 namespace pathwarp::cli {
@@ -107,7 +107,7 @@ std::vector<BatchRow> RunWithProgress(const BatchCliOptions& options,
   batch.jobs = options.jobs;
   if (options.report) batch.output_dir = options.output_dir;
 #ifdef PATHWARP_HAVE_SIM
-  mju_user_warning = WarningToStderr;
+  const ScopedMujocoWarningHandler warnings(WarningToStderr);  // restored on return
 #endif
   Progress progress;
   batch.on_done = [&progress](const BatchRow& row, int done, int total) {
