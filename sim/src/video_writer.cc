@@ -81,6 +81,96 @@ struct VideoWriter::Impl {
       avformat_free_context(format);
     }
   }
+
+  // the MP4 muxer for `tmp_path` (whatever its name), its stream, and the
+  // encoder, frame and packet for `encoder`
+  void Allocate(const std::string& path, const std::string& tmp_path, const AVCodec* encoder) {
+    const int rc = avformat_alloc_output_context2(&format, nullptr, "mp4", tmp_path.c_str());
+    if (rc < 0 || !format) {
+      throw std::runtime_error("video '" + path + "': cannot set up the MP4 muxer: " + AvError(rc));
+    }
+    stream = avformat_new_stream(format, nullptr);
+    codec = avcodec_alloc_context3(encoder);
+    frame = av_frame_alloc();
+    packet = av_packet_alloc();
+    if (!stream || !codec || !frame || !packet) {
+      throw std::runtime_error("video '" + path + "': out of memory");
+    }
+  }
+
+  // encoder: yuv420p, BT.709 limited range, a key frame every 2 s; opened,
+  // and its parameters copied to the stream
+  void OpenEncoder(const std::string& path, const VideoOptions& opt, const AVCodec* encoder,
+                   const std::string& codec_name) {
+    AVCodecContext* c = codec;
+    c->width = opt.width;
+    c->height = opt.height;
+    c->time_base = AVRational{1, opt.fps};
+    c->framerate = AVRational{opt.fps, 1};
+    c->pix_fmt = AV_PIX_FMT_YUV420P;
+    c->gop_size = 2 * opt.fps;
+    c->color_range = AVCOL_RANGE_MPEG;
+    c->color_primaries = AVCOL_PRI_BT709;
+    c->color_trc = AVCOL_TRC_BT709;
+    c->colorspace = AVCOL_SPC_BT709;
+    if (codec_name == "libx264") {
+      av_opt_set(c->priv_data, "preset", opt.preset.c_str(), 0);
+      av_opt_set_int(c->priv_data, "crf", opt.crf, 0);
+    } else {
+      // no constant-quality mode assumed: about 0.2 bit per pixel
+      c->bit_rate = static_cast<int64_t>(0.2 * opt.width * opt.height * opt.fps);
+    }
+    if (format->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    int rc = avcodec_open2(c, encoder, nullptr);
+    if (rc < 0) {
+      throw std::runtime_error("video '" + path + "': cannot open encoder " + codec_name + ": " +
+                               AvError(rc));
+    }
+    rc = avcodec_parameters_from_context(stream->codecpar, c);
+    if (rc < 0) throw std::runtime_error("video '" + path + "': " + AvError(rc));
+    stream->time_base = c->time_base;
+    stream->avg_frame_rate = c->framerate;
+  }
+
+  // closes and removes the temporary file after a failure past its header
+  void Abandon(const std::string& tmp_path) {
+    avio_closep(&format->pb);
+    std::remove(tmp_path.c_str());
+  }
+
+  // opens the temporary file and writes the MP4 header
+  void OpenFile(const std::string& path, const std::string& tmp_path) {
+    int rc = avio_open(&format->pb, tmp_path.c_str(), AVIO_FLAG_WRITE);
+    if (rc < 0) {
+      throw OutputError("cannot open video file '" + path + "' for writing: " + AvError(rc));
+    }
+    rc = avformat_write_header(format, nullptr);
+    if (rc < 0) {
+      Abandon(tmp_path);
+      throw std::runtime_error("video '" + path + "': cannot write the MP4 header: " + AvError(rc));
+    }
+  }
+
+  // the frame's buffer, and the conversion from full-range RGB to BT.709
+  // limited-range YUV
+  void SetUpFrames(const std::string& path, const std::string& tmp_path, const VideoOptions& opt) {
+    frame->format = codec->pix_fmt;
+    frame->width = codec->width;
+    frame->height = codec->height;
+    const int rc = av_frame_get_buffer(frame, 0);
+    if (rc < 0) {
+      Abandon(tmp_path);
+      throw std::runtime_error("video '" + path + "': " + AvError(rc));
+    }
+    sws = sws_getContext(opt.width, opt.height, AV_PIX_FMT_RGB24, opt.width, opt.height,
+                         AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr, nullptr, nullptr);
+    if (!sws) {
+      Abandon(tmp_path);
+      throw std::runtime_error("video '" + path + "': cannot set up RGB to YUV conversion");
+    }
+    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
+    sws_setColorspaceDetails(sws, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
+  }
 };
 
 VideoWriter::VideoWriter(const std::string& path, const VideoOptions& opt)
@@ -102,81 +192,10 @@ VideoWriter::VideoWriter(const std::string& path, const VideoOptions& opt)
     std::error_code ec;
     std::filesystem::create_directories(parent, ec);
   }
-  Impl& s = *impl_;
-
-  // container: MP4 whatever the temporary file's name
-  int rc = avformat_alloc_output_context2(&s.format, nullptr, "mp4", tmp_path_.c_str());
-  if (rc < 0 || !s.format) {
-    throw std::runtime_error("video '" + path + "': cannot set up the MP4 muxer: " + AvError(rc));
-  }
-  s.stream = avformat_new_stream(s.format, nullptr);
-  s.codec = avcodec_alloc_context3(encoder);
-  s.frame = av_frame_alloc();
-  s.packet = av_packet_alloc();
-  if (!s.stream || !s.codec || !s.frame || !s.packet) {
-    throw std::runtime_error("video '" + path + "': out of memory");
-  }
-
-  // encoder: yuv420p, BT.709 limited range, a key frame every 2 s
-  AVCodecContext* c = s.codec;
-  c->width = opt.width;
-  c->height = opt.height;
-  c->time_base = AVRational{1, opt.fps};
-  c->framerate = AVRational{opt.fps, 1};
-  c->pix_fmt = AV_PIX_FMT_YUV420P;
-  c->gop_size = 2 * opt.fps;
-  c->color_range = AVCOL_RANGE_MPEG;
-  c->color_primaries = AVCOL_PRI_BT709;
-  c->color_trc = AVCOL_TRC_BT709;
-  c->colorspace = AVCOL_SPC_BT709;
-  if (codec_name_ == "libx264") {
-    av_opt_set(c->priv_data, "preset", opt.preset.c_str(), 0);
-    av_opt_set_int(c->priv_data, "crf", opt.crf, 0);
-  } else {
-    // no constant-quality mode assumed: about 0.2 bit per pixel
-    c->bit_rate = static_cast<int64_t>(0.2 * opt.width * opt.height * opt.fps);
-  }
-  if (s.format->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-  rc = avcodec_open2(c, encoder, nullptr);
-  if (rc < 0) {
-    throw std::runtime_error("video '" + path + "': cannot open encoder " + codec_name_ + ": " +
-                             AvError(rc));
-  }
-  rc = avcodec_parameters_from_context(s.stream->codecpar, c);
-  if (rc < 0) throw std::runtime_error("video '" + path + "': " + AvError(rc));
-  s.stream->time_base = c->time_base;
-  s.stream->avg_frame_rate = c->framerate;
-
-  rc = avio_open(&s.format->pb, tmp_path_.c_str(), AVIO_FLAG_WRITE);
-  if (rc < 0) {
-    throw OutputError("cannot open video file '" + path + "' for writing: " + AvError(rc));
-  }
-  rc = avformat_write_header(s.format, nullptr);
-  if (rc < 0) {
-    avio_closep(&s.format->pb);
-    std::remove(tmp_path_.c_str());
-    throw std::runtime_error("video '" + path + "': cannot write the MP4 header: " + AvError(rc));
-  }
-
-  s.frame->format = c->pix_fmt;
-  s.frame->width = c->width;
-  s.frame->height = c->height;
-  rc = av_frame_get_buffer(s.frame, 0);
-  if (rc < 0) {
-    avio_closep(&s.format->pb);
-    std::remove(tmp_path_.c_str());
-    throw std::runtime_error("video '" + path + "': " + AvError(rc));
-  }
-  s.sws = sws_getContext(opt.width, opt.height, AV_PIX_FMT_RGB24, opt.width, opt.height,
-                         AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr, nullptr, nullptr);
-  if (!s.sws) {
-    avio_closep(&s.format->pb);
-    std::remove(tmp_path_.c_str());
-    throw std::runtime_error("video '" + path + "': cannot set up RGB to YUV conversion");
-  }
-  // full-range RGB in, BT.709 limited-range YUV out
-  const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
-  sws_setColorspaceDetails(s.sws, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
+  impl_->Allocate(path, tmp_path_, encoder);
+  impl_->OpenEncoder(path, opt, encoder, codec_name_);
+  impl_->OpenFile(path, tmp_path_);
+  impl_->SetUpFrames(path, tmp_path_, opt);
 }
 
 VideoWriter::~VideoWriter() {
@@ -240,92 +259,125 @@ void VideoWriter::Close() {
   closed_ = true;
 }
 
-VideoInfo ProbeVideo(const std::string& path, std::vector<std::vector<unsigned char>>* rgb_frames) {
-  const auto fail = [&path](const std::string& what, int rc) {
-    return std::runtime_error("cannot read video '" + path + "': " + what +
+namespace {
+
+// the first video stream of a file, decoded frame by frame
+class VideoDecoder {
+ public:
+  explicit VideoDecoder(const std::string& path) : path_(path) {}
+  ~VideoDecoder() {
+    sws_freeContext(sws_);
+    av_frame_free(&frame_);
+    av_packet_free(&packet_);
+    avcodec_free_context(&codec_);
+    avformat_close_input(&format_);
+  }
+  VideoDecoder(const VideoDecoder&) = delete;
+  VideoDecoder& operator=(const VideoDecoder&) = delete;
+
+  // "cannot read video 'path': what[: FFmpeg's message for rc < 0]"
+  std::runtime_error Error(const std::string& what, int rc) const {
+    return std::runtime_error("cannot read video '" + path_ + "': " + what +
                               (rc < 0 ? ": " + AvError(rc) : std::string()));
-  };
-  AVFormatContext* format = nullptr;
-  int rc = avformat_open_input(&format, path.c_str(), nullptr, nullptr);
-  if (rc < 0) throw fail("cannot open", rc);
-  struct Cleanup {
-    AVFormatContext** format;
-    AVCodecContext* codec = nullptr;
-    AVPacket* packet = nullptr;
-    AVFrame* frame = nullptr;
-    SwsContext* sws = nullptr;
-    ~Cleanup() {
-      sws_freeContext(sws);
-      av_frame_free(&frame);
-      av_packet_free(&packet);
-      avcodec_free_context(&codec);
-      avformat_close_input(format);
-    }
-  } cleanup{&format};
-
-  rc = avformat_find_stream_info(format, nullptr);
-  if (rc < 0) throw fail("no stream information", rc);
-  const AVCodec* decoder = nullptr;
-  const int index = av_find_best_stream(format, AVMEDIA_TYPE_VIDEO, -1, -1, &decoder, 0);
-  if (index < 0 || !decoder) throw fail("no decodable video stream", index);
-  const AVStream* stream = format->streams[index];
-  cleanup.codec = avcodec_alloc_context3(decoder);
-  cleanup.packet = av_packet_alloc();
-  cleanup.frame = av_frame_alloc();
-  if (!cleanup.codec || !cleanup.packet || !cleanup.frame) throw fail("out of memory", 0);
-  rc = avcodec_parameters_to_context(cleanup.codec, stream->codecpar);
-  if (rc < 0) throw fail("bad codec parameters", rc);
-  rc = avcodec_open2(cleanup.codec, decoder, nullptr);
-  if (rc < 0) throw fail("cannot open decoder", rc);
-
-  VideoInfo info;
-  if (rgb_frames) rgb_frames->clear();
-  info.codec = decoder->name;
-  info.fps = av_q2d(stream->avg_frame_rate);
-  if (format->duration != AV_NOPTS_VALUE) {
-    info.duration_s = static_cast<double>(format->duration) / AV_TIME_BASE;
   }
-  const auto drain = [&]() {
-    for (;;) {
-      const int r = avcodec_receive_frame(cleanup.codec, cleanup.frame);
-      if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
-      if (r < 0) throw fail("decoding failed", r);
-      info.width = cleanup.frame->width;
-      info.height = cleanup.frame->height;
-      const char* name = av_get_pix_fmt_name(static_cast<AVPixelFormat>(cleanup.frame->format));
-      info.pixel_format = name ? name : "";
-      ++info.frames;
-      if (rgb_frames) {
-        // back to RGB with the encoder's BT.709 limited-range coefficients
-        const AVFrame* f = cleanup.frame;
-        cleanup.sws = sws_getCachedContext(
-            cleanup.sws, f->width, f->height, static_cast<AVPixelFormat>(f->format), f->width,
-            f->height, AV_PIX_FMT_RGB24, SWS_BICUBIC, nullptr, nullptr, nullptr);
-        if (!cleanup.sws) throw fail("cannot convert the frames to RGB", 0);
-        const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
-        sws_setColorspaceDetails(cleanup.sws, bt709, 0, bt709, 1, 0, 1 << 16, 1 << 16);
-        std::vector<unsigned char> rgb(static_cast<size_t>(f->width) * f->height * 3);
-        uint8_t* dst[1] = {rgb.data()};
-        const int dst_stride[1] = {3 * f->width};
-        sws_scale(cleanup.sws, f->data, f->linesize, 0, f->height, dst, dst_stride);
-        rgb_frames->push_back(std::move(rgb));
+
+  // opens the file and the decoder of its best video stream
+  void Open() {
+    int rc = avformat_open_input(&format_, path_.c_str(), nullptr, nullptr);
+    if (rc < 0) throw Error("cannot open", rc);
+    rc = avformat_find_stream_info(format_, nullptr);
+    if (rc < 0) throw Error("no stream information", rc);
+    index_ = av_find_best_stream(format_, AVMEDIA_TYPE_VIDEO, -1, -1, &decoder_, 0);
+    if (index_ < 0 || !decoder_) throw Error("no decodable video stream", index_);
+    codec_ = avcodec_alloc_context3(decoder_);
+    packet_ = av_packet_alloc();
+    frame_ = av_frame_alloc();
+    if (!codec_ || !packet_ || !frame_) throw Error("out of memory", 0);
+    rc = avcodec_parameters_to_context(codec_, format_->streams[index_]->codecpar);
+    if (rc < 0) throw Error("bad codec parameters", rc);
+    rc = avcodec_open2(codec_, decoder_, nullptr);
+    if (rc < 0) throw Error("cannot open decoder", rc);
+  }
+
+  // what the container and stream say (after Open)
+  VideoInfo StreamInfo() const {
+    VideoInfo info;
+    info.codec = decoder_->name;
+    info.fps = av_q2d(format_->streams[index_]->avg_frame_rate);
+    if (format_->duration != AV_NOPTS_VALUE) {
+      info.duration_s = static_cast<double>(format_->duration) / AV_TIME_BASE;
+    }
+    return info;
+  }
+
+  // decodes every frame of the stream, counting them into *info
+  void DecodeAll(VideoInfo* info, std::vector<std::vector<unsigned char>>* rgb_frames) {
+    int rc = 0;
+    while ((rc = av_read_frame(format_, packet_)) >= 0) {
+      if (packet_->stream_index == index_) {
+        const int r = avcodec_send_packet(codec_, packet_);
+        av_packet_unref(packet_);
+        if (r < 0) throw Error("decoding failed", r);
+        Drain(info, rgb_frames);
+      } else {
+        av_packet_unref(packet_);
       }
-      av_frame_unref(cleanup.frame);
     }
-  };
-  while ((rc = av_read_frame(format, cleanup.packet)) >= 0) {
-    if (cleanup.packet->stream_index == index) {
-      const int r = avcodec_send_packet(cleanup.codec, cleanup.packet);
-      av_packet_unref(cleanup.packet);
-      if (r < 0) throw fail("decoding failed", r);
-      drain();
-    } else {
-      av_packet_unref(cleanup.packet);
+    if (rc != AVERROR_EOF) throw Error("read error", rc);
+    avcodec_send_packet(codec_, nullptr);
+    Drain(info, rgb_frames);
+  }
+
+ private:
+  // the frames the decoder has ready
+  void Drain(VideoInfo* info, std::vector<std::vector<unsigned char>>* rgb_frames) {
+    for (;;) {
+      const int r = avcodec_receive_frame(codec_, frame_);
+      if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
+      if (r < 0) throw Error("decoding failed", r);
+      info->width = frame_->width;
+      info->height = frame_->height;
+      const char* name = av_get_pix_fmt_name(static_cast<AVPixelFormat>(frame_->format));
+      info->pixel_format = name ? name : "";
+      ++info->frames;
+      if (rgb_frames) rgb_frames->push_back(ToRgb(frame_));
+      av_frame_unref(frame_);
     }
   }
-  if (rc != AVERROR_EOF) throw fail("read error", rc);
-  avcodec_send_packet(cleanup.codec, nullptr);
-  drain();
+
+  // back to RGB with the encoder's BT.709 limited-range coefficients
+  std::vector<unsigned char> ToRgb(const AVFrame* f) {
+    sws_ = sws_getCachedContext(sws_, f->width, f->height, static_cast<AVPixelFormat>(f->format),
+                                f->width, f->height, AV_PIX_FMT_RGB24, SWS_BICUBIC, nullptr,
+                                nullptr, nullptr);
+    if (!sws_) throw Error("cannot convert the frames to RGB", 0);
+    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
+    sws_setColorspaceDetails(sws_, bt709, 0, bt709, 1, 0, 1 << 16, 1 << 16);
+    std::vector<unsigned char> rgb(static_cast<size_t>(f->width) * f->height * 3);
+    uint8_t* dst[1] = {rgb.data()};
+    const int dst_stride[1] = {3 * f->width};
+    sws_scale(sws_, f->data, f->linesize, 0, f->height, dst, dst_stride);
+    return rgb;
+  }
+
+  std::string path_;
+  AVFormatContext* format_ = nullptr;
+  const AVCodec* decoder_ = nullptr;
+  int index_ = -1;  // of the video stream
+  AVCodecContext* codec_ = nullptr;
+  AVPacket* packet_ = nullptr;
+  AVFrame* frame_ = nullptr;
+  SwsContext* sws_ = nullptr;
+};
+
+}  // namespace
+
+VideoInfo ProbeVideo(const std::string& path, std::vector<std::vector<unsigned char>>* rgb_frames) {
+  VideoDecoder decoder(path);
+  decoder.Open();
+  VideoInfo info = decoder.StreamInfo();
+  if (rgb_frames) rgb_frames->clear();
+  decoder.DecodeAll(&info, rgb_frames);
   return info;
 }
 
