@@ -14,6 +14,7 @@ extern "C" {
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -27,6 +28,31 @@ std::string AvError(int code) {
   av_strerror(code, buf, sizeof(buf));
   return buf;
 }
+
+// FFmpeg's process-wide log level lowered to errors for the object's
+// lifetime: the first of the objects alive saves the level it finds, the
+// last restores it, so writers and probes on several threads may overlap
+class ScopedQuietAvLog {
+ public:
+  ScopedQuietAvLog() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (holders_++ == 0) {
+      previous_ = av_log_get_level();
+      av_log_set_level(AV_LOG_ERROR);
+    }
+  }
+  ~ScopedQuietAvLog() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (--holders_ == 0) av_log_set_level(previous_);
+  }
+  ScopedQuietAvLog(const ScopedQuietAvLog&) = delete;
+  ScopedQuietAvLog& operator=(const ScopedQuietAvLog&) = delete;
+
+ private:
+  static inline std::mutex mutex_;
+  static inline int holders_ = 0;   // objects alive
+  static inline int previous_ = 0;  // the level the first one found
+};
 
 // the requested encoder, or the best available one for MP4
 const AVCodec* FindEncoder(const std::string& name) {
@@ -62,6 +88,7 @@ bool VideoOptions::IsValid(std::string* error) const {
 }
 
 struct VideoWriter::Impl {
+  ScopedQuietAvLog quiet;  // for the writer's lifetime (the first member: freed last)
   AVFormatContext* format = nullptr;
   AVCodecContext* codec = nullptr;
   AVStream* stream = nullptr;
@@ -183,7 +210,6 @@ VideoWriter::VideoWriter(const std::string& path, const VideoOptions& opt)
                                 "' is not available in this FFmpeg build");
   }
   codec_name_ = encoder->name;
-  av_log_set_level(AV_LOG_ERROR);
   tmp_path_ = path + ".tmp" + std::to_string(getpid());
   impl_->temporary = std::make_unique<TemporaryFileGuard>(tmp_path_);
   // like every other output, the folder is created on demand
@@ -373,6 +399,7 @@ class VideoDecoder {
 }  // namespace
 
 VideoInfo ProbeVideo(const std::string& path, std::vector<std::vector<unsigned char>>* rgb_frames) {
+  const ScopedQuietAvLog quiet;
   VideoDecoder decoder(path);
   decoder.Open();
   VideoInfo info = decoder.StreamInfo();

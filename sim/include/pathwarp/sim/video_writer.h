@@ -31,7 +31,8 @@ struct VideoOptions {
 // Writes an MP4 file frame by frame. The frames go to a temporary file
 // beside `path`, renamed to `path` by Close(); destroying the writer without
 // Close() (e.g. after an exception) removes the temporary file, so `path` is
-// never left half-written. FFmpeg's global log level is lowered to errors.
+// never left half-written. FFmpeg's process-wide log level is lowered to
+// errors while any writer exists (or ProbeVideo runs) and then restored.
 class VideoWriter {
  public:
   // Throws std::invalid_argument when `opt` is invalid or the encoder is not
@@ -84,7 +85,8 @@ struct VideoInfo {
 // not null it receives every decoded frame in order, converted back to 8-bit
 // RGB (height x width x 3 bytes, top row first, as VideoWriter::AddFrame
 // takes them). Throws std::runtime_error naming the file when it cannot be
-// read or decoded.
+// read or decoded. FFmpeg's log level is lowered to errors meanwhile, as for
+// VideoWriter.
 VideoInfo ProbeVideo(const std::string& path,
                      std::vector<std::vector<unsigned char>>* rgb_frames = nullptr);
 
