@@ -53,6 +53,29 @@ void WarningToStderr(const char* message) {
   std::fprintf(stderr, "MuJoCo warning: %s\n", message);
 }
 
+// MuJoCo's warnings go to stderr while a module function runs MuJoCo: the
+// first of these objects alive installs WarningToStderr, the last restores
+// the hook it found (Python threads run the functions at once, the GIL
+// released), so importing the module changes no process-wide state
+class MujocoWarningsToStderr {
+ public:
+  MujocoWarningsToStderr() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (holders_++ == 0) handler_.emplace(WarningToStderr);
+  }
+  ~MujocoWarningsToStderr() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (--holders_ == 0) handler_.reset();
+  }
+  MujocoWarningsToStderr(const MujocoWarningsToStderr&) = delete;
+  MujocoWarningsToStderr& operator=(const MujocoWarningsToStderr&) = delete;
+
+ private:
+  static inline std::mutex mutex_;
+  static inline int holders_ = 0;  // objects alive
+  static inline std::optional<ScopedMujocoWarningHandler> handler_;
+};
+
 // the initial guess named by the scenario (from: another scenario, planned
 // first; from_plan: a plan file), as the command line resolves it
 std::optional<Eigen::MatrixXd> ResolveInitialGuess(const Scenario& s) {
@@ -136,6 +159,7 @@ std::string ValidateToJson(const Plan& plan, const Scenario& scenario, const std
     }
   }
   py::gil_scoped_release release;
+  const MujocoWarningsToStderr warnings;
   ValidationRun run;
   try {
     run = RunValidation(scenario, plan, name, vo);
@@ -180,6 +204,7 @@ std::string ReplayToJson(const Plan& plan, const Scenario& scenario,
     if (std::string error; !render->IsValid(&error)) throw InputError(video, "", error);
   }
   py::gil_scoped_release release;
+  const MujocoWarningsToStderr warnings;
   ReplayRecording recording;
   ReplayReport report;
   try {
@@ -222,7 +247,6 @@ py::list History(const Plan& p) {
 PYBIND11_MODULE(_core, m) {
   using namespace pathwarp;
   m.doc() = "pathwarp's C++ core; use the package `pathwarp`, not this module";
-  mju_user_warning = WarningToStderr;
 
   // bad input: ValueError with the command line's one-line message
   py::register_exception_translator([](std::exception_ptr p) {
@@ -359,6 +383,7 @@ PYBIND11_MODULE(_core, m) {
         std::string summary;
         {
           py::gil_scoped_release release;
+          const MujocoWarningsToStderr warnings;
           BatchOptions options;
           options.jobs = jobs;
           if (report) options.output_dir = output;
