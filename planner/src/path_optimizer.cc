@@ -297,11 +297,13 @@ struct Descent {
   // well inside the tolerance: the refiner's Newton then has no end-point
   // error to remove (it would stop at the tolerance's edge, and the next step
   // would cross it again), and acts only where a limit or an obstacle needs it.
-  void Trial(const Eigen::VectorXd& lambda, double norm, double tolerance) {
+  void Trial(const Eigen::VectorXd& lambda, double norm, double tolerance, int iteration,
+             const std::function<void(const OptimizeTrial&)>& callback) {
     const double length = memory_s.empty() ? step : std::min(step, norm);
     trial = lambda + (length / norm) * dir.cwiseProduct(scale);
     for (int k = 0; k < kEqualityNewtonSteps; ++k) {
       const PathMetrics pm = equalities.ResidualAndJacobian(trial, &pws, r, G);
+      if (k == 0 && callback) callback({iteration, length, pm.end_point_error});
       if (pm.end_point_error <= kEqualityShare * tolerance) break;
       Gs.noalias() = G * scale.asDiagonal();
       GGt.noalias() = Gs * Gs.transpose();
@@ -566,7 +568,7 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
       break;
     }
     ++out.iterations;
-    descent.Trial(*lambda, norm, s.planner.tolerance);
+    descent.Trial(*lambda, norm, s.planner.tolerance, out.iterations, options.trial_callback);
     const RefineSummary rs = refiner.Refine(&descent.trial, left);
     out.newton_iterations += rs.solver.iterations;
     descent.Judge(rs, options, lambda, &out);

@@ -137,6 +137,7 @@ struct LineSearchResult {
   double norm = std::numeric_limits<double>::infinity();  // |r| at the best trial
   double alpha = 0;                                       // its step length; 0: none
   bool damped = false;                                    // along the damped direction
+  int trials = 0;                                         // residuals evaluated
 };
 
 // In stages until one decreases |r| enough: the step, then the damped step,
@@ -169,6 +170,7 @@ LineSearchResult LineSearch(const PathProblem& problem, const Eigen::VectorXd& s
       previous = alpha;
       ws->trial = lambda - alpha * ws->step;
       const PathMetrics mt = problem.Residual(ws->trial, &ws->path, ws->r_trial);
+      ++best.trials;
       if (!std::isfinite(mt.residual_norm)) continue;
       if (mt.residual_norm < stage_best) {
         stage_best = mt.residual_norm;
@@ -214,8 +216,9 @@ void ProjectOntoLinearEqualities(const PathProblem& problem, const Eigen::Vector
 }
 
 // appends the record of `iteration` (at `metrics`, after a step of length
-// alpha) to summary->history and hands it to the callback
-void Record(const PathMetrics& metrics, int iteration, double alpha, bool damped,
+// alpha, found among `trials` trial points) to summary->history and hands it
+// to the callback
+void Record(const PathMetrics& metrics, int iteration, double alpha, bool damped, int trials,
             const SolverOptions& options, SolverSummary* summary) {
   IterationRecord rec;
   rec.iteration = iteration;
@@ -226,6 +229,7 @@ void Record(const PathMetrics& metrics, int iteration, double alpha, bool damped
   rec.residual_norm = metrics.residual_norm;
   rec.step = alpha;
   rec.damped = damped;
+  rec.trials = trials;
   summary->history.push_back(rec);
   if (options.callback) options.callback(rec);
 }
@@ -302,7 +306,7 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io, SolverWorkspace* w
   SolverSummary summary;
   summary.history.reserve(options_.max_iterations + 1);
   PathMetrics metrics = problem.ResidualAndJacobian(lambda, &ws->path, ws->r, ws->G);
-  Record(metrics, 0, 0.0, false, options_, &summary);
+  Record(metrics, 0, 0.0, false, 0, options_, &summary);
 
   summary.status = SolverStatus::kMaxIterations;
   int iteration = 0;
@@ -323,7 +327,7 @@ SolverSummary NewtonSolver::Solve(Eigen::VectorXd* lambda_io, SolverWorkspace* w
     }
     lambda = ws->best;
     metrics = problem.ResidualAndJacobian(lambda, &ws->path, ws->r, ws->G);
-    Record(metrics, iteration, step.alpha, step.damped, options_, &summary);
+    Record(metrics, iteration, step.alpha, step.damped, step.trials, options_, &summary);
   }
 
   summary.iterations = iteration;

@@ -44,24 +44,15 @@ namespace py = pybind11;
 namespace pathwarp {
 namespace {
 
-// MuJoCo's warnings to stderr, one at a time (the replay counts them per
-// mjData and reports them itself); the default handler prints to stdout and
-// appends to MUJOCO_LOG.TXT in the working directory
-std::mutex warning_mutex;
-void WarningToStderr(const char* message) {
-  std::lock_guard<std::mutex> lock(warning_mutex);
-  std::fprintf(stderr, "MuJoCo warning: %s\n", message);
-}
-
 // MuJoCo's warnings go to stderr while a module function runs MuJoCo: the
-// first of these objects alive installs WarningToStderr, the last restores
+// first of these objects alive installs MujocoWarningToStderr, the last restores
 // the hook it found (Python threads run the functions at once, the GIL
 // released), so importing the module changes no process-wide state
 class MujocoWarningsToStderr {
  public:
   MujocoWarningsToStderr() {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (holders_++ == 0) handler_.emplace(WarningToStderr);
+    if (holders_++ == 0) handler_.emplace(MujocoWarningToStderr);
   }
   ~MujocoWarningsToStderr() {
     const std::lock_guard<std::mutex> lock(mutex_);

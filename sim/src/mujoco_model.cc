@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
@@ -189,6 +190,12 @@ MjModelPtr Load(const char* filename, const mjVFS* vfs, const std::string& what,
 }
 
 }  // namespace
+
+void MujocoWarningToStderr(const char* message) {
+  static std::mutex mutex;
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::fprintf(stderr, "MuJoCo warning: %s\n", message);
+}
 
 int ExactBoxContactFilter(const mjModel* m, mjData* d, int g1, int g2) {
   // MuJoCo's built-in filter (mj_contactFilter): bitmasks, weld, parent

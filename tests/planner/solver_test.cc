@@ -131,6 +131,21 @@ TEST(NewtonSolver, UnicycleSidewaysConverges) {
   EXPECT_LT(last.end_point_error, 0.1 * prev.end_point_error);
   EXPECT_EQ(static_cast<int>(s.history.size()), s.iterations + 1);
   ExpectEveryStepDecreases(s, o);
+  // the line search stops once |r| grows again after a decrease: a full
+  // step is the third of the lengths 2, 1.4, 1, 0.7, ... and the fourth, whose
+  // |r| is larger, ends the stage (the lengths left are never evaluated)
+  ASSERT_EQ(o.step_lengths.size(), 10u);
+  int full_steps = 0;
+  for (size_t i = 1; i < s.history.size(); ++i) {
+    EXPECT_GT(s.history[i].trials, 0);
+    EXPECT_LT(s.history[i].trials, 10) << "iteration " << i;
+    if (s.history[i].step == 1.0) {
+      ++full_steps;
+      EXPECT_EQ(s.history[i].trials, 4) << "iteration " << i;
+    }
+  }
+  EXPECT_GE(full_steps, 2);
+  EXPECT_EQ(s.history[0].trials, 0);
 }
 
 // From rest the linearization only reaches the directions of B(x0): y is not

@@ -91,6 +91,25 @@ bool WaitWhileRunning(pid_t pid, const std::function<bool()>& ready, std::chrono
   return false;
 }
 
+// whether the process `pid` has a handler for `signal_number` or holds it
+// blocked (/proc/PID/status: SigCgt, SigBlk), so that the signal, once sent,
+// is handled and not the default action that ends the process: pathwarp
+// installs its handlers at the start of main, and the front end blocks the
+// signals across its exec into pathwarp-full. Until then (the dynamic loader,
+// slow on a loaded machine) a signal would kill it.
+bool HandlesSignal(pid_t pid, int signal_number) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  const unsigned long long bit = 1ull << (signal_number - 1);
+  std::string line;
+  bool handled = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("SigCgt:", 0) == 0 || line.rfind("SigBlk:", 0) == 0) {
+      handled = handled || (std::strtoull(line.c_str() + 7, nullptr, 16) & bit) != 0;
+    }
+  }
+  return handled;
+}
+
 struct Stopped {
   int code = -1;  // exit code; -1 when ended by a signal or still running after 60 s
 };
@@ -173,7 +192,7 @@ TEST(Interrupt, PlanStopsOnSigintAndWritesNothing) {
   ASSERT_GT(pid, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   ASSERT_TRUE(WaitWhileRunning(
-      pid, [] { return true; }, std::chrono::seconds(5)));
+      pid, [pid] { return HandlesSignal(pid, SIGINT); }, std::chrono::seconds(30)));
   ExpectStoppedCleanly(pid, SIGINT, tmp.path(), out / "plan.json");
 }
 
@@ -213,7 +232,7 @@ TEST(Interrupt, ValidateStopsOnSigtermAndWritesNoValidation) {
   ASSERT_GT(pid, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   ASSERT_TRUE(WaitWhileRunning(
-      pid, [] { return true; }, std::chrono::seconds(5)));
+      pid, [pid] { return HandlesSignal(pid, SIGTERM); }, std::chrono::seconds(30)));
   const auto sent = Clock::now();
   ExpectStoppedCleanly(pid, SIGTERM, tmp.path(), out / "validation.json");
   EXPECT_LT(Clock::now() - sent, std::chrono::seconds(10)) << "stops promptly";

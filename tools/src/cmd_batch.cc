@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -34,18 +33,6 @@ struct BatchCliOptions {
   std::string shard;   // "I/N": only that block of the scenario files
   bool report = true;  // per-scenario folders and DIR/report.html
 };
-
-#ifdef PATHWARP_HAVE_SIM
-// MuJoCo's warnings go through one global handler; the default prints to
-// stdout (into the table) and appends to MUJOCO_LOG.TXT. The replay counts
-// warnings per mjData and reports them itself, so here they only go to
-// stderr, one at a time.
-std::mutex warning_mutex;
-void WarningToStderr(const char* message) {
-  std::lock_guard<std::mutex> lock(warning_mutex);
-  std::fprintf(stderr, "MuJoCo warning: %s\n", message);
-}
-#endif
 
 // progress on stderr: a bar redrawn in place on a terminal, else one line per scenario
 class Progress {
@@ -107,7 +94,7 @@ std::vector<BatchRow> RunWithProgress(const BatchCliOptions& options,
   batch.jobs = options.jobs;
   if (options.report) batch.output_dir = options.output_dir;
 #ifdef PATHWARP_HAVE_SIM
-  const ScopedMujocoWarningHandler warnings(WarningToStderr);  // restored on return
+  const ScopedMujocoWarningHandler warnings(MujocoWarningToStderr);  // restored on return
 #endif
   Progress progress;
   batch.on_done = [&progress](const BatchRow& row, int done, int total) {

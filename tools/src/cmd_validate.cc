@@ -6,7 +6,6 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -51,12 +50,6 @@ struct MergeCliOptions {
 };
 
 #ifdef PATHWARP_HAVE_SIM
-std::mutex warning_mutex;
-void WarningToStderr(const char* message) {
-  std::lock_guard<std::mutex> lock(warning_mutex);
-  std::fprintf(stderr, "MuJoCo warning: %s\n", message);
-}
-
 void PrintSummary(const ValidationRun& run, const std::string& path) {
   const ValidationSummary s = Summarize(run);
   std::cout << run.scenario << ": " << s.successes << "/" << s.evaluated << " samples feasible, "
@@ -110,7 +103,7 @@ int RunValidate(const ValidateCliOptions& options) {
   fs::path dir = plan_dir.empty() ? fs::path(".") : plan_dir;
   if (!options.output_dir.empty()) dir = options.output_dir;
 
-  const ScopedMujocoWarningHandler warnings(WarningToStderr);  // restored on return
+  const ScopedMujocoWarningHandler warnings(MujocoWarningToStderr);  // restored on return
   ValidationRun run;
   try {
     run = RunValidation(scenario, plan, options.plan, vo);

@@ -54,6 +54,7 @@
 #define PATHWARP_PLANNER_PATH_OPTIMIZER_H_
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 
 #include "pathwarp/planner/path_integrator.h"
@@ -106,6 +107,14 @@ class PathCost {
   ObjectiveTerms norm_;    // n_k (cost unused)
 };
 
+// One trial step of the descent, before its projection back onto the
+// equality rows (OptimizeOptions::trial_callback).
+struct OptimizeTrial {
+  int iteration = 0;           // 1, 2, ...: OptimizeSummary::iterations so far
+  double length = 0;           // of the step, in the scaled coefficients
+  double end_point_error = 0;  // max |x(1) - goal| at the trial point
+};
+
 struct OptimizeOptions {
   double time_budget_s = 1;  // wall clock of the whole stage (> 0)
   int max_iterations = 200;  // trial steps
@@ -118,6 +127,10 @@ struct OptimizeOptions {
   // less than this share
   double min_relative_improvement = 1e-4;
   int patience = 3;
+  // called at every trial step when set (diagnostics, tests): the step runs
+  // along the null space of the end-point Jacobian, so the end point moves
+  // only to second order in its length
+  std::function<void(const OptimizeTrial&)> trial_callback;
 
   // true when every field is in range; otherwise false, with "key: expected
   // X, got Y" in *error when not null (pathwarp/planner/is_valid.h).

@@ -37,6 +37,7 @@ struct IterationRecord {
   bool damped = false;            // the step used the damped fallback
   double max_hard_violation = 0;  // max_violation over the hard (collision) rows only
   double max_hard_value = 0;      // max of c over the hard rows (-inf without)
+  int trials = 0;                 // residuals the line search evaluated for the step (0 at 0)
 };
 
 struct SolverSummary {

@@ -22,6 +22,12 @@ struct MjDataDeleter {
 using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
 using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 
+// A warning handler for ScopedMujocoWarningHandler: "MuJoCo warning: ..." on
+// stderr, one message at a time from any thread. (MuJoCo's default prints to
+// stdout and appends to MUJOCO_LOG.TXT in the working directory; the replay
+// counts warnings per mjData and reports them itself.)
+void MujocoWarningToStderr(const char* message);
+
 // Installs `handler` as MuJoCo's process-wide warning hook
 // (mju_user_warning) for the object's lifetime and restores the hook it
 // found on destruction. Scopes nest (innermost wins); make and destroy them
