@@ -14,7 +14,7 @@ constexpr double kDeg = kDegPerRad;
 }  // namespace
 
 JointLimitMonitor::JointLimitMonitor(const ReplayContext& context, const Eigen::MatrixXd& steer_ref)
-    : c_(context), steer_ref_(steer_ref), max_commanded_(context.map->num_wheels(), 0) {
+    : c_(context), steer_ref_(&steer_ref), max_commanded_(context.map->num_wheels(), 0) {
   const ReplayIds& ids = *c_.ids;
   f_.steer_range_deg = ids.steer_range[ids.front_left] * kDeg;
   if (!ids.hitch_range.empty() && ids.hitch_range[0] > 0) {
@@ -64,7 +64,7 @@ void JointLimitMonitor::RangeCheck(const char* name, bool tractor, ReplayReport*
   double worst_excess = -1e9, worst_angle = 0;
   for (int i = 0; i < c_.map->num_wheels(); ++i) {
     if (ids.steer_actuator[i] < 0 || (c_.map->wheels()[i].body == 0) != tractor) continue;
-    const double planned = steer_ref_.row(i).cwiseAbs().maxCoeff();
+    const double planned = steer_ref_->row(i).cwiseAbs().maxCoeff();
     const double excess = planned - ids.steer_range[i];
     if (excess > worst_excess) {
       worst_excess = excess;

@@ -31,7 +31,7 @@ bool LqrWeights::IsValid(std::string* error) const {
 TrackingController::TrackingController(const TractorTrailerModel& model,
                                        const ReferenceTrajectory& ref, int steps_per_control,
                                        const LqrWeights& weights)
-    : model_(model), ref_(ref), steps_per_control_(steps_per_control) {
+    : model_(&model), ref_(&ref), steps_per_control_(steps_per_control) {
   std::string error;
   if (!weights.IsValid(&error)) throw std::invalid_argument("LqrWeights: " + error);
   if (steps_per_control < 1) {
@@ -79,10 +79,10 @@ TrackingController::TrackingController(const TractorTrailerModel& model,
 }
 
 void TrackingController::Error(int k, const Eigen::VectorXd& x, Eigen::VectorXd* e) const {
-  k = std::clamp(k, 0, ref_.num_steps());
-  *e = x - ref_.states.col(k);
+  k = std::clamp(k, 0, ref_->num_steps());
+  *e = x - ref_->states.col(k);
   for (int i = 0; i < e->size(); ++i) {
-    if (model_.IsPeriodic(i)) (*e)[i] = WrapAngle((*e)[i]);
+    if (model_->IsPeriodic(i)) (*e)[i] = WrapAngle((*e)[i]);
   }
 }
 

@@ -26,7 +26,7 @@ class JointLimitMonitor : public ReplayMonitor {
   void RangeCheck(const char* name, bool tractor, ReplayReport* report);
 
   ReplayContext c_;
-  const Eigen::MatrixXd& steer_ref_;
+  const Eigen::MatrixXd* steer_ref_;
   LimitFigures f_;
   std::vector<double> max_commanded_;  // per wheel, rad
 };

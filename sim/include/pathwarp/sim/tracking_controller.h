@@ -37,7 +37,7 @@ class TrackingController {
   TrackingController(const TractorTrailerModel& model, const ReferenceTrajectory& ref,
                      int steps_per_control, const LqrWeights& weights = {});
 
-  const ReferenceTrajectory& reference() const { return ref_; }
+  const ReferenceTrajectory& reference() const { return *ref_; }
   int steps_per_control() const { return steps_per_control_; }
   int num_control_steps() const { return static_cast<int>(gains_.size()); }
   // m x n gain of control step j (applied from reference step j * steps_per_control)
@@ -51,8 +51,8 @@ class TrackingController {
   void Feedback(int k, const Eigen::VectorXd& x, Eigen::VectorXd* e, Eigen::VectorXd* du) const;
 
  private:
-  const TractorTrailerModel& model_;
-  const ReferenceTrajectory& ref_;
+  const TractorTrailerModel* model_;
+  const ReferenceTrajectory* ref_;
   int steps_per_control_;
   std::vector<Eigen::MatrixXd> gains_;
 };
