@@ -142,6 +142,24 @@ TEST(TrackingController, GainShapesFollowTheControlPeriod) {
 
 // ---------------------------------------------------------------- stability
 
+// tt-dock-collision planned, and the reference the replay builds from the
+// plan (SI units, the scenario's 2 ms step)
+struct Docking {
+  Docking()
+      : plan(PlanScenarioFile(
+            std::string(PATHWARP_SOURCE_DIR) + "/scenarios/tt-dock-collision.yaml", &scenario)),
+        layout(MakeVehicleLayout(scenario)),
+        map(layout),
+        ref(MakeReferenceTrajectory(map, StateToSi(scenario.start, layout.meters_per_unit),
+                                    CoefficientsToSi(plan.coefficients, layout.meters_per_unit),
+                                    scenario.simulation.max_speed, scenario.simulation.timestep)) {}
+  Scenario scenario;  // first: planning fills it
+  Plan plan;
+  VehicleLayout layout;
+  WheelCommandMap map;
+  ReferenceTrajectory ref;
+};
+
 // Along the planned docking (tt-dock-collision, with the reference the replay
 // builds) the feedback shrinks the error dynamics. The gains are time varying,
 // so the test looks at the state transition over 1 s windows,
@@ -156,17 +174,11 @@ TEST(TrackingController, GainShapesFollowTheControlPeriod) {
 // The frozen-time radius of one step (A = 0 and a rank-2 B at rest) is no
 // criterion for a time-varying loop: it is printed, not asserted.
 TEST(TrackingController, ClosedLoopShrinksTheErrorsAlongTheDocking) {
-  Scenario s;
-  const Plan plan =
-      PlanScenarioFile(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/tt-dock-collision.yaml", &s);
-  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
-  const VehicleLayout layout = MakeVehicleLayout(s);
-  const WheelCommandMap map(layout);
-  const double mpu = layout.meters_per_unit;
-  const double dt = s.simulation.timestep;
-  const ReferenceTrajectory ref =
-      MakeReferenceTrajectory(map, StateToSi(s.start, mpu),
-                              CoefficientsToSi(plan.coefficients, mpu), s.simulation.max_speed, dt);
+  const Docking d;
+  ASSERT_EQ(d.plan.summary.status, SolverStatus::kConverged) << d.plan.summary.message;
+  const WheelCommandMap& map = d.map;
+  const ReferenceTrajectory& ref = d.ref;
+  const double dt = d.scenario.simulation.timestep;
   const int spc = 5;  // the replay's 10 ms control period at a 2 ms step
   const TrackingController lqr(map.model(), ref, spc);
   const int n = map.model().num_states();
@@ -230,17 +242,11 @@ TEST(TrackingController, ClosedLoopShrinksTheErrorsAlongTheDocking) {
 // norm while its cost to go falls. Gains that are not the Riccati gains (too
 // weak or too strong) break the inequality.
 TEST(TrackingController, CostToGoContractsAlongTheDocking) {
-  Scenario s;
-  const Plan plan =
-      PlanScenarioFile(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/tt-dock-collision.yaml", &s);
-  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
-  const VehicleLayout layout = MakeVehicleLayout(s);
-  const WheelCommandMap map(layout);
-  const double mpu = layout.meters_per_unit;
-  const double dt = s.simulation.timestep;
-  const ReferenceTrajectory ref =
-      MakeReferenceTrajectory(map, StateToSi(s.start, mpu),
-                              CoefficientsToSi(plan.coefficients, mpu), s.simulation.max_speed, dt);
+  const Docking d;
+  ASSERT_EQ(d.plan.summary.status, SolverStatus::kConverged) << d.plan.summary.message;
+  const WheelCommandMap& map = d.map;
+  const ReferenceTrajectory& ref = d.ref;
+  const double dt = d.scenario.simulation.timestep;
   const int spc = 5;  // the replay's 10 ms control period at a 2 ms step
   const LqrWeights weights;
   const TrackingController lqr(map.model(), ref, spc, weights);
