@@ -152,13 +152,17 @@ void ExpectOptimizedAndFeasible(const Scenario& s, std::vector<OptimizeTrial>* t
   w.cusps = 0.2;
   w.steering_effort = 0.05;
   OptimizeOptions o;
-  o.time_budget_s = 20;  // a test: the iteration limit ends it, never the clock
+  // a test: the iteration limit or the cost ends it, never the clock (the
+  // sanitizer build runs about 50x slower; a 20 s budget once cut the
+  // descent to its first, longest trial steps there)
+  o.time_budget_s = kTestTimeLimitS;
   o.max_iterations = 40;
   // long first steps, so that many trial steps leave the feasible set
   o.initial_step = 4;
   if (trials) o.trial_callback = [trials](const OptimizeTrial& t) { trials->push_back(t); };
   const OptimizeSummary r = OptimizePath(refiner, w, &lambda, o);
   EXPECT_TRUE(r.ran);
+  EXPECT_NE(r.message, "time budget reached");
   EXPECT_GT(r.accepted, 0) << r.message;
   EXPECT_LT(r.accepted, r.iterations);  // some steps were rejected
   EXPECT_LT(r.after.cost, r.before.cost);
