@@ -4,7 +4,9 @@
 # tools/sanitize.sh (build-sanitize/, which must be built). New inputs go to
 # build-sanitize/fuzz/<target>/corpus, crashes to build-sanitize/fuzz/<target>/,
 # the log to build-sanitize/fuzz/<target>/long.log; the figures are printed.
+# FUZZ_RUNS=N also stops each target after N executions (libFuzzer -runs).
 #   tools/fuzz_long.sh 420 [scenario plan_json baseline_json mesh_ply mesh_stl mesh_obj]
+#   FUZZ_RUNS=10200000 tools/fuzz_long.sh 9000 scenario
 set -u
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 secs="${1:?usage: tools/fuzz_long.sh SECONDS [TARGET...]}"
@@ -20,6 +22,7 @@ for t in "$@"; do
   extra=()
   # as tests/fuzz/CMakeLists.txt: assimp's STL reader leaks (suppressed)
   [ "$t" = mesh_stl ] && extra=(-detect_leaks=0)
+  [ -n "${FUZZ_RUNS:-}" ] && extra+=(-runs="$FUZZ_RUNS")
   echo "== fuzz_$t from $(date -u +%H:%M:%S) UTC"
   nice -n 10 "$top/build-sanitize/bin/fuzz_$t" -max_total_time="$secs" -timeout=20 \
     -rss_limit_mb=2560 -max_len=4096 -print_final_stats=1 -artifact_prefix="$work/" \

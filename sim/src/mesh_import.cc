@@ -17,6 +17,7 @@
 #include <string>
 #include <utility>
 
+#include "obj_reader.h"
 #include "ply_reader.h"
 
 // Debian's assimp 5.2 is built with ASSIMP_BUILD_DEBUG: a failed internal
@@ -86,14 +87,20 @@ bool IsClosed(const TriangleMesh::Part& part) {
 
 class Collector {
  public:
-  Collector(const aiScene* scene, const Eigen::Matrix4d& T_root) : scene_(scene), T_root_(T_root) {}
+  explicit Collector(const Eigen::Matrix4d& T_root) : T_root_(T_root) {}
 
-  void Visit(const aiNode* node, const Eigen::Matrix4d& T_parent) {
+  // the meshes of assimp's node tree
+  void Visit(const aiScene* scene, const aiNode* node, const Eigen::Matrix4d& T_parent) {
     const Eigen::Matrix4d T = T_parent * ToEigen(node->mTransformation);
     for (unsigned i = 0; i < node->mNumMeshes; ++i) {
-      AddMesh(scene_->mMeshes[node->mMeshes[i]], T_root_ * T, node->mName.C_Str());
+      AddMesh(scene->mMeshes[node->mMeshes[i]], T_root_ * T, node->mName.C_Str());
     }
-    for (unsigned i = 0; i < node->mNumChildren; ++i) Visit(node->mChildren[i], T);
+    for (unsigned i = 0; i < node->mNumChildren; ++i) Visit(scene, node->mChildren[i], T);
+  }
+
+  // the parts of an OBJ file (obj_reader.h)
+  void Add(const std::vector<ObjPart>& parts) {
+    for (const ObjPart& p : parts) AddPart(p.name, p.vertices, p.triangles, T_root_);
   }
 
   TriangleMesh mesh;
@@ -102,16 +109,33 @@ class Collector {
 
  private:
   void AddMesh(const aiMesh* m, const Eigen::Matrix4d& T, const std::string& name) {
+    std::vector<Eigen::Vector3d> points(m->mNumVertices);
+    for (unsigned v = 0; v < m->mNumVertices; ++v) {
+      points[v] = Eigen::Vector3d(m->mVertices[v].x, m->mVertices[v].y, m->mVertices[v].z);
+    }
+    std::vector<std::array<int, 3>> triangles;
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines
+      triangles.push_back({static_cast<int>(face.mIndices[0]), static_cast<int>(face.mIndices[1]),
+                           static_cast<int>(face.mIndices[2])});
+    }
+    AddPart(name, points, triangles, T);
+  }
+
+  // one part: `points` mapped by T and welded, the triangles' winding kept
+  // outward under a mirroring T
+  void AddPart(const std::string& name, const std::vector<Eigen::Vector3d>& points,
+               const std::vector<std::array<int, 3>>& triangles, const Eigen::Matrix4d& T) {
     const Eigen::Matrix3d A = T.topLeftCorner<3, 3>();
     const Eigen::Vector3d b = T.topRightCorner<3, 1>();
-    const bool mirrored = A.determinant() < 0;  // keep outward windings outward
+    const bool mirrored = A.determinant() < 0;
     TriangleMesh::Part part;
     part.name = name;
     std::map<Eigen::Vector3d, int, PositionLess> index;
-    std::vector<int> welded(m->mNumVertices);
-    for (unsigned v = 0; v < m->mNumVertices; ++v) {
-      const aiVector3D& p = m->mVertices[v];
-      const Eigen::Vector3d x = A * Eigen::Vector3d(p.x, p.y, p.z) + b;
+    std::vector<int> welded(points.size());
+    for (size_t v = 0; v < points.size(); ++v) {
+      const Eigen::Vector3d x = A * points[v] + b;
       const auto [it, inserted] = index.try_emplace(x, static_cast<int>(part.vertices.size()));
       if (inserted) part.vertices.push_back(x);
       welded[v] = it->second;
@@ -119,17 +143,13 @@ class Collector {
     for (const Eigen::Vector3d& x : part.vertices) {
       max_abs_coord = std::max(max_abs_coord, x.cwiseAbs().maxCoeff());
     }
-    std::vector<std::array<int, 3>> triangles;
-    for (unsigned f = 0; f < m->mNumFaces; ++f) {
-      const aiFace& face = m->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines
+    part.triangles.reserve(triangles.size());
+    for (const std::array<int, 3>& t : triangles) {
       ++raw_triangles;
-      std::array<int, 3> t = {welded[face.mIndices[0]], welded[face.mIndices[1]],
-                              welded[face.mIndices[2]]};
-      if (mirrored) std::swap(t[1], t[2]);
-      triangles.push_back(t);
+      std::array<int, 3> w = {welded[t[0]], welded[t[1]], welded[t[2]]};
+      if (mirrored) std::swap(w[1], w[2]);
+      part.triangles.push_back(w);
     }
-    part.triangles = std::move(triangles);
     parts_raw_.push_back(std::move(part));
   }
 
@@ -153,7 +173,6 @@ class Collector {
   }
 
  private:
-  const aiScene* scene_;
   Eigen::Matrix4d T_root_;
   std::vector<TriangleMesh::Part> parts_raw_;
 };
@@ -287,13 +306,26 @@ const aiScene* ReadScene(const std::string& path, std::uintmax_t bytes,
   return scene;
 }
 
-// the scene's triangles, scaled and rotated to z up, within the limits
-TriangleMesh CollectMesh(const std::string& path, const aiScene* scene,
-                         const MeshImportOptions& options) {
-  Eigen::Matrix4d T_root = Eigen::Matrix4d::Identity();
-  T_root.topLeftCorner<3, 3>() = options.scale * UpRotation(options.up);
-  Collector collector(scene, T_root);
-  collector.Visit(scene->mRootNode, Eigen::Matrix4d::Identity());
+// the file's triangles, scaled and rotated to z up: .obj files through
+// obj_reader.h, the other formats through assimp
+void CollectTriangles(const std::string& path, std::uintmax_t bytes,
+                      const MeshImportOptions& options, Collector* collector) {
+  if (LowerExtension(path) == ".obj") {
+    try {
+      collector->Add(ReadObj(ReadBytes(path, static_cast<size_t>(bytes)), options));
+    } catch (const MeshError& e) {
+      throw PathError(path, e.what());
+    }
+    return;
+  }
+  Assimp::Importer importer;
+  const aiScene* scene = ReadScene(path, bytes, options, &importer);
+  collector->Visit(scene, scene->mRootNode, Eigen::Matrix4d::Identity());
+}
+
+// the collected triangles, within the limits
+TriangleMesh FinishMesh(const std::string& path, const MeshImportOptions& options,
+                        Collector&& collector) {
   if (collector.raw_triangles == 0) throw PathError(path, "no triangles (empty geometry)");
   if (collector.raw_triangles > options.max_triangles) {
     throw PathError(path, std::to_string(collector.raw_triangles) +
@@ -328,9 +360,11 @@ bool IsMeshUpAxis(const std::string& up) {
 TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options) {
   CheckImportOptions(path, options);
   const std::uintmax_t bytes = CheckMeshFile(path, options);
-  Assimp::Importer importer;
-  const aiScene* scene = ReadScene(path, bytes, options, &importer);
-  return CollectMesh(path, scene, options);
+  Eigen::Matrix4d T_root = Eigen::Matrix4d::Identity();
+  T_root.topLeftCorner<3, 3>() = options.scale * UpRotation(options.up);
+  Collector collector(T_root);
+  CollectTriangles(path, bytes, options, &collector);
+  return FinishMesh(path, options, std::move(collector));
 }
 
 }  // namespace pathwarp

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "mesh_text.h"
 #include "pathwarp/planner/format_number.h"
 
 namespace pathwarp {
@@ -70,26 +71,6 @@ struct Header {
   std::vector<Element> elements;
   size_t body = 0;  // offset of the first byte after the end_header line
 };
-
-std::vector<std::string_view> Words(std::string_view line) {
-  std::vector<std::string_view> words;
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    const size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    if (i > start) words.push_back(line.substr(start, i - start));
-  }
-  return words;
-}
-
-std::string Quote(std::string_view text) {
-  std::string out = "\"";
-  for (const char c : text.substr(0, 40)) {
-    out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-  }
-  return out + (text.size() > 40 ? "...\"" : "\"");
-}
 
 // an integer value of a PLY integer type (|value| < 2^32), in full
 std::string Integer(double value) { return std::to_string(static_cast<int64_t>(value)); }

@@ -8,6 +8,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -431,6 +434,155 @@ TEST(MeshImportTest, BinaryStlCountMustMatchTheSize) {
               std::string::npos)
         << e.what();
   }
+}
+
+// OBJ files are read by our own reader (sim/src/obj_reader.h), not by assimp
+// (which fills a 16 MiB buffer per file). The same file under an extension
+// assimp does not know is read by assimp's OBJ reader, which finds the format
+// by its content: both must give the same parts, vertices and surface.
+double PartArea(const TriangleMesh::Part& part) {
+  double a = 0;
+  for (const auto& t : part.triangles) {
+    a += (part.vertices[t[1]] - part.vertices[t[0]])
+             .cross(part.vertices[t[2]] - part.vertices[t[0]])
+             .norm() /
+         2;
+  }
+  return a;
+}
+
+// the part's vertices, sorted
+std::vector<std::array<double, 3>> SortedVertices(const TriangleMesh::Part& part) {
+  std::vector<std::array<double, 3>> v;
+  for (const Eigen::Vector3d& x : part.vertices) v.push_back({x.x(), x.y(), x.z()});
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+void ExpectSameAsAssimp(const std::string& text, const std::string& name) {
+  TempDir dir;
+  const TriangleMesh ours = ImportMesh(dir.Write(name + ".obj", text));
+  const TriangleMesh theirs = ImportMesh(dir.Write(name + ".dat", text));
+  ASSERT_EQ(ours.parts.size(), theirs.parts.size()) << name;
+  EXPECT_EQ(ours.num_triangles(), theirs.num_triangles()) << name;
+  for (size_t i = 0; i < ours.parts.size(); ++i) {
+    const TriangleMesh::Part &a = ours.parts[i], &b = theirs.parts[i];
+    EXPECT_EQ(a.name, b.name) << name << " part " << i;
+    EXPECT_EQ(SortedVertices(a), SortedVertices(b)) << name << " part " << i;
+    EXPECT_NEAR(PartArea(a), PartArea(b), 1e-9 * std::max(1.0, PartArea(b))) << name << " " << i;
+    EXPECT_EQ(a.closed, b.closed) << name << " part " << i;
+  }
+}
+
+TEST(MeshImportTest, ObjReaderMatchesAssimp) {
+  // objects, groups (a name of two words, an empty one) and materials: one
+  // part per object or group and material; faces before any object go to
+  // assimp's "defaultobject"; texture and normal indices, negative indices
+  const std::string parts =
+      "# parts\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\no first\nf 1 2 3\ng two words\n"
+      "f 1 3 4\no second\nusemtl red\nf -4 -3 -2\nusemtl blue\nvt 0 0\nvt 1 0\nvn 0 0 1\n"
+      "f 1/1/1 3//1 4/2\ng\ns 1\nf 4 3 1\n";
+  ExpectSameAsAssimp(parts, "parts");
+  // a concave pentagon, a quad off the xy plane; points and lines are
+  // dropped; vertices after the face that uses them
+  const std::string polygons =
+      "v 0 0 0\nv 2 0 0\nv 2 2 0\nv 1 0.5 0\nv 0 2 0\nf 1 2 3 4 5\n"
+      "f 6 7 8 9\nl 1 2\np 3\nv 0 0 1\nv 0 3 1\nv 0 3 2\nv 0 0 2\n";
+  ExpectSameAsAssimp(polygons, "polygons");
+  // the shipped dock and the fuzzer's seeds
+  for (const std::string file :
+       {"/models/dock.obj", "/tests/fuzz/corpus/mesh_obj/box.obj",
+        "/tests/fuzz/corpus/mesh_obj/dock.obj", "/tests/fuzz/corpus/mesh_obj/tet.obj",
+        "/tests/fuzz/corpus/mesh_obj/wall.obj"}) {
+    std::ifstream in(std::string(PATHWARP_SOURCE_DIR) + file, std::ios::binary);
+    ASSERT_TRUE(in) << file;
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ExpectSameAsAssimp(text, std::filesystem::path(file).stem().string());
+  }
+}
+
+// a polygon is triangulated within its outline: the triangles' areas add up
+// to the polygon's, and every triangle keeps the polygon's winding
+TEST(MeshImportTest, ObjPolygonsAreTriangulatedInside) {
+  TempDir dir;
+  // a comb of 4 teeth, 0.5 wide, 2 deep, on a 4 x 1 base, clockwise seen from
+  // +z (its normal points to -z)
+  const std::vector<Eigen::Vector2d> comb = {
+      {0, 0}, {0, 3}, {0.5, 3}, {0.5, 1}, {1, 1}, {1, 3}, {1.5, 3}, {1.5, 1},
+      {2, 1}, {2, 3}, {2.5, 3}, {2.5, 1}, {3, 1}, {3, 3}, {3.5, 3}, {3.5, 0}};
+  std::string text;
+  for (const Eigen::Vector2d& p : comb) {
+    text += "v " + std::to_string(p.x()) + " " + std::to_string(p.y()) + " 0\n";
+  }
+  text += "f";
+  for (size_t i = 0; i < comb.size(); ++i) text += " " + std::to_string(i + 1);
+  text += "\n";
+  const TriangleMesh mesh = ImportMesh(dir.Write("comb.obj", text));
+  ASSERT_EQ(mesh.parts.size(), 1u);
+  const TriangleMesh::Part& part = mesh.parts[0];
+  EXPECT_EQ(part.triangles.size(), comb.size() - 2);
+  double area = 0;
+  for (const auto& t : part.triangles) {
+    const Eigen::Vector3d n = (part.vertices[t[1]] - part.vertices[t[0]])
+                                  .cross(part.vertices[t[2]] - part.vertices[t[0]]);
+    EXPECT_LT(n.z(), 0);  // clockwise, as the file's polygon
+    area += n.norm() / 2;
+  }
+  EXPECT_NEAR(area, 3.5 * 1 + 4 * 0.5 * 2, 1e-12);  // base + teeth: no triangle outside
+
+  // an L in the xz plane, where assimp 5.2's triangulation spans the notch
+  // (its triangles add up to 4)
+  const TriangleMesh ell = ImportMesh(dir.Write(
+      "ell.obj", "v 3 0 0\nv 3 0 2\nv 4 0 2\nv 4 0 1\nv 5 0 1\nv 5 0 0\nf 1 2 3 4 5 6\n"));
+  ASSERT_EQ(ell.parts.size(), 1u);
+  EXPECT_EQ(ell.parts[0].triangles.size(), 4u);
+  EXPECT_NEAR(PartArea(ell.parts[0]), 2 * 1 + 1 * 1, 1e-12);
+}
+
+TEST(MeshImportTest, ObjInputIsChecked) {
+  TempDir dir;
+  const auto expect_error = [&dir](const std::string& text, const std::string& problem,
+                                   const MeshImportOptions& options = {}) {
+    const std::string path = dir.Write("bad.obj", text);
+    try {
+      ImportMesh(path, options);
+      ADD_FAILURE() << "no error for " << text.substr(0, 200);
+    } catch (const MeshError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(path + ": ", 0), 0u) << what;
+      EXPECT_NE(what.find(problem), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << "one line: " << what;
+    }
+  };
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  EXPECT_EQ(ImportMesh(dir.Write("fine.obj", tri + "f 1 2 3\n")).num_triangles(), 1);
+  expect_error(tri + "f 1 2 x\n",
+               "OBJ line 4: expected a vertex index (1, 2, ... or -1, -2, "
+               "...), got \"x\"");
+  expect_error(tri + "f 0 1 2\n", "OBJ line 4: expected a vertex index");
+  expect_error(tri + "f 1 2 4\nv 1 1 0\nf 1 2 5\n",
+               "OBJ line 6: vertex index 5 out of range (4 vertices)");
+  expect_error(tri + "f -1 -2 -4\n",
+               "OBJ line 4: vertex index -4 out of range (3 vertices so far)");
+  expect_error(tri + "f 1 2 99999999999\n", "OBJ line 4: vertex index 99999999999 out of range");
+  expect_error("v 0 0\n", "OBJ line 1: expected \"v X Y Z\" with up to 4 more values, got 2");
+  expect_error("v 0 0 zero\n", "OBJ line 1: expected a number, got \"zero\"");
+  expect_error("v 0 0 1e39\n", "OBJ line 1: \"1e39\", not a finite float");
+  expect_error("v 0 0 nan\n", "OBJ line 1: \"nan\", not a finite float");
+  expect_error("v 0 0 0 1 inf\n", "OBJ line 1: \"inf\", not a finite float");
+  expect_error(tri + "l 1 2\np 3\n", "contains no faces");
+  std::string big_face = "f";
+  for (int i = 0; i < 1025; ++i) big_face += " 1";
+  expect_error(tri + big_face + "\n",
+               "OBJ line 4: a face of 1025 vertices, more than the limit "
+               "of 1024");
+  // the triangle limit gives the file's whole count; the vertex limit is 3 x it
+  MeshImportOptions small;
+  small.max_triangles = 2;
+  expect_error(tri + "f 1 2 3\nf 1 2 3 1\nf 3 2 1\n", "4 triangles, more than the limit of 2",
+               small);
+  expect_error(tri + tri + "v 0 0 1\n",
+               "OBJ line 7: more than 6 vertices, the limit (3 x the triangle limit of 2)", small);
 }
 
 }  // namespace
