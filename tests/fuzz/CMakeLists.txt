@@ -41,7 +41,8 @@ endfunction()
 
 # runs: inputs per target, about 25 s each with the whole suite running
 # beside it on 2 cores (10 s measured: scenario 20 000, plan_json 50 000,
-# baseline_json 59 000, mesh_obj 650, mesh_stl 28 000, mesh_ply 38 000)
+# baseline_json 59 000, mesh_stl 28 000, mesh_ply 38 000; mesh_obj 25 000 since our
+# OBJ reader, 650 through assimp's)
 pathwarp_add_fuzzer(fuzz_scenario fuzz_scenario.cc pathwarp::tools scenario 50000)
 pathwarp_add_fuzzer(fuzz_plan_json fuzz_plan_json.cc pathwarp::tools plan_json 120000)
 pathwarp_add_fuzzer(fuzz_baseline_json fuzz_baseline_json.cc pathwarp::tools baseline_json 140000)
@@ -56,7 +57,7 @@ if(PATHWARP_BUILD_SIM)
       set(flags -detect_leaks=0)
       set(runs 70000)
     elseif(format STREQUAL "obj")
-      set(runs 1600)
+      set(runs 50000)
     endif()
     pathwarp_add_fuzzer(fuzz_mesh_${format} fuzz_mesh.cc pathwarp::sim mesh_${format} ${runs}
                         ${flags})

@@ -1,7 +1,7 @@
-// Fuzz target: mesh import through assimp and the footprint (rasterization,
-// tracing, simplification). PATHWARP_FUZZ_MESH_EXTENSION (".obj", ".stl",
-// ".ply") selects assimp's importer. Any input either imports or is rejected
-// with MeshError.
+// Fuzz target: mesh import and the footprint (rasterization, tracing,
+// simplification). PATHWARP_FUZZ_MESH_EXTENSION selects the reader: ".obj"
+// our OBJ reader, ".ply" our PLY reader then assimp, ".stl" assimp. Any input
+// either imports or is rejected with MeshError.
 #include <cstddef>
 #include <cstdint>
 #include <string>
