@@ -7,6 +7,17 @@
 //   length     the tractor's rear-axle path length of both plans, measured
 //              here on 1001 RK4 points (not the optimizer's own sum), and the
 //              global search's path length when the search ran
+//   bound      a lower bound on the length of any plan the optimizer may
+//              reach: the tractor alone is a car, so no path of its rear axle
+//              from the start pose to the goal pose whose steering stays
+//              within phi is shorter than the Reeds-Shepp distance at the
+//              turning radius L / tan(phi) (obstacles and trailers only add
+//              constraints). phi: the steering limit (limits.steering; else
+//              the optimizer's envelope, the larger of the physical range and
+//              the feasibility-only plan's peak), and at least both plans'
+//              measured peaks, so that the bound holds for both. "room" is
+//              1 - bound / length before: the most any such plan could
+//              shorten the feasibility-only one
 //   duration   the optimized plan at the scenario's simulation.max_speed,
 //              with one constant scale (peak driven-wheel speed at
 //              max_speed) and with the time-optimal schedule under the same
@@ -36,6 +47,7 @@
 #include "pathwarp/planner/dense_check.h"
 #include "pathwarp/planner/path_integrator.h"
 #include "pathwarp/planner/plan_scenario.h"
+#include "pathwarp/planner/reeds_shepp.h"
 #include "pathwarp/planner/vehicle_model.h"
 #include "pathwarp/sim/mjcf_builder.h"
 #include "pathwarp/sim/reference_trajectory.h"
@@ -52,6 +64,7 @@ struct Row {
   std::string name;
   std::string verdict;  // "solved", the solver status, "dense" (a plan failed the dense check)
   double length_before = 0, length_after = 0, search_length = NAN;
+  double bound = NAN;  // Reeds-Shepp lower bound on the length (see the top)
   double cusps_before = 0, cusps_after = 0;
   double constant_s = 0, schedule_s = 0, feasible_constant_s = 0;
   double optimize_ms = 0;
@@ -81,16 +94,32 @@ Eigen::VectorXd Stacked(const Eigen::MatrixXd& coefficients) {
   return lambda;
 }
 
-// the tractor's rear-axle path length on 1001 points
-double Length(const Scenario& s, const Eigen::MatrixXd& coefficients) {
+struct Trace {
+  double length = 0;         // the tractor's rear-axle path
+  double peak_steering = 0;  // max |steering angle|, radians
+};
+
+// the plan measured on 1001 points
+Trace TracePlan(const Scenario& s, const Eigen::MatrixXd& coefficients) {
   const TractorTrailerModel model(s.vehicle);
   const PathIntegrator integ(model, static_cast<int>(coefficients.cols() - 1) / 2, 1001, 1);
   PathData d = integ.CreateData(false);
   integ.Integrate(s.start, Stacked(coefficients), &d);
-  double length = 0;
-  for (int j = 1; j < d.states.cols(); ++j)
-    length += (d.states.block<2, 1>(0, j) - d.states.block<2, 1>(0, j - 1)).norm();
-  return length;
+  Trace t;
+  for (int j = 0; j < d.states.cols(); ++j) {
+    if (j > 0) t.length += (d.states.block<2, 1>(0, j) - d.states.block<2, 1>(0, j - 1)).norm();
+    t.peak_steering =
+        std::max(t.peak_steering, std::abs(d.states(TractorTrailerModel::kSteering, j)));
+  }
+  return t;
+}
+
+// the Reeds-Shepp lower bound of the top, for steering within `phi`
+double LengthBound(const Scenario& s, double phi) {
+  const double radius = s.vehicle.tractor.wheelbase / std::tan(std::min(phi, 1.5));
+  const int h = TractorTrailerModel::kHeading;
+  return ReedsSheppDistance({s.start[0], s.start[1], s.start[h]}, {s.goal[0], s.goal[1], s.goal[h]},
+                            radius);
 }
 
 bool DenseFeasible(const Scenario& s, const Eigen::MatrixXd& coefficients) {
@@ -122,8 +151,14 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay) {
   row.cusps_before = plan.optimization.before.cusps;
   row.cusps_after = plan.optimization.after.cusps;
   if (plan.search.ran && plan.search.found) row.search_length = plan.search.length;
-  row.length_before = Length(s, plan.feasible_coefficients);
-  row.length_after = Length(s, plan.coefficients);
+  const Trace before = TracePlan(s, plan.feasible_coefficients);
+  const Trace after = TracePlan(s, plan.coefficients);
+  row.length_before = before.length;
+  row.length_after = after.length;
+  double phi = s.limits.steering ? *s.limits.steering
+                                 : std::max(s.vehicle.tractor.max_steering, before.peak_steering);
+  phi = std::max({phi, before.peak_steering, after.peak_steering});
+  row.bound = LengthBound(s, phi);
   const bool feasible =
       DenseFeasible(s, plan.feasible_coefficients) && DenseFeasible(s, plan.coefficients);
   row.verdict = feasible ? "solved" : "dense";
@@ -161,12 +196,12 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay) {
 std::string Table(const std::string& title, const std::vector<Row>& rows, bool replay) {
   std::ostringstream o;
   o << "### " << title << "\n\n";
-  o << "| problem | verdict | search length | length before | after | change | cusps before | "
-       "after | steps | optimize ms | stopped | constant s | schedule s | change |"
+  o << "| problem | verdict | search length | length before | after | change | bound | room | "
+       "cusps before | after | steps | optimize ms | stopped | constant s | schedule s | change |"
     << (replay ? " replay |" : "") << "\n";
-  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|" << (replay ? "---|" : "")
+  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|" << (replay ? "---|" : "")
     << "\n";
-  std::vector<double> length_change, duration_change, before, after, constant, schedule;
+  std::vector<double> length_change, duration_change, before, after, constant, schedule, room, gap;
   int solved = 0;
   for (const Row& r : rows) {
     const bool ok = r.verdict == "solved";
@@ -176,13 +211,16 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
       const double dc = r.schedule_s / r.constant_s - 1;
       o << " | " << Fmt(r.search_length, "%.4g") << " | " << Fmt(r.length_before, "%.4g") << " | "
         << Fmt(r.length_after, "%.4g") << " | " << Fmt(100 * lc, "%+.1f %%") << " | "
-        << Fmt(r.cusps_before, "%.2f") << " | " << Fmt(r.cusps_after, "%.2f") << " | " << r.accepted
-        << " | " << Fmt(r.optimize_ms, "%.0f") << " | " << r.stop << " | "
+        << Fmt(r.bound, "%.4g") << " | " << Fmt(100 * (1 - r.bound / r.length_before), "%.1f %%")
+        << " | " << Fmt(r.cusps_before, "%.2f") << " | " << Fmt(r.cusps_after, "%.2f") << " | "
+        << r.accepted << " | " << Fmt(r.optimize_ms, "%.0f") << " | " << r.stop << " | "
         << Fmt(r.constant_s, "%.2f") << " | " << Fmt(r.schedule_s, "%.2f") << " | "
         << Fmt(100 * dc, "%+.1f %%");
       if (ok) {
         ++solved;
         length_change.push_back(lc);
+        room.push_back(1 - r.bound / r.length_before);
+        gap.push_back(r.length_after / r.bound - 1);
         duration_change.push_back(dc);
         before.push_back(r.length_before);
         after.push_back(r.length_after);
@@ -190,7 +228,7 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
         schedule.push_back(r.schedule_s);
       }
     } else {
-      o << " | | | | | | | | | | | | |";
+      o << " | | | | | | | | | | | | | | |";
     }
     if (replay) o << " | " << r.replay;
     o << " |\n";
@@ -200,7 +238,10 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
     << " converged with both plans passing the dense check. Medians over them: path length "
     << Fmt(Median(before), "%.4g") << " -> " << Fmt(Median(after), "%.4g")
     << " (median change per problem " << Fmt(100 * Median(length_change), "%+.1f %%")
-    << "); duration constant scale " << Fmt(Median(constant), "%.2f") << " s -> schedule "
+    << "); the Reeds-Shepp bound leaves room for at most " << Fmt(100 * Median(room), "%.1f %%")
+    << " shorter (median per problem; the optimized plans "
+    << "are a median " << Fmt(100 * Median(gap), "%.1f %%")
+    << " above it); duration constant scale " << Fmt(Median(constant), "%.2f") << " s -> schedule "
     << Fmt(Median(schedule), "%.2f") << " s (median change per problem "
     << Fmt(100 * Median(duration_change), "%+.1f %%") << ")\n\n";
   return o.str();
