@@ -156,6 +156,35 @@ TEST(InputLimits, MeshFileSize) {
   EXPECT_NE(r.err.find("maximum of 256 MiB"), std::string::npos) << r.err;
 }
 
+// an environment mesh legal in form but beyond the reader's limits, or
+// pointing past its own vertices: one line naming the key, the file and the
+// line, exit 1, nothing written
+TEST(InputLimits, MeshContentTable) {
+  std::string big_face = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
+  for (int i = 0; i < 2000; ++i) big_face += " " + std::to_string(1 + i % 3);
+  const std::vector<Case> cases = {
+      {"obj_face_size",
+       big_face + "\n",
+       {"environment.mesh", "OBJ line 4: a face of 2000 vertices, more than the limit of 1024"}},
+      {"obj_index",
+       "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4000000000\n",
+       {"environment.mesh", "OBJ line 4: vertex index 4000000000 out of range"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    testing::TempDir tmp;
+    const std::string mesh = tmp.Write("m.obj", c.yaml);
+    const std::string file =
+        tmp.Write("s.yaml", Car("{harmonics: 3}", "environment: {mesh: m.obj}\n"));
+    const Result r = RunCli("plan " + file + " -o " + (tmp.path() / "out").string(), tmp);
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(mesh), std::string::npos) << "the message names the mesh: " << r.err;
+    for (const std::string& e : c.expected) EXPECT_NE(r.err.find(e), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(tmp.path() / "out")) << "nothing written";
+  }
+}
+
 // a converged plan of the car scenario, for the plan.json cases
 class PlanLimits : public ::testing::Test {
  protected:
