@@ -42,8 +42,9 @@ std::string LoadedLibraries(const std::string& executable) {
   return RunCommand("LD_TRACE_LOADED_OBJECTS=1 " + executable).out;
 }
 
-const std::vector<std::string> kHeavy = {"libmujoco",  "libOSMesa", "libavcodec", "libavformat",
-                                         "libswscale", "libassimp", "libLLVM"};
+const std::vector<std::string> kHeavy = {"libmujoco",  "libOSMesa",    "libavcodec", "libavformat",
+                                         "libswscale", "libassimp",    "libLLVM",    "libcairo",
+                                         "libX11",     "libfontconfig"};
 
 TEST(LightStart, FrontEndLoadsNoneOfTheHeavyLibraries) {
   const std::string light = LoadedLibraries(kBin + "pathwarp");
@@ -51,7 +52,7 @@ TEST(LightStart, FrontEndLoadsNoneOfTheHeavyLibraries) {
   for (const std::string& lib : kHeavy) EXPECT_EQ(light.find(lib), std::string::npos) << lib;
   // and the full executable does load them (the check above can fail)
   const std::string full = LoadedLibraries(kBin + "pathwarp-full");
-  for (const char* lib : {"libmujoco", "libOSMesa", "libavcodec", "libassimp"}) {
+  for (const char* lib : {"libmujoco", "libOSMesa", "libavcodec", "libassimp", "libcairo"}) {
     EXPECT_NE(full.find(lib), std::string::npos) << lib;
   }
 }
@@ -88,6 +89,28 @@ TEST(LightStart, OtherCommandsAndMeshScenariosRunInTheFullExecutable) {
   sa << a.rdbuf();
   sb << b.rdbuf();
   EXPECT_FALSE(sa.str().empty());
+  EXPECT_EQ(sa.str(), sb.str());
+}
+
+// the figures need cairo: plan --figures runs in pathwarp-full, with the
+// same plan and the four figures
+TEST(LightStart, PlanWithFiguresRunsInTheFullExecutable) {
+  testing::TempDir tmp;
+  const std::string light_dir = (tmp.path() / "light").string();
+  const std::string full_dir = (tmp.path() / "full").string();
+  const Output light = RunCommand(kBin + "pathwarp plan " + kScenarios +
+                                  "car-parallel-park.yaml --figures -o " + light_dir);
+  const Output full = RunCommand(kBin + "pathwarp-full plan " + kScenarios +
+                                 "car-parallel-park.yaml -o " + full_dir + " --figures");
+  EXPECT_EQ(light.code, 0) << light.out;
+  EXPECT_EQ(full.code, 0) << full.out;
+  for (const char* f : {"path.png", "path.svg", "angles.png", "angles.svg", "plan.csv"}) {
+    EXPECT_GT(std::filesystem::file_size(light_dir + "/" + f), 0u) << f;
+  }
+  std::ifstream a(light_dir + "/path.svg"), b(full_dir + "/path.svg");
+  std::stringstream sa, sb;
+  sa << a.rdbuf();
+  sb << b.rdbuf();
   EXPECT_EQ(sa.str(), sb.str());
 }
 

@@ -1,9 +1,11 @@
 // pathwarp <command> [options]: the light front end. `pathwarp plan` and
 // `pathwarp --help` run here, linked without the MuJoCo, rendering (OSMesa),
 // video (FFmpeg) and mesh (assimp) libraries, so that they start in a few
-// milliseconds; every other command, and a plan whose scenario names mesh
-// files, runs in pathwarp-full (beside this executable), which this process
-// becomes (execv: same arguments, exit code and signals).
+// milliseconds, nor cairo (and through it X11, fontconfig and freetype), a
+// third of what remained; every other command, a plan with --figures and a
+// plan whose scenario names mesh files run in pathwarp-full (beside this
+// executable), which this process becomes (execv: same arguments, exit code
+// and signals).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -49,6 +51,10 @@ int main(int argc, char** argv) {
     return cli::kExitSuccess;
   }
   if (command != "plan") RunFull(argv);
+  // the figures are drawn with cairo, which this executable does not link
+  for (int i = 2; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--figures") == 0) RunFull(argv);
+  }
 
   pathwarp::InstallInterruptHandlers();
   CLI::App app{cli::kAppDescription, "pathwarp"};

@@ -20,10 +20,13 @@ enum SlotState : int { kFree = 0, kClaimed = 1, kReady = 2 };
 
 struct Slot {
   std::atomic<int> state{kFree};
-  char path[kPathBytes];
+  char path[kPathBytes]{};
 };
 
-Slot g_slots[kSlots];
+// constant-initialized (zero, in .bss): a dynamic initializer wrote each
+// slot's state at start, touching all 256 pages (1 MiB) of every process,
+// about a tenth of `pathwarp --help`
+constinit Slot g_slots[kSlots];
 std::atomic<bool> g_installed{false};
 static_assert(std::atomic<int>::is_always_lock_free, "the handler needs lock-free atomics");
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "commands.h"
@@ -10,7 +11,9 @@
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/planner/solver.h"
+#ifndef PATHWARP_FRONT_END
 #include "pathwarp/tools/figures.h"
+#endif
 #include "pathwarp/tools/plan_chain.h"
 #include "pathwarp/tools/plan_io.h"
 
@@ -67,7 +70,12 @@ int RunPlan(const PlanOptions& options) {
   std::cout << "  wrote " << json_path << " and " << csv_path << "\n";
 
   if (options.figures) {
+#ifdef PATHWARP_FRONT_END
+    // the front end hands a plan with --figures to pathwarp-full (main.cc)
+    throw std::logic_error("plan --figures reached the light front end");
+#else
     WritePlanFigures(scenario, plan, dir.string());
+#endif
     std::cout << "  wrote " << (dir / "path.png").string() << ", " << (dir / "angles.png").string()
               << " (and .svg)\n";
   }
