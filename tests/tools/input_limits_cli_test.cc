@@ -161,7 +161,10 @@ TEST(InputLimits, MeshFileSize) {
 // line, exit 1, nothing written
 TEST(InputLimits, MeshContentTable) {
   std::string big_face = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
-  for (int i = 0; i < 2000; ++i) big_face += " " + std::to_string(1 + i % 3);
+  for (int i = 0; i < 2000; ++i) {
+    big_face += ' ';
+    big_face += std::to_string(1 + i % 3);
+  }
   const std::vector<Case> cases = {
       {"obj_face_size",
        big_face + "\n",
