@@ -429,7 +429,10 @@ std::string CanonicalPly(uint64_t num_vertices, const Polygons& polygons) {
   size_t next = 0;
   for (const uint32_t n : polygons.sizes) {
     out += std::to_string(n);
-    for (uint32_t j = 0; j < n; ++j) out += " " + std::to_string(polygons.indices[next++]);
+    for (uint32_t j = 0; j < n; ++j) {
+      out += ' ';
+      out += std::to_string(polygons.indices[next++]);
+    }
     out += '\n';
   }
   return out;
