@@ -84,8 +84,11 @@ add_executable(pathwarp ${CMAKE_CURRENT_SOURCE_DIR}/front_end/main.cc
 target_include_directories(pathwarp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${CMAKE_CURRENT_BINARY_DIR}/front_end)
 target_link_libraries(pathwarp PRIVATE ${PATHWARP_FRONT_END_TOOLS} CLI11::CLI11)
-# cmd_plan.cc without the figures (--figures runs in pathwarp-full), so that
-# the front end does not load cairo
+# cmd_plan.cc without the figures (--figures runs in pathwarp-full), and only
+# the shared libraries its objects use (cairo comes with the tools library's
+# link interface; GCC on Debian links --as-needed by default, clang does not),
+# so that the front end does not load cairo
 target_compile_definitions(pathwarp PRIVATE PATHWARP_FRONT_END=1)
+target_link_options(pathwarp PRIVATE LINKER:--as-needed)
 pathwarp_warnings(pathwarp)
 install(TARGETS pathwarp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
