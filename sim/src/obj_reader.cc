@@ -49,7 +49,7 @@ double Coordinate(std::string_view word, int line) {
 // ObjParser::indices_ (0-based, unchecked against the vertex count until the
 // file ends, as OBJ allows references to later vertices).
 struct Polygon {
-  int first = 0, size = 0, line = 0;
+  int first = 0, size = 0;
 };
 
 struct PartFaces {
@@ -259,7 +259,7 @@ class ObjParser {
     triangles_ += n - 2;
     if (triangles_ > max_triangles_) return;  // counted for the message, not kept
     if (parts_.empty()) StartPart(kDefaultObject, material_);
-    parts_.back().polygons.push_back({static_cast<int>(indices_.size()), n, line});
+    parts_.back().polygons.push_back({static_cast<int>(indices_.size()), n});
     indices_.insert(indices_.end(), face_.begin(), face_.end());
   }
 

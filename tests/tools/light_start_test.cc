@@ -107,6 +107,12 @@ TEST(LightStart, PlanWithFiguresRunsInTheFullExecutable) {
   for (const char* f : {"path.png", "path.svg", "angles.png", "angles.svg", "plan.csv"}) {
     EXPECT_GT(std::filesystem::file_size(light_dir + "/" + f), 0u) << f;
   }
+  // the flag's other spelling, which CLI11 accepts, is handed off too
+  const std::string value_dir = (tmp.path() / "value").string();
+  const Output value = RunCommand(kBin + "pathwarp plan " + kScenarios +
+                                  "car-parallel-park.yaml --figures=true -o " + value_dir);
+  EXPECT_EQ(value.code, 0) << value.out;
+  EXPECT_TRUE(std::filesystem::exists(value_dir + "/path.png"));
   std::ifstream a(light_dir + "/path.svg"), b(full_dir + "/path.svg");
   std::stringstream sa, sb;
   sa << a.rdbuf();

@@ -52,8 +52,9 @@ int main(int argc, char** argv) {
   }
   if (command != "plan") RunFull(argv);
   // the figures are drawn with cairo, which this executable does not link
+  // (also --figures=VALUE, which CLI11 accepts for a flag)
   for (int i = 2; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--figures") == 0) RunFull(argv);
+    if (std::strncmp(argv[i], "--figures", 9) == 0) RunFull(argv);
   }
 
   pathwarp::InstallInterruptHandlers();
