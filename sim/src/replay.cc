@@ -24,6 +24,7 @@
 #include "pathwarp/sim/slip_monitor.h"
 #include "pathwarp/sim/stability_monitor.h"
 #include "pathwarp/sim/tracking_monitor.h"
+#include "replay_commands.h"
 
 namespace pathwarp {
 namespace {
@@ -64,48 +65,6 @@ void CheckPlan(const Scenario& s, const Plan& plan, const TractorTrailerModel& m
       }
     }
   }
-}
-
-// feed-forward compensation of the servos' lag, from the compiled model
-struct ServoLead {
-  std::vector<double> steer_rate, steer_accel;  // per wheel: c / kp, I / kp
-  std::vector<double> drive_rate;               // per wheel: J / kv
-};
-
-ServoLead ComputeServoLead(const mjModel* m, const mjData* d, const ReplayIds& ids,
-                           const WheelCommandMap& map) {
-  ServoLead lead;
-  const int n = map.num_wheels();
-  lead.steer_rate.assign(n, 0);
-  lead.steer_accel.assign(n, 0);
-  lead.drive_rate.assign(n, 0);
-  int driven = 0;
-  for (int i = 0; i < n; ++i) driven += ids.drive_actuator[i] >= 0 ? 1 : 0;
-  const double mass = m->body_subtreemass[ids.bodies[0]];
-  for (int i = 0; i < n; ++i) {
-    if (ids.steer_actuator[i] >= 0) {
-      const double kp = m->actuator_gainprm[mjNGAIN * ids.steer_actuator[i]];
-      const int dof = ids.steer_dof[i];
-      lead.steer_rate[i] = m->dof_damping[dof] / kp;
-      lead.steer_accel[i] = d->qM[m->dof_Madr[dof]] / kp;
-    }
-    if (ids.drive_actuator[i] >= 0) {
-      const int a = ids.drive_actuator[i];
-      const double kv = m->actuator_gainprm[mjNGAIN * a];
-      const int dof = m->jnt_dofadr[m->actuator_trnid[2 * a]];
-      const double r = map.wheels()[i].rolling_radius;
-      // the wheel's own inertia and armature plus its share of the vehicle's mass
-      const double inertia = d->qM[m->dof_Madr[dof]] + mass * r * r / driven;
-      lead.drive_rate[i] = inertia / kv;
-    }
-  }
-  return lead;
-}
-
-double Clamp(const mjModel* m, int actuator, double value) {
-  if (!m->actuator_ctrllimited[actuator]) return value;
-  return std::clamp(value, m->actuator_ctrlrange[2 * actuator],
-                    m->actuator_ctrlrange[2 * actuator + 1]);
 }
 
 // a compiled model of the simulated vehicle with its ids
@@ -240,261 +199,194 @@ SimModel PerturbedModel(const Setup& s, const ModelError& e) {
                        *s.map, e.mass_scale, e.inertia_scale);
 }
 
-// the actuators as the model error has them: steering calibration and a
-// delay line of whole control vectors
-class Actuators {
+// The replay's monitors, in the order of the report's checks.
+class Monitors {
  public:
-  Actuators(const mjModel* m, const mjData* d, const ReplayIds& ids, const WheelCommandMap& map,
-            const ModelError* e)
-      : nu_(m->nu) {
-    if (!e) return;
-    bias_ = e->steering_bias;
-    gain_ = 1 + e->steering_gain_error;
-    for (size_t i = 0; i < ids.steer_actuator.size(); ++i) {
-      if (ids.steer_actuator[i] >= 0 && map.wheels()[i].body == 0) {
-        tractor_steer_.push_back(ids.steer_actuator[i]);
-      }
+  Monitors(const Setup& s, const SimModel& sim, const ReplayContext& context,
+           ReplayRecording* recording)
+      : tracking_(context, TrackingLimits(s), s.goal),
+        stability_(context, sim.load_warning, s.options.divergence_distance, &tracking_),
+        collision_(context),
+        joint_limits_(context, s.steer_ref),
+        slip_(context, s.options.max_slip.value_or(s.scenario.simulation.max_slip)),
+        ground_contact_(context),
+        clearance_(context) {
+    all_ = {&stability_, &collision_,      &joint_limits_, &tracking_,
+            &slip_,      &ground_contact_, &clearance_};
+    if (recording && s.options.record_fps > 0) {
+      recorder_ = std::make_unique<FrameRecorder>(context, s.options.record_fps, &tracking_, &slip_,
+                                                  recording);
+      all_.push_back(recorder_.get());
+    } else if (recording) {
+      recording->fps = s.options.record_fps;
+      recording->frames.clear();
     }
-    const int delay = static_cast<int>(std::lround(e->actuator_delay_s / m->opt.timestep));
-    slots_ = delay + 1;
-    line_.resize(static_cast<size_t>(slots_) * nu_);
-    for (int k = 0; k < slots_; ++k) std::copy(d->ctrl, d->ctrl + nu_, line_.begin() + k * nu_);
   }
 
-  // d->ctrl holds this step's commands; replaces them by what reaches the actuators
-  void Apply(const mjModel* m, mjData* d, int step) {
-    for (int a : tractor_steer_) d->ctrl[a] = Clamp(m, a, gain_ * d->ctrl[a] + bias_);
-    if (slots_ <= 1) return;
-    std::copy(d->ctrl, d->ctrl + nu_, line_.begin() + (step % slots_) * nu_);
-    const auto oldest = line_.begin() + ((step + 1) % slots_) * nu_;
-    std::copy(oldest, oldest + nu_, d->ctrl);
+  void Measure(const ReplayStep& now) {
+    for (ReplayMonitor* monitor : all_) monitor->Measure(now);
+  }
+  void Report(const ReplayStep& end, ReplayReport* r) {
+    for (ReplayMonitor* monitor : all_) monitor->Report(end, r);
+  }
+  // an instability (MuJoCo warning, divergence) stops the replay
+  bool Unstable(const mjData* d, double t) { return stability_.Unstable(d, t); }
+  int instabilities() const { return stability_.instabilities(); }
+
+ private:
+  static TrackingThresholds TrackingLimits(const Setup& s) {
+    const ReplayOptions& o = s.options;
+    const SimulationSettings& settings = s.scenario.simulation;
+    return {o.max_position_error.value_or(settings.max_position_error),
+            o.max_heading_error_deg.value_or(settings.max_heading_error_deg),
+            o.max_final_position_error.value_or(settings.max_final_position_error)};
+  }
+
+  TrackingMonitor tracking_;
+  StabilityMonitor stability_;
+  CollisionMonitor collision_;
+  JointLimitMonitor joint_limits_;
+  SlipMonitor slip_;
+  GroundContactMonitor ground_contact_;
+  ClearanceMonitor clearance_;
+  std::unique_ptr<FrameRecorder> recorder_;
+  std::vector<ReplayMonitor*> all_;
+};
+
+// Optional clock readings between the loop's stages (ReplayOptions::profile).
+class StageClock {
+ public:
+  enum Stage { kBegin, kStep1, kCommands, kMonitors, kStep2 };
+  explicit StageClock(bool on) : on_(on) {}
+  void Mark(Stage stage) {
+    if (on_) t_[stage] = Clock::now();
+  }
+  // after the step's stability check
+  void EndStep(const mjData* d) {
+    if (!on_) return;
+    const Clock::time_point end = Clock::now();
+    profile_.step1_s += Seconds(t_[kBegin], t_[kStep1]);
+    profile_.commands_s += Seconds(t_[kStep1], t_[kCommands]);
+    profile_.monitors_s += Seconds(t_[kCommands], t_[kMonitors]) + Seconds(t_[kStep2], end);
+    profile_.step2_s += Seconds(t_[kMonitors], t_[kStep2]);
+    profile_.contacts += d->ncon;
+    profile_.solver_iterations += d->solver_iter;
+  }
+  // the profile into the report, when on
+  void Finish(int steps, const mjData* d, ReplayReport* r) {
+    if (!on_) return;
+    profile_.steps = steps;
+    profile_.loop_s = r->wall_time_s;
+    profile_.mujoco_collision_s = d->timer[mjTIMER_POS_COLLISION].duration;
+    profile_.mujoco_constraint_s = d->timer[mjTIMER_CONSTRAINT].duration;
+    r->profile = profile_;
   }
 
  private:
-  int nu_;
-  double bias_ = 0, gain_ = 1;
-  std::vector<int> tractor_steer_;
-  int slots_ = 1;
-  std::vector<double> line_;  // slots_ x nu_
+  using Clock = std::chrono::steady_clock;
+  static double Seconds(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  }
+  bool on_;
+  Clock::time_point t_[5];
+  ReplayProfile profile_;
 };
+
+// the measured heading of every body (rad), tractor first
+void MeasureHeadings(const mjData* d, const ReplayIds& ids, std::vector<double>* heading) {
+  for (size_t b = 0; b < heading->size(); ++b) {
+    const mjtNum* R = d->xmat + 9 * ids.bodies[b];
+    (*heading)[b] = std::atan2(R[3], R[0]);
+  }
+}
+
+// what the command stage reads from the setup
+CommandReference MakeCommandReference(const Setup& s, Controller controller) {
+  CommandReference c;
+  c.map = s.map.get();
+  c.ref = &s.ref;
+  c.lqr = controller == Controller::kTracking ? s.lqr.get() : nullptr;
+  c.steer_dot = &s.steer_dot;
+  c.steer_ddot = &s.steer_ddot;
+  c.spin_dot = &s.spin_dot;
+  c.lead = &s.lead;
+  c.options = &s.options;
+  c.meters_per_unit = s.layout.meters_per_unit;
+  c.tractor_wheelbase = s.layout.tractor.wheelbase;
+  c.tractor_track = s.layout.tractor.track;
+  return c;
+}
+
+// the report's figures of the run itself
+void DescribeRun(const Setup& s, const SimModel& sim, Controller controller, ReplayReport* r) {
+  const double dt = sim.model->opt.timestep;
+  r->controller = ControllerName(controller);
+  r->timestep_s = dt;
+  r->plan_duration_s = s.ref.duration;
+  r->schedule = s.ref.scheduled ? "time-optimal" : "constant";
+  r->model_build_s = sim.build_s;
+  if (controller == Controller::kTracking) r->control_period_s = s.steps_per_control * dt;
+}
 
 // one replay with the given controller of the simulated model `sim`
 ReplayReport Run(const Setup& s, const SimModel& sim, Controller controller,
                  const ModelError* error, ReplayRecording* recording) {
-  const ReplayOptions& options = s.options;
   const mjModel* m = sim.model.get();
   MjDataPtr data = MakeData(m);
   mjData* d = data.get();
-  const ReplayIds& ids = sim.ids;
-  const WheelCommandMap& map = *s.map;
-  const TractorTrailerModel& model = map.model();
-  const ReferenceTrajectory& ref = s.ref;
   const double dt = m->opt.timestep;
-  const int n = model.num_states(), nu = model.num_inputs(), W = map.num_wheels();
-  const int num_bodies = model.num_bodies();
-  const int N = ref.num_steps();
-  const bool tracking = controller == Controller::kTracking;
-  const ServoLead& lead = s.lead;
-
+  const int N = s.ref.num_steps();
   ReplayReport r;
-  r.controller = ControllerName(controller);
-  r.timestep_s = dt;
-  r.plan_duration_s = ref.duration;
-  r.schedule = ref.scheduled ? "time-optimal" : "constant";
-  r.model_build_s = sim.build_s;
-  if (tracking) r.control_period_s = s.steps_per_control * dt;
+  DescribeRun(s, sim, controller, &r);
 
-  const int key = mj_name2id(m, mjOBJ_KEY, s.layout.start_key.c_str());
-  mj_resetDataKeyframe(m, d, key);
+  // the start pose, the stages and the length of the run
+  mj_resetDataKeyframe(m, d, mj_name2id(m, mjOBJ_KEY, s.layout.start_key.c_str()));
   mj_forward(m, d);
-  Actuators actuators(m, d, ids, map, error);
-
-  const int steps_before = static_cast<int>(std::lround(options.settle_before_s / dt));
-  const int steps_after = static_cast<int>(std::lround(options.settle_after_s / dt));
+  CommandStage commands(MakeCommandReference(s, controller), m, d, sim.ids, error);
+  const ReplayContext context{m, &sim.ids, s.map.get(), &s.ref, &sim.scenario, &sim.layout, dt};
+  Monitors monitors(s, sim, context, recording);
+  StageClock clock(s.options.profile);
+  const int steps_before = static_cast<int>(std::lround(s.options.settle_before_s / dt));
+  const int steps_after = static_cast<int>(std::lround(s.options.settle_after_s / dt));
   const int total = steps_before + N + steps_after;
-
-  // the monitors, in the order of the report's checks
-  const SimulationSettings& settings = s.scenario.simulation;
-  const ReplayContext context{m, &ids, &map, &ref, &sim.scenario, &sim.layout, dt};
-  TrackingMonitor tracking_monitor(
-      context,
-      {options.max_position_error.value_or(settings.max_position_error),
-       options.max_heading_error_deg.value_or(settings.max_heading_error_deg),
-       options.max_final_position_error.value_or(settings.max_final_position_error)},
-      s.goal);
-  StabilityMonitor stability(context, sim.load_warning, options.divergence_distance,
-                             &tracking_monitor);
-  CollisionMonitor collision(context);
-  JointLimitMonitor joint_limits(context, s.steer_ref);
-  SlipMonitor slip(context, options.max_slip.value_or(settings.max_slip));
-  GroundContactMonitor ground_contact(context);
-  ClearanceMonitor clearance(context);
-  std::vector<ReplayMonitor*> monitors = {
-      &stability, &collision, &joint_limits, &tracking_monitor, &slip, &ground_contact, &clearance};
-  std::unique_ptr<FrameRecorder> recorder;
-  if (recording && options.record_fps > 0) {
-    recorder = std::make_unique<FrameRecorder>(context, options.record_fps, &tracking_monitor,
-                                               &slip, recording);
-    monitors.push_back(recorder.get());
-  } else if (recording) {
-    recording->fps = options.record_fps;
-    recording->frames.clear();
-  }
-
-  // commands
-  Eigen::VectorXd phi_c(n);  // commanded steering states (only steering components used)
-  phi_c = ref.states.col(0);
-  Eigen::VectorXd x_fb(n), x_cmd(n), u(nu), e(n), du(nu);
-  WheelCommandData wdata = map.CreateData();
-  WheelCommands commands;
-  std::vector<int> steer_states = {TractorTrailerModel::kSteering};
-  std::vector<int> steer_inputs = {1};
-  for (int k = 1; k <= model.num_trailers(); ++k) {
-    if (model.trailer_steering_index(k) >= 0) {
-      steer_states.push_back(model.trailer_steering_index(k));
-      steer_inputs.push_back(model.trailer_steering_input(k));
-    }
-  }
-  // feedback noise (m, rad)
-  Random noise(error ? error->noise_seed : 0);
-  const double position_noise =
-      error ? error->feedback_position_noise * s.layout.meters_per_unit : 0;
-  const double heading_noise = error ? error->feedback_heading_noise : 0;
-
-  // the bicycle angle at which the inner front wheel reaches its joint range
-  // (tan phi = L tan delta / (L + b tan delta), the inverse of AckermannWheelAngles)
-  const double range = ids.steer_range[ids.front_left];
-  const double phi_max = std::atan2(s.layout.tractor.wheelbase * std::sin(range),
-                                    s.layout.tractor.wheelbase * std::cos(range) +
-                                        0.5 * s.layout.tractor.track * std::sin(range));
-  std::vector<double> heading(num_bodies);
+  std::vector<double> heading(s.map->model().num_bodies());
   ReplayStep now;
   now.d = d;
   now.heading = &heading;
-  now.commands = &commands;
+  now.commands = &commands.commands();
 
-  // optional profile: clock readings between the loop's phases
-  using Clock = std::chrono::steady_clock;
-  const bool profile = options.profile;
-  ReplayProfile prof;
-  Clock::time_point t0, t1, t2, t3, t4;
-  const auto seconds = [](Clock::time_point a, Clock::time_point b) {
-    return std::chrono::duration<double>(b - a).count();
-  };
-
-  const auto wall_start = Clock::now();
+  const auto wall_start = std::chrono::steady_clock::now();
   int step = 0;
   for (; step < total; ++step) {
     const int i_plan = step - steps_before;  // reference step of this time
-    const int k = std::clamp(i_plan, 0, N);
-    const double t = i_plan * dt;
-    if (profile) t0 = Clock::now();
-    mj_step1(m, d);
-    if (profile) t1 = Clock::now();
-    for (int b = 0; b < num_bodies; ++b) {
-      const mjtNum* R = d->xmat + 9 * ids.bodies[b];
-      heading[b] = std::atan2(R[3], R[0]);
-    }
-
-    // ---- commands for this step
-    const bool moving = i_plan >= 0 && i_plan < N;
-    x_cmd = ref.states.col(k);
-    u.setZero();
-    if (moving) {
-      u = ref.inputs.col(k);
-      if (tracking) {
-        x_fb = x_cmd;
-        x_fb[0] = d->site_xpos[3 * ids.axle_sites[0]];
-        x_fb[1] = d->site_xpos[3 * ids.axle_sites[0] + 1];
-        for (int b = 0; b < num_bodies; ++b) x_fb[model.heading_index(b)] = heading[b];
-        if (position_noise > 0) {
-          x_fb[0] += noise.Normal(0, position_noise);
-          x_fb[1] += noise.Normal(0, position_noise);
-        }
-        if (heading_noise > 0) {
-          for (int b = 0; b < num_bodies; ++b) {
-            x_fb[model.heading_index(b)] += noise.Normal(0, heading_noise);
-          }
-        }
-        for (int si : steer_states) x_fb[si] = phi_c[si];
-        s.lqr->Feedback(k, x_fb, &e, &du);
-        if (options.feedback_filter) options.feedback_filter(k, x_fb, *s.lqr, &du);
-        u += du;
-      }
-    }
-    if (tracking) {
-      for (int si : steer_states) x_cmd[si] = phi_c[si];
-    }
-    map.Compute(x_cmd, u, &wdata, &commands);
-    if (options.command_filter) options.command_filter(t, &commands);
-    for (int i = 0; i < W; ++i) {
-      if (ids.steer_actuator[i] >= 0) {
-        double ctrl = commands.steer_angle[i];
-        if (moving)
-          ctrl += lead.steer_rate[i] * s.steer_dot(i, k) + lead.steer_accel[i] * s.steer_ddot(i, k);
-        d->ctrl[ids.steer_actuator[i]] = Clamp(m, ids.steer_actuator[i], ctrl);
-      }
-      if (ids.drive_actuator[i] >= 0) {
-        double ctrl = commands.spin_rate[i];
-        if (moving) ctrl += lead.drive_rate[i] * s.spin_dot(i, k);
-        d->ctrl[ids.drive_actuator[i]] = Clamp(m, ids.drive_actuator[i], ctrl);
-      }
-    }
-    actuators.Apply(m, d, step);
-    // the steering states integrate the steering-rate inputs
-    if (moving) {
-      for (size_t j = 0; j < steer_states.size(); ++j) {
-        phi_c[steer_states[j]] = tracking ? phi_c[steer_states[j]] + dt * u[steer_inputs[j]]
-                                          : ref.states(steer_states[j], k + 1);
-      }
-      // no wind-up beyond what the front steering joints can do
-      if (tracking) {
-        phi_c[TractorTrailerModel::kSteering] =
-            std::clamp(phi_c[TractorTrailerModel::kSteering], -phi_max, phi_max);
-      }
-    }
-
-    // ---- measure the state at time t
-    if (profile) t2 = Clock::now();
     now.step = step;
-    now.k = k;
-    now.t = t;
-    for (ReplayMonitor* monitor : monitors) monitor->Measure(now);
-    if (profile) {
-      t3 = Clock::now();
-      prof.contacts += d->ncon;
-    }
-
-    mj_step2(m, d);
-    if (profile) {
-      t4 = Clock::now();
-      prof.step1_s += seconds(t0, t1);
-      prof.commands_s += seconds(t1, t2);
-      prof.monitors_s += seconds(t2, t3);
-      prof.step2_s += seconds(t3, t4);
-      prof.solver_iterations += d->solver_iter;
-    }
-    // instabilities stop the replay
-    const bool unstable = stability.Unstable(d, t);
-    if (profile) prof.monitors_s += seconds(t4, Clock::now());
+    now.k = std::clamp(i_plan, 0, N);
+    now.t = i_plan * dt;
+    clock.Mark(StageClock::kBegin);
+    mj_step1(m, d);  // positions, contacts, constraint velocities
+    clock.Mark(StageClock::kStep1);
+    MeasureHeadings(d, sim.ids, &heading);
+    commands.Apply(step, i_plan, now.k, now.t, heading, d);  // into d->ctrl
+    clock.Mark(StageClock::kCommands);
+    monitors.Measure(now);  // the state at time t
+    clock.Mark(StageClock::kMonitors);
+    mj_step2(m, d);  // actuation, constraint forces, integration
+    clock.Mark(StageClock::kStep2);
+    const bool unstable = monitors.Unstable(d, now.t);
+    clock.EndStep(d);
     if (unstable) {
       ++step;
       break;
     }
   }
-  r.wall_time_s = seconds(wall_start, Clock::now());
-  if (profile) {
-    prof.steps = step;
-    prof.loop_s = r.wall_time_s;
-    prof.mujoco_collision_s = d->timer[mjTIMER_POS_COLLISION].duration;
-    prof.mujoco_constraint_s = d->timer[mjTIMER_CONSTRAINT].duration;
-    r.profile = prof;
-  }
-  r.completed = step == total && stability.instabilities() == 0;
+  r.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  clock.Finish(step, d, &r);
+  r.completed = step == total && monitors.instabilities() == 0;
   r.duration_s = step * dt;
   r.realtime_factor = r.wall_time_s > 0 ? r.duration_s / r.wall_time_s : 0;
 
-  // ---- the final pose, and each monitor's part of the report
+  // the final pose, and each monitor's part of the report
   mj_forward(m, d);
   ReplayStep end;
   end.d = d;
@@ -502,7 +394,7 @@ ReplayReport Run(const Setup& s, const SimModel& sim, Controller controller,
   end.k = std::clamp(step - steps_before, 0, N);
   end.t = (step - steps_before) * dt;
   end.heading = &heading;
-  for (ReplayMonitor* monitor : monitors) monitor->Report(end, &r);
+  monitors.Report(end, &r);
   r.feasible = true;
   for (const ReplayCheck& c : r.checks) r.feasible = r.feasible && c.passed;
   return r;
