@@ -82,25 +82,9 @@ void PathIntegrator::NodeInputs(const Eigen::VectorXd& lambda, int node, Eigen::
 // This reassociation costs n^2 P + 3 n P per step instead of 4 (n^2 + n) P
 // for differentiating stage by stage, and gives the same numbers.
 template <bool kSensitivity>
-void PathIntegrator::Run(const Eigen::Ref<const Eigen::VectorXd>& x0, const Eigen::VectorXd& lambda,
-                         PathData* d) const {
-  if (x0.size() != num_states() || lambda.size() != num_parameters()) {
-    throw std::invalid_argument("PathIntegrator: wrong x0 or lambda size");
-  }
-  if (kSensitivity && static_cast<int>(d->sensitivity.size()) != path_points_) {
-    throw std::invalid_argument("PathIntegrator: the workspace has no sensitivity buffers");
-  }
-  const int n = num_states(), m = num_inputs(), M = basis_.size();
-  const double h = 1.0 / ((path_points_ - 1) * substeps_);
+void PathIntegrator::StateStep(const Eigen::VectorXd& lambda, int node, double h,
+                               PathData* d) const {
   const KinematicModel& f = *model_;
-  d->x = x0;
-  if constexpr (kSensitivity) {
-    d->S.setZero();
-    d->sensitivity[0].setZero();
-  }
-  d->states.col(0) = d->x;
-  NodeInputs(lambda, 0, &d->u);
-  d->inputs.col(0) = d->u;
   Eigen::MatrixXd* A1 = kSensitivity ? &d->A1 : nullptr;
   Eigen::MatrixXd* A2 = kSensitivity ? &d->A2 : nullptr;
   Eigen::MatrixXd* A3 = kSensitivity ? &d->A3 : nullptr;
@@ -109,66 +93,89 @@ void PathIntegrator::Run(const Eigen::Ref<const Eigen::VectorXd>& x0, const Eige
   Eigen::MatrixXd* B2 = kSensitivity ? &d->B2 : nullptr;
   Eigen::MatrixXd* B3 = kSensitivity ? &d->B3 : nullptr;
   Eigen::MatrixXd* B4 = kSensitivity ? &d->B4 : nullptr;
+  NodeInputs(lambda, node, &d->u);
+  f.Evaluate(d->x, d->u, d->k1, A1, B1);
+  NodeInputs(lambda, node + 1, &d->u);
+  d->xs = d->x + 0.5 * h * d->k1;
+  f.Evaluate(d->xs, d->u, d->k2, A2, B2);
+  d->xs = d->x + 0.5 * h * d->k2;
+  f.Evaluate(d->xs, d->u, d->k3, A3, B3);
+  NodeInputs(lambda, node + 2, &d->u);
+  d->xs = d->x + h * d->k3;
+  f.Evaluate(d->xs, d->u, d->k4, A4, B4);
+  d->x += (h / 6.0) * (d->k1 + 2.0 * d->k2 + 2.0 * d->k3 + d->k4);
+}
+
+void PathIntegrator::SensitivityStep(int node, double h, PathData* d) const {
+  const int n = num_states(), m = num_inputs(), M = basis_.size();
+  const auto I = Eigen::MatrixXd::Identity(n, n);
+  // T = I + h/6 (P1 + 2 P2 + 2 P3 + P4), accumulated in d->T
+  d->T = d->A1;                                                    // P1
+  d->Pm.noalias() = d->A2 + (0.5 * h) * d->A2.lazyProduct(d->A1);  // P2
+  d->T += 2.0 * d->Pm;
+  d->W.noalias() = d->A3 + (0.5 * h) * d->A3.lazyProduct(d->Pm);  // P3
+  d->T += 2.0 * d->W;
+  d->Pm.noalias() = d->A4 + h * d->A4.lazyProduct(d->W);  // P4
+  d->T += d->Pm;
+  d->T *= h / 6.0;
+  d->T += I;
+  // input weights
+  d->Q21 = (0.5 * h) * d->A2;
+  d->Q31.noalias() = (0.5 * h) * d->A3.lazyProduct(d->Q21);
+  d->Q32 = (0.5 * h) * d->A3;
+  d->Q41.noalias() = h * d->A4.lazyProduct(d->Q31);
+  d->Q42.noalias() = h * d->A4.lazyProduct(d->Q32);
+  d->W = I + 2.0 * d->Q21 + 2.0 * d->Q31 + d->Q41;
+  d->WB1.noalias() = (h / 6.0) * d->W.lazyProduct(d->B1);
+  d->W = 2.0 * I + 2.0 * d->Q32 + d->Q42;
+  d->WB2.noalias() = (h / 6.0) * d->W.lazyProduct(d->B2);
+  d->W = 2.0 * I + h * d->A4;
+  d->WB2.noalias() += (h / 6.0) * d->W.lazyProduct(d->B3);  // stages 2 and 3 share phi(t + h/2)
+  d->WB4 = (h / 6.0) * d->B4;
+  // S <- T S + sum_s WB_s phi_s^T, block by block: one n x 3 by 3 x M
+  // product per input over the nodes t, t + h/2, t + h
+  d->S_next.noalias() = d->T.lazyProduct(d->S);
+  d->S.swap(d->S_next);
+  const auto phi3 = phi_nodes_.middleCols(node, 3).transpose();
+  for (int i = 0; i < m; ++i) {
+    d->C.col(0) = d->WB1.col(i);
+    d->C.col(1) = d->WB2.col(i);
+    d->C.col(2) = d->WB4.col(i);
+    d->S.middleCols(i * M, M).noalias() += d->C.lazyProduct(phi3);
+  }
+}
+
+template <bool kSensitivity>
+void PathIntegrator::Run(const Eigen::Ref<const Eigen::VectorXd>& x0, const Eigen::VectorXd& lambda,
+                         PathData* d) const {
+  // sizes and buffers
+  if (x0.size() != num_states() || lambda.size() != num_parameters()) {
+    throw std::invalid_argument("PathIntegrator: wrong x0 or lambda size");
+  }
+  if (kSensitivity && static_cast<int>(d->sensitivity.size()) != path_points_) {
+    throw std::invalid_argument("PathIntegrator: the workspace has no sensitivity buffers");
+  }
   const int extras = static_cast<int>(d->extra_steps.size());
   if (kSensitivity && static_cast<int>(d->extra_sensitivity.size()) != extras) {
     throw std::invalid_argument("PathIntegrator: extra samples set without sensitivity buffers");
   }
+  // the start
+  const double h = 1.0 / ((path_points_ - 1) * substeps_);
+  d->x = x0;
+  if constexpr (kSensitivity) {
+    d->S.setZero();
+    d->sensitivity[0].setZero();
+  }
+  d->states.col(0) = d->x;
+  NodeInputs(lambda, 0, &d->u);
+  d->inputs.col(0) = d->u;
+  // the steps, with the samples at the path points and the extra ones
   int e = 0;  // next extra sample
   for (int j = 0; j + 1 < path_points_; ++j) {
     for (int s = 0; s < substeps_; ++s) {
       const int node = 2 * (j * substeps_ + s);  // nodes: t, t + h/2, t + h
-      // state stages
-      NodeInputs(lambda, node, &d->u);
-      f.Evaluate(d->x, d->u, d->k1, A1, B1);
-      NodeInputs(lambda, node + 1, &d->u);
-      d->xs = d->x + 0.5 * h * d->k1;
-      f.Evaluate(d->xs, d->u, d->k2, A2, B2);
-      d->xs = d->x + 0.5 * h * d->k2;
-      f.Evaluate(d->xs, d->u, d->k3, A3, B3);
-      NodeInputs(lambda, node + 2, &d->u);
-      d->xs = d->x + h * d->k3;
-      f.Evaluate(d->xs, d->u, d->k4, A4, B4);
-      d->x += (h / 6.0) * (d->k1 + 2.0 * d->k2 + 2.0 * d->k3 + d->k4);
-
-      if constexpr (kSensitivity) {
-        const auto I = Eigen::MatrixXd::Identity(n, n);
-        // T = I + h/6 (P1 + 2 P2 + 2 P3 + P4), accumulated in d->T
-        d->T = d->A1;                                                    // P1
-        d->Pm.noalias() = d->A2 + (0.5 * h) * d->A2.lazyProduct(d->A1);  // P2
-        d->T += 2.0 * d->Pm;
-        d->W.noalias() = d->A3 + (0.5 * h) * d->A3.lazyProduct(d->Pm);  // P3
-        d->T += 2.0 * d->W;
-        d->Pm.noalias() = d->A4 + h * d->A4.lazyProduct(d->W);  // P4
-        d->T += d->Pm;
-        d->T *= h / 6.0;
-        d->T += I;
-        // input weights
-        d->Q21 = (0.5 * h) * d->A2;
-        d->Q31.noalias() = (0.5 * h) * d->A3.lazyProduct(d->Q21);
-        d->Q32 = (0.5 * h) * d->A3;
-        d->Q41.noalias() = h * d->A4.lazyProduct(d->Q31);
-        d->Q42.noalias() = h * d->A4.lazyProduct(d->Q32);
-        d->W = I + 2.0 * d->Q21 + 2.0 * d->Q31 + d->Q41;
-        d->WB1.noalias() = (h / 6.0) * d->W.lazyProduct(d->B1);
-        d->W = 2.0 * I + 2.0 * d->Q32 + d->Q42;
-        d->WB2.noalias() = (h / 6.0) * d->W.lazyProduct(d->B2);
-        d->W = 2.0 * I + h * d->A4;
-        d->WB2.noalias() +=
-            (h / 6.0) * d->W.lazyProduct(d->B3);  // stages 2 and 3 share phi(t + h/2)
-        d->WB4 = (h / 6.0) * d->B4;
-        // S <- T S + sum_s WB_s phi_s^T, block by block: one n x 3 by 3 x M
-        // product per input over the nodes t, t + h/2, t + h
-        d->S_next.noalias() = d->T.lazyProduct(d->S);
-        d->S.swap(d->S_next);
-        const auto phi3 = phi_nodes_.middleCols(node, 3).transpose();
-        for (int i = 0; i < m; ++i) {
-          d->C.col(0) = d->WB1.col(i);
-          d->C.col(1) = d->WB2.col(i);
-          d->C.col(2) = d->WB4.col(i);
-          d->S.middleCols(i * M, M).noalias() += d->C.lazyProduct(phi3);
-        }
-      }
-      // extra samples after this step
+      StateStep<kSensitivity>(lambda, node, h, d);
+      if constexpr (kSensitivity) SensitivityStep(node, h, d);
       const int k = j * substeps_ + s + 1;
       for (; e < extras && d->extra_steps[e] == k; ++e) {
         d->extra_states.col(e) = d->x;

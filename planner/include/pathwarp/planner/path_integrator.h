@@ -89,6 +89,14 @@ class PathIntegrator {
            PathData* d) const;
   // u at half-step node `node` of the fixed grid
   void NodeInputs(const Eigen::VectorXd& lambda, int node, Eigen::VectorXd* u) const;
+  // one RK4 step of the state from the basis node `node` (t, t + h/2, t + h
+  // at node, node + 1, node + 2); with the stage linearizations when
+  // kSensitivity
+  template <bool kSensitivity>
+  void StateStep(const Eigen::VectorXd& lambda, int node, double h, PathData* d) const;
+  // the same step's S <- T S + sum_s W_s B_s phi_s^T, from the stage
+  // linearizations of StateStep<true>
+  void SensitivityStep(int node, double h, PathData* d) const;
 
   const KinematicModel* model_;
   FourierBasis basis_;
