@@ -232,22 +232,51 @@ py::list History(const Plan& p) {
   return out;
 }
 
-}  // namespace
-}  // namespace pathwarp
-
-PYBIND11_MODULE(_core, m) {
-  using namespace pathwarp;
-  m.doc() = "pathwarp's C++ core; use the package `pathwarp`, not this module";
-
-  // bad input: ValueError with the command line's one-line message
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+// pathwarp batch: the summary JSON and the regressions against the baseline
+std::pair<std::string, std::vector<std::string>> BatchToJson(const std::vector<std::string>& paths,
+                                                             int jobs, const std::string& output,
+                                                             const std::string& baseline_path,
+                                                             bool report) {
+  if (jobs < 0) throw std::invalid_argument("jobs: expected 0 or more");
+  const std::vector<std::string> files = CollectScenarioFiles(paths);
+  Baseline baseline;
+  const bool have_baseline = !baseline_path.empty();
+  if (have_baseline) baseline = ReadBaseline(baseline_path);
+  std::vector<BatchRow> rows;
+  std::vector<std::string> regressions;
+  std::string summary;
+  {
+    py::gil_scoped_release release;
+    const MujocoWarningsToStderr warnings;
+    BatchOptions options;
+    options.jobs = jobs;
+    if (report) options.output_dir = output;
+    rows = RunBatch(files, options);
+    summary = BatchSummaryJson(rows);
+    if (have_baseline) {
+      for (const Regression& r : CompareWithBaseline(baseline, rows).regressions) {
+        regressions.push_back(r.ToString());
+      }
     }
-  });
+    if (!output.empty()) {
+      const std::filesystem::path dir(output);
+      WriteFileAtomically((dir / "summary.json").string(), summary);
+      WriteFileAtomically((dir / "summary.csv").string(), BatchSummaryCsv(rows));
+      if (report) {
+        std::error_code ec;
+        if (have_baseline) {
+          WriteFileAtomically((dir / "baseline.json").string(), BaselineToJson(baseline));
+        } else {
+          std::filesystem::remove(dir / "baseline.json", ec);
+        }
+        WriteBatchReport(output);
+      }
+    }
+  }
+  return std::make_pair(summary, regressions);
+}
 
+void BindScenario(py::module_& m) {
   py::class_<Scenario>(m, "Scenario",
                        "A planning problem read from a scenario file (docs/scenario-format.md)")
       .def_static(
@@ -284,7 +313,9 @@ PYBIND11_MODULE(_core, m) {
         return "<pathwarp.Scenario '" + s.name + "' (" + std::to_string(s.vehicle.num_trailers()) +
                " trailers, " + LengthUnitName(s.units) + ")>";
       });
+}
 
+void BindPlan(py::module_& m) {
   py::class_<Plan>(m, "Plan", py::dynamic_attr(), "A plan as in plan.json (INTERFACES.md 4)")
       .def_static(
           "load", [](const std::string& path) { return ReadPlanJson(path); }, py::arg("path"),
@@ -328,7 +359,10 @@ PYBIND11_MODULE(_core, m) {
         return "<pathwarp.Plan '" + p.scenario + "': " + SolverStatusName(p.summary.status) +
                " after " + std::to_string(p.summary.iterations) + " iterations>";
       });
+}
 
+// plan, replay, render, batch, validate and report
+void BindFunctions(py::module_& m) {
   m.def("plan", &PlanWithoutGil, py::arg("scenario"));
 
   m.def(
@@ -360,49 +394,8 @@ PYBIND11_MODULE(_core, m) {
       py::arg("fps"), py::arg("snapshots"), py::arg("controller"), py::arg("timestep"),
       py::arg("plan_path"));
 
-  m.def(
-      "batch",
-      [](const std::vector<std::string>& paths, int jobs, const std::string& output,
-         const std::string& baseline_path, bool report) {
-        if (jobs < 0) throw std::invalid_argument("jobs: expected 0 or more");
-        const std::vector<std::string> files = CollectScenarioFiles(paths);
-        Baseline baseline;
-        const bool have_baseline = !baseline_path.empty();
-        if (have_baseline) baseline = ReadBaseline(baseline_path);
-        std::vector<BatchRow> rows;
-        std::vector<std::string> regressions;
-        std::string summary;
-        {
-          py::gil_scoped_release release;
-          const MujocoWarningsToStderr warnings;
-          BatchOptions options;
-          options.jobs = jobs;
-          if (report) options.output_dir = output;
-          rows = RunBatch(files, options);
-          summary = BatchSummaryJson(rows);
-          if (have_baseline) {
-            for (const Regression& r : CompareWithBaseline(baseline, rows).regressions) {
-              regressions.push_back(r.ToString());
-            }
-          }
-          if (!output.empty()) {
-            const std::filesystem::path dir(output);
-            WriteFileAtomically((dir / "summary.json").string(), summary);
-            WriteFileAtomically((dir / "summary.csv").string(), BatchSummaryCsv(rows));
-            if (report) {
-              std::error_code ec;
-              if (have_baseline) {
-                WriteFileAtomically((dir / "baseline.json").string(), BaselineToJson(baseline));
-              } else {
-                std::filesystem::remove(dir / "baseline.json", ec);
-              }
-              WriteBatchReport(output);
-            }
-          }
-        }
-        return std::make_pair(summary, regressions);
-      },
-      py::arg("paths"), py::arg("jobs"), py::arg("output"), py::arg("baseline"), py::arg("report"));
+  m.def("batch", &BatchToJson, py::arg("paths"), py::arg("jobs"), py::arg("output"),
+        py::arg("baseline"), py::arg("report"));
 
   m.def("validate", &ValidateToJson, py::arg("plan"), py::arg("scenario"), py::arg("plan_path"),
         py::arg("samples"), py::arg("seed"), py::arg("jobs"), py::arg("shard"), py::arg("output"),
@@ -410,4 +403,24 @@ PYBIND11_MODULE(_core, m) {
 
   m.def(
       "report", [](const std::string& dir) { return WriteBatchReport(dir); }, py::arg("dir"));
+}
+
+}  // namespace
+}  // namespace pathwarp
+
+PYBIND11_MODULE(_core, m) {
+  using namespace pathwarp;
+  m.doc() = "pathwarp's C++ core; use the package `pathwarp`, not this module";
+
+  // bad input: ValueError with the command line's one-line message
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  BindScenario(m);
+  BindPlan(m);
+  BindFunctions(m);
 }

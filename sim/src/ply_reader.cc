@@ -75,12 +75,72 @@ struct Header {
 // an integer value of a PLY integer type (|value| < 2^32), in full
 std::string Integer(double value) { return std::to_string(static_cast<int64_t>(value)); }
 
+// "format ascii|binary_little_endian|binary_big_endian 1.0"
+Encoding ReadFormat(const std::vector<std::string_view>& w, std::string_view line,
+                    const std::string& where) {
+  if (w.size() != 3 || w[2] != "1.0") {
+    throw MeshError(where + "expected \"format ascii|binary_little_endian|binary_big_endian " +
+                    "1.0\", got " + Quote(line));
+  }
+  if (w[1] == "ascii") return Encoding::kAscii;
+  if (w[1] == "binary_little_endian") return Encoding::kLittleEndian;
+  if (w[1] == "binary_big_endian") return Encoding::kBigEndian;
+  throw MeshError(where + "unknown format " + Quote(w[1]));
+}
+
+// "element NAME COUNT", appended to h
+void ReadElement(const std::vector<std::string_view>& w, std::string_view line,
+                 const std::string& where, Header* h) {
+  uint64_t count = 0;
+  const auto [end_count, ec] = w.size() == 3
+                                   ? std::from_chars(w[2].data(), w[2].data() + w[2].size(), count)
+                                   : std::from_chars_result{nullptr, std::errc::invalid_argument};
+  if (w.size() != 3 || ec != std::errc() || end_count != w[2].data() + w[2].size() ||
+      count > std::numeric_limits<int32_t>::max()) {
+    throw MeshError(where + "expected \"element NAME COUNT\" with a count from 0 to " +
+                    "2147483647, got " + Quote(line));
+  }
+  for (const Element& e : h->elements) {
+    if (e.name == w[1]) throw MeshError(where + "element " + Quote(w[1]) + " declared twice");
+  }
+  h->elements.push_back({std::string(w[1]), count, {}});
+}
+
+// "property TYPE NAME" or "property list TYPE TYPE NAME", appended to the last element
+void ReadProperty(const std::vector<std::string_view>& w, std::string_view line,
+                  const std::string& where, Header* h) {
+  if (h->elements.empty()) throw MeshError(where + "property before any element");
+  Property p;
+  if (w.size() == 5 && w[1] == "list") {
+    p.count_type = FindType(w[2]);
+    p.type = FindType(w[3]);
+    p.name = w[4];
+    if (p.count_type == nullptr || !p.count_type->integer) {
+      throw MeshError(where + "list count type " + Quote(w[2]) +
+                      ": expected an integer type (uchar, int, ...)");
+    }
+  } else if (w.size() == 3) {
+    p.type = FindType(w[1]);
+    p.name = w[2];
+  } else {
+    throw MeshError(where + "expected \"property TYPE NAME\" or \"property list TYPE TYPE " +
+                    "NAME\", got " + Quote(line));
+  }
+  if (p.type == nullptr) {
+    throw MeshError(where + "unknown type in " + Quote(line) +
+                    " (expected char, uchar, short, ushort, int, uint, float, double or "
+                    "int8 ... float64)");
+  }
+  h->elements.back().properties.push_back(p);
+}
+
 Header ReadHeader(const std::string& bytes) {
   Header h;
   size_t at = 0;
   int line_number = 0;
   bool have_format = false;
   while (true) {
+    // the next line, within the first 64 KiB
     const size_t end = bytes.find('\n', at);
     if (end == std::string::npos || end >= kMaxPlyHeaderBytes) {
       throw MeshError("PLY header without an end_header line in its first 64 KiB");
@@ -91,71 +151,24 @@ Header ReadHeader(const std::string& bytes) {
     ++line_number;
     const std::vector<std::string_view> w = Words(line);
     const std::string where = "PLY header line " + std::to_string(line_number) + ": ";
+    // its keyword
     if (line_number == 1) {
       if (w.size() != 1 || w[0].size() != 3 || !LooksLikePly(std::string(w[0]))) {
         throw MeshError(where + "expected \"ply\", got " + Quote(line));
       }
+    } else if (w.empty() || w[0] == "comment" || w[0] == "obj_info") {
       continue;
-    }
-    if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
-    if (w[0] == "end_header") {
+    } else if (w[0] == "end_header") {
       if (!have_format) throw MeshError(where + "end_header before the format line");
       h.body = at;
       return h;
-    }
-    if (w[0] == "format") {
-      if (w.size() != 3 || w[2] != "1.0") {
-        throw MeshError(where + "expected \"format ascii|binary_little_endian|binary_big_endian " +
-                        "1.0\", got " + Quote(line));
-      }
-      if (w[1] == "ascii") {
-        h.encoding = Encoding::kAscii;
-      } else if (w[1] == "binary_little_endian") {
-        h.encoding = Encoding::kLittleEndian;
-      } else if (w[1] == "binary_big_endian") {
-        h.encoding = Encoding::kBigEndian;
-      } else {
-        throw MeshError(where + "unknown format " + Quote(w[1]));
-      }
+    } else if (w[0] == "format") {
+      h.encoding = ReadFormat(w, line, where);
       have_format = true;
     } else if (w[0] == "element") {
-      uint64_t count = 0;
-      const auto [end_count, ec] =
-          w.size() == 3 ? std::from_chars(w[2].data(), w[2].data() + w[2].size(), count)
-                        : std::from_chars_result{nullptr, std::errc::invalid_argument};
-      if (w.size() != 3 || ec != std::errc() || end_count != w[2].data() + w[2].size() ||
-          count > std::numeric_limits<int32_t>::max()) {
-        throw MeshError(where + "expected \"element NAME COUNT\" with a count from 0 to " +
-                        "2147483647, got " + Quote(line));
-      }
-      for (const Element& e : h.elements) {
-        if (e.name == w[1]) throw MeshError(where + "element " + Quote(w[1]) + " declared twice");
-      }
-      h.elements.push_back({std::string(w[1]), count, {}});
+      ReadElement(w, line, where, &h);
     } else if (w[0] == "property") {
-      if (h.elements.empty()) throw MeshError(where + "property before any element");
-      Property p;
-      if (w.size() == 5 && w[1] == "list") {
-        p.count_type = FindType(w[2]);
-        p.type = FindType(w[3]);
-        p.name = w[4];
-        if (p.count_type == nullptr || !p.count_type->integer) {
-          throw MeshError(where + "list count type " + Quote(w[2]) +
-                          ": expected an integer type (uchar, int, ...)");
-        }
-      } else if (w.size() == 3) {
-        p.type = FindType(w[1]);
-        p.name = w[2];
-      } else {
-        throw MeshError(where + "expected \"property TYPE NAME\" or \"property list TYPE TYPE " +
-                        "NAME\", got " + Quote(line));
-      }
-      if (p.type == nullptr) {
-        throw MeshError(where + "unknown type in " + Quote(line) +
-                        " (expected char, uchar, short, ushort, int, uint, float, double or "
-                        "int8 ... float64)");
-      }
-      h.elements.back().properties.push_back(p);
+      ReadProperty(w, line, where, &h);
     } else {
       throw MeshError(where + "unknown keyword " + Quote(w[0]));
     }

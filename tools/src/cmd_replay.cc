@@ -93,32 +93,23 @@ void PrintSummary(const Scenario& scenario, const ReplayReport& r, const std::st
   }
   std::cout << "  wrote " << path << "\n";
 }
-#endif
 
-int RunReplay(const ReplayCliOptions& options) {
-  const Plan plan = ReadPlanJson(options.plan);
-  const Scenario scenario = LoadPlanScenario(options, plan);
-  const std::string scenario_file =
-      options.scenario.empty() ? plan.scenario_file : options.scenario;
-#ifndef PATHWARP_HAVE_SIM
-  std::cerr << "pathwarp replay: built without MuJoCo (PATHWARP_BUILD_SIM=OFF)\n";
-  return kExitInternal;
-#else
-  // video options are checked before the (long) replay
-  const bool video = !options.video.empty();
+// the video's options, checked before the (long) replay
+RenderOptions VideoOptions(const ReplayCliOptions& options) {
   RenderOptions render;
-  if (video) {
-    render.camera = options.camera;
-    try {
-      std::tie(render.width, render.height) = ParseImageSize(options.size);
-    } catch (const std::exception& e) {
-      throw InputError("--size", "", e.what());
-    }
-    render.fps = options.fps;
-    render.snapshot_times_s = options.snapshots;
-    if (std::string error; !render.IsValid(&error)) throw InputError("--video", "", error);
+  render.camera = options.camera;
+  try {
+    std::tie(render.width, render.height) = ParseImageSize(options.size);
+  } catch (const std::exception& e) {
+    throw InputError("--size", "", e.what());
   }
+  render.fps = options.fps;
+  render.snapshot_times_s = options.snapshots;
+  if (std::string error; !render.IsValid(&error)) throw InputError("--video", "", error);
+  return render;
+}
 
+ReplayOptions ReplayOptionsOf(const ReplayCliOptions& options) {
   ReplayOptions replay;
   if (!options.controller.empty()) {  // parsed here, at the edge
     Controller controller;
@@ -131,16 +122,50 @@ int RunReplay(const ReplayCliOptions& options) {
   replay.timestep = options.timestep;
   replay.compare_open_loop = options.open_loop_comparison;
   replay.record_fps = options.fps;
-  ReplayRecording recording;
-  ReplayReport report;
-  // a validation sample: its model error drawn from the scenario's validation block
-  std::optional<ModelError> error;
+  return replay;
+}
+
+// the video of the vehicle as simulated (a sample's hitch offsets and wheel radii)
+void WriteVideo(const ReplayCliOptions& options, const Scenario& scenario, const ModelError* error,
+                const ReplayRecording& recording, const RenderOptions& render) {
+  Scenario model_scenario = scenario;
+  if (options.timestep) model_scenario.simulation.timestep = *options.timestep;
   std::vector<int> headings;
   for (int b = 0; b <= scenario.vehicle.num_trailers(); ++b) headings.push_back(3 + b);
+  const MjModelPtr model =
+      error ? LoadModelFromString(BuildMjcf(SimulatedScenario(model_scenario, *error),
+                                            SimulatedStart(model_scenario, headings, *error)),
+                                  {}, nullptr)
+            : LoadModelFromString(BuildMjcf(model_scenario), {}, nullptr);
+  try {
+    RenderReplayVideo(model.get(), recording, render, options.video);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(options.video, "", e.what());
+  }
+  std::cout << "  wrote " << options.video << "\n";
+}
+#endif
+
+int RunReplay(const ReplayCliOptions& options) {
+  const Plan plan = ReadPlanJson(options.plan);
+  const Scenario scenario = LoadPlanScenario(options, plan);
+  const std::string scenario_file =
+      options.scenario.empty() ? plan.scenario_file : options.scenario;
+#ifndef PATHWARP_HAVE_SIM
+  std::cerr << "pathwarp replay: built without MuJoCo (PATHWARP_BUILD_SIM=OFF)\n";
+  return kExitInternal;
+#else
+  const bool video = !options.video.empty();
+  const RenderOptions render = video ? VideoOptions(options) : RenderOptions{};
+  const ReplayOptions replay = ReplayOptionsOf(options);
+  // a validation sample: its model error drawn from the scenario's validation block
+  std::optional<ModelError> error;
   if (options.sample) {
     error =
         SampleModelError(scenario.validation, 1 + scenario.vehicle.num_trailers(), *options.sample);
   }
+  ReplayRecording recording;
+  ReplayReport report;
   try {
     report = Replayer(scenario, plan, replay)
                  .Run(error ? &*error : nullptr, video ? &recording : nullptr);
@@ -155,23 +180,7 @@ int RunReplay(const ReplayCliOptions& options) {
   WriteReportJson(report, options.plan, path, scenario_file);
   if (options.sample) std::cout << "validation sample " << *options.sample << ":\n";
   PrintSummary(scenario, report, path);
-
-  if (video) {
-    Scenario model_scenario = scenario;
-    if (options.timestep) model_scenario.simulation.timestep = *options.timestep;
-    // the vehicle as simulated (a sample's hitch offsets and wheel radii)
-    const MjModelPtr model =
-        error ? LoadModelFromString(BuildMjcf(SimulatedScenario(model_scenario, *error),
-                                              SimulatedStart(model_scenario, headings, *error)),
-                                    {}, nullptr)
-              : LoadModelFromString(BuildMjcf(model_scenario), {}, nullptr);
-    try {
-      RenderReplayVideo(model.get(), recording, render, options.video);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(options.video, "", e.what());
-    }
-    std::cout << "  wrote " << options.video << "\n";
-  }
+  if (video) WriteVideo(options, scenario, error ? &*error : nullptr, recording, render);
   return report.feasible ? kExitSuccess : kExitInfeasible;
 #endif
 }

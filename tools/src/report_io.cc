@@ -23,7 +23,7 @@ Json Numbers(const std::vector<double>& values) {
   return a;
 }
 
-Json Tracking(const TrackingFigures& t) {
+Json TrackingJson(const TrackingFigures& t) {
   Json j;
   j["max_position_error_m"] = JsonNumber(t.max_position_error_m);
   j["rms_position_error_m"] = JsonNumber(t.rms_position_error_m);
@@ -40,7 +40,7 @@ Json Tracking(const TrackingFigures& t) {
   return j;
 }
 
-Json Slip(const SlipFigures& s) {
+Json SlipJson(const SlipFigures& s) {
   Json j;
   j["max_lateral_mps"] = JsonNumber(s.max_lateral_mps);
   j["max_longitudinal_mps"] = JsonNumber(s.max_longitudinal_mps);
@@ -56,6 +56,76 @@ Json Slip(const SlipFigures& s) {
   }
   j["wheels"] = wheels;
   return j;
+}
+
+Json CollisionsJson(const CollisionFigures& c) {
+  Json collisions;
+  collisions["count"] = c.count;
+  collisions["first_time_s"] = JsonNumber(c.first_time_s);
+  collisions["max_penetration_m"] = JsonNumber(c.max_penetration_m);
+  collisions["steps_in_contact"] = c.steps_in_contact;
+  Json pairs = Json::array();
+  for (const CollisionPair& p : c.pairs) {
+    Json pair;
+    pair["vehicle_geom"] = p.vehicle_geom;
+    pair["obstacle_geom"] = p.obstacle_geom;
+    pair["first_time_s"] = JsonNumber(p.first_time_s);
+    pair["max_penetration_m"] = JsonNumber(p.max_penetration_m);
+    pairs.push_back(pair);
+  }
+  collisions["pairs"] = pairs;
+  collisions["ground_contact_steps"] = c.ground_contact_steps;
+  collisions["ground_contact_geoms"] = c.ground_contact_geoms;
+  return collisions;
+}
+
+Json LimitsJson(const LimitFigures& l) {
+  Json limits;
+  limits["max_steering_deg"] = JsonNumber(l.max_steering_deg);
+  limits["max_jackknife_deg"] = JsonNumber(l.max_jackknife_deg);
+  limits["max_wheel_steer_deg"] = JsonNumber(l.max_wheel_steer_deg);
+  limits["max_commanded_wheel_steer_deg"] = JsonNumber(l.max_commanded_wheel_steer_deg);
+  limits["steer_range_deg"] = JsonNumber(l.steer_range_deg);
+  limits["hitch_range_deg"] = JsonNumber(l.hitch_range_deg);
+  limits["steer_limit_active_s"] = JsonNumber(l.steer_limit_active_s);
+  limits["hitch_limit_active_s"] = JsonNumber(l.hitch_limit_active_s);
+  return limits;
+}
+
+// clearance_monitor.h: null without obstacles
+Json ClearanceJson(const ClearanceFigures& cl) {
+  Json clearance;
+  clearance["min_m"] = JsonNumber(cl.min_m);
+  clearance["body"] = cl.min_m ? Json(cl.body) : Json(nullptr);
+  clearance["obstacle"] = cl.min_m ? Json(cl.obstacle) : Json(nullptr);
+  clearance["time_s"] = cl.min_m ? JsonNumber(cl.time_s) : Json(nullptr);
+  return clearance;
+}
+
+Json ChecksJson(const std::vector<ReplayCheck>& checks) {
+  Json list = Json::array();
+  for (const ReplayCheck& check : checks) {
+    Json cj;
+    cj["name"] = check.name;
+    cj["passed"] = check.passed;
+    cj["value"] = JsonNumber(check.value);
+    cj["threshold"] = JsonNumber(check.threshold);
+    if (!check.message.empty()) cj["message"] = check.message;
+    list.push_back(cj);
+  }
+  return list;
+}
+
+Json OpenLoopJson(const OpenLoopFigures& o) {
+  Json open;
+  open["feasible"] = o.feasible;
+  open["max_position_error_m"] = JsonNumber(o.tracking.max_position_error_m);
+  open["rms_position_error_m"] = JsonNumber(o.tracking.rms_position_error_m);
+  open["max_heading_error_deg"] = JsonNumber(o.tracking.max_heading_error_deg);
+  open["final_position_error_m"] = JsonNumber(o.tracking.final_position_error_m);
+  open["final_heading_error_deg"] = JsonNumber(o.tracking.final_heading_error_deg);
+  open["max_slip_mps"] = JsonNumber(std::max(o.slip.max_lateral_mps, o.slip.max_longitudinal_mps));
+  return open;
 }
 
 }  // namespace
@@ -78,76 +148,14 @@ std::string ReportToJson(const ReplayReport& r, const std::string& plan_path,
   j["completed"] = r.completed;
   j["feasible"] = r.feasible;
   j["verdict"] = r.Verdict();
-  j["tracking"] = Tracking(r.tracking);
-  j["slip"] = Slip(r.slip);
-
-  const CollisionFigures& c = r.collisions;
-  Json collisions;
-  collisions["count"] = c.count;
-  collisions["first_time_s"] = JsonNumber(c.first_time_s);
-  collisions["max_penetration_m"] = JsonNumber(c.max_penetration_m);
-  collisions["steps_in_contact"] = c.steps_in_contact;
-  Json pairs = Json::array();
-  for (const CollisionPair& p : c.pairs) {
-    Json pair;
-    pair["vehicle_geom"] = p.vehicle_geom;
-    pair["obstacle_geom"] = p.obstacle_geom;
-    pair["first_time_s"] = JsonNumber(p.first_time_s);
-    pair["max_penetration_m"] = JsonNumber(p.max_penetration_m);
-    pairs.push_back(pair);
-  }
-  collisions["pairs"] = pairs;
-  collisions["ground_contact_steps"] = c.ground_contact_steps;
-  collisions["ground_contact_geoms"] = c.ground_contact_geoms;
-  j["collisions"] = collisions;
-
-  const LimitFigures& l = r.limits;
-  Json limits;
-  limits["max_steering_deg"] = JsonNumber(l.max_steering_deg);
-  limits["max_jackknife_deg"] = JsonNumber(l.max_jackknife_deg);
-  limits["max_wheel_steer_deg"] = JsonNumber(l.max_wheel_steer_deg);
-  limits["max_commanded_wheel_steer_deg"] = JsonNumber(l.max_commanded_wheel_steer_deg);
-  limits["steer_range_deg"] = JsonNumber(l.steer_range_deg);
-  limits["hitch_range_deg"] = JsonNumber(l.hitch_range_deg);
-  limits["steer_limit_active_s"] = JsonNumber(l.steer_limit_active_s);
-  limits["hitch_limit_active_s"] = JsonNumber(l.hitch_limit_active_s);
-  j["limits"] = limits;
-
-  // clearance_monitor.h: null without obstacles
-  const ClearanceFigures& cl = r.clearance;
-  Json clearance;
-  clearance["min_m"] = JsonNumber(cl.min_m);
-  clearance["body"] = cl.min_m ? Json(cl.body) : Json(nullptr);
-  clearance["obstacle"] = cl.min_m ? Json(cl.obstacle) : Json(nullptr);
-  clearance["time_s"] = cl.min_m ? JsonNumber(cl.time_s) : Json(nullptr);
-  j["clearance"] = clearance;
-
-  Json checks = Json::array();
-  for (const ReplayCheck& check : r.checks) {
-    Json cj;
-    cj["name"] = check.name;
-    cj["passed"] = check.passed;
-    cj["value"] = JsonNumber(check.value);
-    cj["threshold"] = JsonNumber(check.threshold);
-    if (!check.message.empty()) cj["message"] = check.message;
-    checks.push_back(cj);
-  }
-  j["checks"] = checks;
+  j["tracking"] = TrackingJson(r.tracking);
+  j["slip"] = SlipJson(r.slip);
+  j["collisions"] = CollisionsJson(r.collisions);
+  j["limits"] = LimitsJson(r.limits);
+  j["clearance"] = ClearanceJson(r.clearance);
+  j["checks"] = ChecksJson(r.checks);
   j["warnings"] = r.warnings;
-
-  if (r.open_loop) {
-    const OpenLoopFigures& o = *r.open_loop;
-    Json open;
-    open["feasible"] = o.feasible;
-    open["max_position_error_m"] = JsonNumber(o.tracking.max_position_error_m);
-    open["rms_position_error_m"] = JsonNumber(o.tracking.rms_position_error_m);
-    open["max_heading_error_deg"] = JsonNumber(o.tracking.max_heading_error_deg);
-    open["final_position_error_m"] = JsonNumber(o.tracking.final_position_error_m);
-    open["final_heading_error_deg"] = JsonNumber(o.tracking.final_heading_error_deg);
-    open["max_slip_mps"] =
-        JsonNumber(std::max(o.slip.max_lateral_mps, o.slip.max_longitudinal_mps));
-    j["open_loop"] = open;
-  }
+  if (r.open_loop) j["open_loop"] = OpenLoopJson(*r.open_loop);
   return j.dump(2) + "\n";
 }
 
