@@ -14,6 +14,10 @@
 
 #include "tools/temp_dir.h"
 
+extern "C" {
+#include <libavutil/log.h>
+}
+
 namespace pathwarp {
 namespace {
 
@@ -113,6 +117,27 @@ TEST_F(VideoWriterTest, AbandonedWriterLeavesNoFile) {
   }
   EXPECT_FALSE(fs::exists(path));
   EXPECT_EQ(FileCount(), 0u);
+}
+
+// FFmpeg's process-wide log level: lowered to errors while writers or
+// probes are alive, nested ones included, and the level found restored when
+// the last one ends (video_writer.h)
+TEST_F(VideoWriterTest, FfmpegLogLevelIsLoweredAndRestored) {
+  const int before = av_log_get_level();
+  av_log_set_level(AV_LOG_VERBOSE);
+  {
+    VideoWriter outer((dir_ / "outer.mp4").string(), {});
+    EXPECT_EQ(av_log_get_level(), AV_LOG_ERROR);
+    {
+      VideoWriter inner((dir_ / "inner.mp4").string(), {});
+      EXPECT_EQ(av_log_get_level(), AV_LOG_ERROR);
+    }
+    EXPECT_EQ(av_log_get_level(), AV_LOG_ERROR) << "restored while the outer writer lives";
+  }
+  EXPECT_EQ(av_log_get_level(), AV_LOG_VERBOSE);
+  EXPECT_THROW(ProbeVideo((dir_ / "none.mp4").string()), std::exception);
+  EXPECT_EQ(av_log_get_level(), AV_LOG_VERBOSE) << "after a probe that failed";
+  av_log_set_level(before);
 }
 
 TEST_F(VideoWriterTest, UnwritablePathNamesTheFile) {
