@@ -3,6 +3,7 @@
 #ifndef PATHWARP_SIM_SRC_MJCF_WORLD_H_
 #define PATHWARP_SIM_SRC_MJCF_WORLD_H_
 
+#include <cstddef>
 #include <string>
 #include <vector>
 

@@ -17,7 +17,6 @@
 #include "pathwarp/sim/ground_contact_monitor.h"
 #include "pathwarp/sim/joint_limit_monitor.h"
 #include "pathwarp/sim/mujoco_model.h"
-#include "pathwarp/sim/random.h"
 #include "pathwarp/sim/reference_trajectory.h"
 #include "pathwarp/sim/replay_ids.h"
 #include "pathwarp/sim/replay_monitor.h"
@@ -223,6 +222,9 @@ class Monitors {
     }
   }
 
+  Monitors(const Monitors&) = delete;  // the monitors hold pointers to each other
+  Monitors& operator=(const Monitors&) = delete;
+
   void Measure(const ReplayStep& now) {
     for (ReplayMonitor* monitor : all_) monitor->Measure(now);
   }
@@ -261,6 +263,10 @@ class StageClock {
   void Mark(Stage stage) {
     if (on_) t_[stage] = Clock::now();
   }
+  // the contacts of this step, as the monitors saw them (before mj_step2)
+  void CountContacts(const mjData* d) {
+    if (on_) profile_.contacts += d->ncon;
+  }
   // after the step's stability check
   void EndStep(const mjData* d) {
     if (!on_) return;
@@ -269,7 +275,6 @@ class StageClock {
     profile_.commands_s += Seconds(t_[kStep1], t_[kCommands]);
     profile_.monitors_s += Seconds(t_[kCommands], t_[kMonitors]) + Seconds(t_[kStep2], end);
     profile_.step2_s += Seconds(t_[kMonitors], t_[kStep2]);
-    profile_.contacts += d->ncon;
     profile_.solver_iterations += d->solver_iter;
   }
   // the profile into the report, when on
@@ -370,6 +375,7 @@ ReplayReport Run(const Setup& s, const SimModel& sim, Controller controller,
     clock.Mark(StageClock::kCommands);
     monitors.Measure(now);  // the state at time t
     clock.Mark(StageClock::kMonitors);
+    clock.CountContacts(d);
     mj_step2(m, d);  // actuation, constraint forces, integration
     clock.Mark(StageClock::kStep2);
     const bool unstable = monitors.Unstable(d, now.t);

@@ -68,7 +68,7 @@ class Actuators {
 };
 
 // The commands of every step of one replay. Allocates in its constructor
-// only.
+// and in the first Apply only (the wheel commands' vectors).
 class CommandStage {
  public:
   // `m` the simulated model, `ids` its ids; `d` at the start (after

@@ -95,7 +95,7 @@ void PrintSummary(const Scenario& scenario, const ReplayReport& r, const std::st
 }
 
 // the video's options, checked before the (long) replay
-RenderOptions VideoOptions(const ReplayCliOptions& options) {
+RenderOptions VideoRenderOptions(const ReplayCliOptions& options) {
   RenderOptions render;
   render.camera = options.camera;
   try {
@@ -156,7 +156,7 @@ int RunReplay(const ReplayCliOptions& options) {
   return kExitInternal;
 #else
   const bool video = !options.video.empty();
-  const RenderOptions render = video ? VideoOptions(options) : RenderOptions{};
+  const RenderOptions render = video ? VideoRenderOptions(options) : RenderOptions{};
   const ReplayOptions replay = ReplayOptionsOf(options);
   // a validation sample: its model error drawn from the scenario's validation block
   std::optional<ModelError> error;
