@@ -4,7 +4,10 @@
 # tools/sanitize.sh (build-sanitize/, which must be built). New inputs go to
 # build-sanitize/fuzz/<target>/corpus, crashes to build-sanitize/fuzz/<target>/,
 # the log to build-sanitize/fuzz/<target>/long.log; the figures are printed.
-# FUZZ_RUNS=N also stops each target after N executions (libFuzzer -runs).
+# FUZZ_RUNS=N also stops each target after N executions (libFuzzer -runs);
+# FUZZ_FLAGS adds libFuzzer flags, e.g. FUZZ_FLAGS=-purge_allocator_interval=-1 (on
+# virtual machines libFuzzer's once-a-second release of freed memory to the OS, with its
+# TLB flushes and the page faults after it, took a third of fuzz_mesh_stl's time).
 #   tools/fuzz_long.sh 420 [scenario plan_json baseline_json mesh_ply mesh_stl mesh_obj]
 #   FUZZ_RUNS=10200000 tools/fuzz_long.sh 9000 scenario
 set -u
@@ -23,6 +26,8 @@ for t in "$@"; do
   # as tests/fuzz/CMakeLists.txt: assimp's STL reader leaks (suppressed)
   [ "$t" = mesh_stl ] && extra=(-detect_leaks=0)
   [ -n "${FUZZ_RUNS:-}" ] && extra+=(-runs="$FUZZ_RUNS")
+  # shellcheck disable=SC2206
+  [ -n "${FUZZ_FLAGS:-}" ] && extra+=(${FUZZ_FLAGS})
   echo "== fuzz_$t from $(date -u +%H:%M:%S) UTC"
   nice -n 10 "$top/build-sanitize/bin/fuzz_$t" -max_total_time="$secs" -timeout=20 \
     -rss_limit_mb=2560 -max_len=4096 -print_final_stats=1 -artifact_prefix="$work/" \
