@@ -7,8 +7,8 @@
 # FUZZ_RUNS=N also stops each target after N executions (libFuzzer -runs);
 # FUZZ_FLAGS adds libFuzzer flags, e.g. FUZZ_FLAGS=-purge_allocator_interval=10 (on
 # virtual machines libFuzzer's once-a-second release of freed memory to the OS, with its
-# TLB flushes and the page faults after it, took a third of fuzz_mesh_stl's time; never
-# releasing it, -1, lets mesh_stl's memory grow faster; docs/reliability.md).
+# TLB flushes and the page faults after it, took a third of fuzz_mesh_stl's time;
+# docs/reliability.md).
 #   tools/fuzz_long.sh 420 [scenario plan_json baseline_json mesh_ply mesh_stl mesh_obj]
 #   FUZZ_RUNS=10200000 tools/fuzz_long.sh 9000 scenario
 set -u
