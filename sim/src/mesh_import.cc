@@ -19,6 +19,7 @@
 
 #include "obj_reader.h"
 #include "ply_reader.h"
+#include "stl_reader.h"
 
 // Debian's assimp 5.2 is built with ASSIMP_BUILD_DEBUG: a failed internal
 // assertion calls Assimp::aiAssertViolation, which aborts the process (for
@@ -98,9 +99,9 @@ class Collector {
     for (unsigned i = 0; i < node->mNumChildren; ++i) Visit(scene, node->mChildren[i], T);
   }
 
-  // the parts of an OBJ file (obj_reader.h)
-  void Add(const std::vector<ObjPart>& parts) {
-    for (const ObjPart& p : parts) AddPart(p.name, p.vertices, p.triangles, T_root_);
+  // the parts of an OBJ or STL file (obj_reader.h, stl_reader.h)
+  void Add(const std::vector<MeshFilePart>& parts) {
+    for (const MeshFilePart& p : parts) AddPart(p.name, p.vertices, p.triangles, T_root_);
   }
 
   TriangleMesh mesh;
@@ -207,7 +208,8 @@ std::string ReadBytes(const std::string& path, size_t max_bytes) {
 // assimp recognizes when 84 + 50 x count equals the file size in 32-bit
 // arithmetic (a count of 2^31 + 1 "fits" 134 bytes). Debian's assimp 5.2.5
 // then rejects such a file itself; this check does not rely on it. Empty when
-// the file is not such a binary STL or its count is right.
+// the file is not such a binary STL or its count is right. For the files of
+// an extension assimp does not know (.stl files are read by stl_reader.h).
 std::string BinaryStlProblem(const std::string& path, std::uintmax_t file_bytes,
                              const MeshImportOptions& options) {
   if (file_bytes < 84) return "";
@@ -293,7 +295,7 @@ const aiScene* ReadScene(const std::string& path, std::uintmax_t bytes,
     }
     scene = importer->ReadFileFromMemory(ply.data(), ply.size(), flags, "ply");
   } else {
-    if (ext == ".stl" || !known) {
+    if (!known) {
       if (const std::string problem = BinaryStlProblem(path, bytes, options); !problem.empty()) {
         throw PathError(path, problem);
       }
@@ -307,12 +309,15 @@ const aiScene* ReadScene(const std::string& path, std::uintmax_t bytes,
 }
 
 // the file's triangles, scaled and rotated to z up: .obj files through
-// obj_reader.h, the other formats through assimp
+// obj_reader.h, .stl files through stl_reader.h, the other formats through
+// assimp
 void CollectTriangles(const std::string& path, std::uintmax_t bytes,
                       const MeshImportOptions& options, Collector* collector) {
-  if (LowerExtension(path) == ".obj") {
+  const std::string ext = LowerExtension(path);
+  if (ext == ".obj" || ext == ".stl") {
     try {
-      collector->Add(ReadObj(ReadBytes(path, static_cast<size_t>(bytes)), options));
+      const std::string content = ReadBytes(path, static_cast<size_t>(bytes));
+      collector->Add(ext == ".obj" ? ReadObj(content, options) : ReadStl(content, options));
     } catch (const MeshError& e) {
       throw PathError(path, e.what());
     }

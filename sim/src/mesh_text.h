@@ -1,13 +1,18 @@
-// Text helpers of the mesh readers (ply_reader.cc, obj_reader.cc): words of
-// a line, and a quoted, printable excerpt of a file's text for messages.
-// Private to sim.
+// Text helpers of the mesh readers (ply_reader.cc, obj_reader.cc,
+// stl_reader.cc): words of a line, a quoted, printable excerpt of a file's
+// text for messages, and a coordinate as assimp stores it. Private to sim.
 #ifndef PATHWARP_SIM_SRC_MESH_TEXT_H_
 #define PATHWARP_SIM_SRC_MESH_TEXT_H_
 
 #include <cctype>
+#include <charconv>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "pathwarp/sim/mesh_import.h"
 
 namespace pathwarp {
 
@@ -31,6 +36,24 @@ inline std::string Quote(std::string_view text) {
     out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
   }
   return out + (text.size() > 40 ? "...\"" : "\"");
+}
+
+// A coordinate `word` (a leading '+' allowed): a number, finite as a float,
+// rounded to float as assimp stores it; else a MeshError that begins with
+// `where` (e.g. "OBJ line 4: ").
+inline double FloatCoordinate(std::string_view word, const std::string& where) {
+  if (word.size() > 1 && word.front() == '+') word.remove_prefix(1);
+  double value = 0;
+  const auto [end, ec] = std::from_chars(word.data(), word.data() + word.size(), value);
+  if (end != word.data() + word.size() ||
+      (ec != std::errc() && ec != std::errc::result_out_of_range)) {
+    throw MeshError(where + "expected a number, got " + Quote(word));
+  }
+  if (ec == std::errc::result_out_of_range || !std::isfinite(value) ||
+      std::abs(value) > std::numeric_limits<float>::max()) {
+    throw MeshError(where + Quote(word) + ", not a finite float");
+  }
+  return static_cast<float>(value);
 }
 
 }  // namespace pathwarp

@@ -30,20 +30,7 @@ std::string_view Rest(std::string_view line, std::string_view keyword) {
 
 // a coordinate: a number, finite as a float, rounded to float as assimp
 // stores it
-double Coordinate(std::string_view word, int line) {
-  if (word.size() > 1 && word.front() == '+') word.remove_prefix(1);
-  double value = 0;
-  const auto [end, ec] = std::from_chars(word.data(), word.data() + word.size(), value);
-  if (end != word.data() + word.size() ||
-      (ec != std::errc() && ec != std::errc::result_out_of_range)) {
-    throw MeshError(Where(line) + "expected a number, got " + Quote(word));
-  }
-  if (ec == std::errc::result_out_of_range || !std::isfinite(value) ||
-      std::abs(value) > std::numeric_limits<float>::max()) {
-    throw MeshError(Where(line) + Quote(word) + ", not a finite float");
-  }
-  return static_cast<float>(value);
-}
+double Coordinate(std::string_view word, int line) { return FloatCoordinate(word, Where(line)); }
 
 // A polygon of a part: `size` vertex indices from `first` in
 // ObjParser::indices_ (0-based, unchecked against the vertex count until the

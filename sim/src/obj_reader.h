@@ -9,12 +9,10 @@
 #ifndef PATHWARP_SIM_SRC_OBJ_READER_H_
 #define PATHWARP_SIM_SRC_OBJ_READER_H_
 
-#include <Eigen/Core>
-#include <array>
-#include <string>
 #include <string_view>
 #include <vector>
 
+#include "mesh_file_part.h"
 #include "pathwarp/sim/mesh_import.h"
 
 namespace pathwarp {
@@ -23,12 +21,9 @@ namespace pathwarp {
 inline constexpr int kMaxObjFaceVertices = 1024;
 
 // One mesh of an OBJ file, as assimp makes them: the faces of one object or
-// group with one material, and the vertices they use.
-struct ObjPart {
-  std::string name;                           // the `o` or `g` name; "defaultobject" before any
-  std::vector<Eigen::Vector3d> vertices;      // the file's coordinates, rounded to float
-  std::vector<std::array<int, 3>> triangles;  // indices into vertices, the file's winding
-};
+// group with one material (named by the `o` or `g` name, "defaultobject"
+// before any), and the vertices they use.
+using ObjPart = MeshFilePart;
 
 // Reads the OBJ file content `bytes`: `v` (x y z, then optional w or colour
 // values), `f` (indices v, v/vt, v//vn or v/vt/vn; negative ones count back

@@ -48,19 +48,13 @@ pathwarp_add_fuzzer(fuzz_plan_json fuzz_plan_json.cc pathwarp::tools plan_json 1
 pathwarp_add_fuzzer(fuzz_baseline_json fuzz_baseline_json.cc pathwarp::tools baseline_json 140000)
 if(PATHWARP_BUILD_SIM)
   foreach(format obj stl ply)
-    # assimp's STL reader leaks on malformed files (suppressed,
-    # tools/sanitizers/lsan.supp): libFuzzer's leak check after every such
-    # input scanned the heap for a suppressed leak, 75 % of the target's time
-    set(flags)
     set(runs 90000)
     if(format STREQUAL "stl")
-      set(flags -detect_leaks=0)
       set(runs 70000)
     elseif(format STREQUAL "obj")
       set(runs 50000)
     endif()
-    pathwarp_add_fuzzer(fuzz_mesh_${format} fuzz_mesh.cc pathwarp::sim mesh_${format} ${runs}
-                        ${flags})
+    pathwarp_add_fuzzer(fuzz_mesh_${format} fuzz_mesh.cc pathwarp::sim mesh_${format} ${runs})
     target_compile_definitions(fuzz_mesh_${format} PRIVATE
       PATHWARP_FUZZ_MESH_EXTENSION=".${format}")
   endforeach()

@@ -1,6 +1,6 @@
 // Fuzz target: mesh import and the footprint (rasterization, tracing,
 // simplification). PATHWARP_FUZZ_MESH_EXTENSION selects the reader: ".obj"
-// our OBJ reader, ".ply" our PLY reader then assimp, ".stl" assimp. Any input
+// our OBJ reader, ".ply" our PLY reader then assimp, ".stl" our STL reader. Any input
 // either imports or is rejected with MeshError.
 #include <cstddef>
 #include <cstdint>

@@ -17,6 +17,7 @@
 #include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/polygon.h"
 #include "pathwarp/sim/mesh_footprint.h"
+#include "sim/mesh_compare.h"
 #include "sim/mesh_files.h"
 #include "tools/temp_dir.h"
 
@@ -25,6 +26,8 @@ namespace {
 
 using testing::DockMesh;
 using testing::DockPolygon;
+using testing::ExpectSameAsAssimp;
+using testing::PartArea;
 using testing::SimpleMesh;
 using testing::TempDir;
 
@@ -440,40 +443,6 @@ TEST(MeshImportTest, BinaryStlCountMustMatchTheSize) {
 // (which fills a 16 MiB buffer per file). The same file under an extension
 // assimp does not know is read by assimp's OBJ reader, which finds the format
 // by its content: both must give the same parts, vertices and surface.
-double PartArea(const TriangleMesh::Part& part) {
-  double a = 0;
-  for (const auto& t : part.triangles) {
-    a += (part.vertices[t[1]] - part.vertices[t[0]])
-             .cross(part.vertices[t[2]] - part.vertices[t[0]])
-             .norm() /
-         2;
-  }
-  return a;
-}
-
-// the part's vertices, sorted
-std::vector<std::array<double, 3>> SortedVertices(const TriangleMesh::Part& part) {
-  std::vector<std::array<double, 3>> v;
-  for (const Eigen::Vector3d& x : part.vertices) v.push_back({x.x(), x.y(), x.z()});
-  std::sort(v.begin(), v.end());
-  return v;
-}
-
-void ExpectSameAsAssimp(const std::string& text, const std::string& name) {
-  TempDir dir;
-  const TriangleMesh ours = ImportMesh(dir.Write(name + ".obj", text));
-  const TriangleMesh theirs = ImportMesh(dir.Write(name + ".dat", text));
-  ASSERT_EQ(ours.parts.size(), theirs.parts.size()) << name;
-  EXPECT_EQ(ours.num_triangles(), theirs.num_triangles()) << name;
-  for (size_t i = 0; i < ours.parts.size(); ++i) {
-    const TriangleMesh::Part &a = ours.parts[i], &b = theirs.parts[i];
-    EXPECT_EQ(a.name, b.name) << name << " part " << i;
-    EXPECT_EQ(SortedVertices(a), SortedVertices(b)) << name << " part " << i;
-    EXPECT_NEAR(PartArea(a), PartArea(b), 1e-9 * std::max(1.0, PartArea(b))) << name << " " << i;
-    EXPECT_EQ(a.closed, b.closed) << name << " part " << i;
-  }
-}
-
 TEST(MeshImportTest, ObjReaderMatchesAssimp) {
   // objects, groups (a name of two words, an empty one) and materials: one
   // part per object or group and material; faces before any object go to

@@ -1,6 +1,8 @@
-// Triangle meshes read from files through assimp (OBJ, STL ASCII and binary,
-// PLY, glTF/GLB, COLLADA and the other formats assimp reads), in scenario
-// length units with z up.
+// Triangle meshes read from files (OBJ, STL ASCII and binary, PLY, glTF/GLB,
+// COLLADA and the other formats assimp reads), in scenario length units with
+// z up. OBJ, STL and PLY files are read by strict readers of our own, which
+// check every count before anything grows with it (PLY's geometry then goes
+// to assimp from memory); the other formats by assimp.
 //
 // The importer lives in sim rather than tools because the MuJoCo model
 // generator (mjcf_builder.h) builds the environment and the vehicles' visual
