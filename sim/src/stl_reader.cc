@@ -4,6 +4,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -18,6 +19,11 @@ static_assert(std::endian::native == std::endian::little, "binary STL is little 
 
 constexpr size_t kBinaryHeaderBytes = 84;  // 80 bytes of header, the face count
 constexpr size_t kBinaryFacetBytes = 50;   // normal, 3 vertices (12 floats), 2 attribute bytes
+
+// options.max_triangles, within what int vertex indices hold (3 per facet)
+long MaxFacets(const MeshImportOptions& options) {
+  return std::clamp<long>(options.max_triangles, 0, std::numeric_limits<int>::max() / 3);
+}
 
 bool IsBlank(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v' || c == '\0' || c == '\n';
@@ -69,7 +75,7 @@ class Words {
 class AsciiStl {
  public:
   AsciiStl(std::string_view text, const MeshImportOptions& options)
-      : words_(text), max_triangles_(std::max(options.max_triangles, 0)) {}
+      : words_(text), max_triangles_(MaxFacets(options)) {}
 
   std::vector<MeshFilePart> Read() {
     std::vector<MeshFilePart> parts;
@@ -165,9 +171,9 @@ class AsciiStl {
 // the facets of a binary STL of `count` facets whose size is right
 std::vector<MeshFilePart> ReadBinary(std::string_view bytes, uint32_t count,
                                      const MeshImportOptions& options) {
-  if (count > static_cast<uint32_t>(std::max(options.max_triangles, 0))) {
+  if (count > MaxFacets(options)) {
     throw MeshError(std::to_string(count) + " triangles, more than the limit of " +
-                    std::to_string(options.max_triangles));
+                    std::to_string(MaxFacets(options)));
   }
   MeshFilePart part;
   part.vertices.reserve(3 * static_cast<size_t>(count));
@@ -208,8 +214,8 @@ std::vector<MeshFilePart> ReadStl(std::string_view bytes, const MeshImportOption
   const uint64_t binary_size = kBinaryHeaderBytes + uint64_t{kBinaryFacetBytes} * count;
   if (has_count && binary_size == bytes.size()) return ReadBinary(bytes, count, options);
   // assimp's size test for binary, in 32 bits: 2^31 + 1 faces "fit" 134 bytes
-  const uint32_t wrapped = static_cast<uint32_t>(kBinaryHeaderBytes) +
-                           static_cast<uint32_t>(kBinaryFacetBytes) * count;
+  const uint32_t wrapped =
+      static_cast<uint32_t>(kBinaryHeaderBytes) + static_cast<uint32_t>(kBinaryFacetBytes) * count;
   if (has_count && wrapped == bytes.size()) {
     throw MeshError("binary STL: the face count " + std::to_string(count) +
                     " does not match the file size of " + std::to_string(bytes.size()) + " bytes");

@@ -82,14 +82,14 @@ TEST(StlReaderTest, PartsAndWinding) {
   for (const TriangleMesh::Part& part : mesh.parts) {
     ASSERT_EQ(part.triangles.size(), 1u);
     const auto& t = part.triangles[0];
-    const Eigen::Vector3d n =
-        (part.vertices[t[1]] - part.vertices[t[0]]).cross(part.vertices[t[2]] - part.vertices[t[0]]);
+    const Eigen::Vector3d n = (part.vertices[t[1]] - part.vertices[t[0]])
+                                  .cross(part.vertices[t[2]] - part.vertices[t[0]]);
     EXPECT_GT(n.z(), 0);  // the file's winding: counter-clockwise seen from +z
     EXPECT_FALSE(part.closed);
   }
   // a binary tetrahedron: one unnamed part, welded to 4 vertices, closed
-  const TriangleMesh tet = ImportMesh(std::string(PATHWARP_SOURCE_DIR) +
-                                      "/tests/fuzz/corpus/mesh_stl/tet_binary.stl");
+  const TriangleMesh tet =
+      ImportMesh(std::string(PATHWARP_SOURCE_DIR) + "/tests/fuzz/corpus/mesh_stl/tet_binary.stl");
   ASSERT_EQ(tet.parts.size(), 1u);
   EXPECT_EQ(tet.parts[0].name, "");
   EXPECT_EQ(tet.parts[0].vertices.size(), 4u);
@@ -131,7 +131,8 @@ TEST(StlReaderTest, MalformedFilesAreClearErrors) {
        "STL line 7: expected \"endloop\" after the facet's 3 vertices, got \"vertex\""},
       {"typo", head + "verteh 0 1 0\nendloop\nendfacet\n",
        "STL line 6: expected \"vertex\" (3 of the facet's 3), got \"verteh\""},
-      {"nan", head + "vertex 0 nan 0\nendloop\nendfacet\n", "STL line 6: \"nan\", not a finite float"},
+      {"nan", head + "vertex 0 nan 0\nendloop\nendfacet\n",
+       "STL line 6: \"nan\", not a finite float"},
       {"huge", head + "vertex 0 1e39 0\nendloop\nendfacet\n",
        "STL line 6: \"1e39\", not a finite float"},
       {"missing_number", head + "vertex 0 1\n", "expected a number, got the end of the file"},
