@@ -11,6 +11,11 @@
 # with its executions (fuzz_scenario's by about 1 MB per thousand inputs,
 # docs/reliability.md), and libFuzzer's RSS limit would end a long one with an
 # out-of-memory report that is no finding;
+# FUZZ_TAG=T names the logs long-T.log, long-T-2.log, ... (for two runs of one
+# target side by side on its corpus); FUZZ_ASAN_OPTIONS adds AddressSanitizer
+# options, e.g. malloc_context_size=5 (shorter allocation stacks in reports:
+# the stack depot that keeps them grew fuzz_scenario's memory, and the
+# unwinding took a fifth of its time; docs/reliability.md);
 # FUZZ_FLAGS adds libFuzzer flags, e.g. FUZZ_FLAGS=-purge_allocator_interval=10 (on
 # virtual machines libFuzzer's once-a-second release of freed memory to the OS, with its
 # TLB flushes and the page faults after it, took a third of fuzz_mesh_stl's time;
@@ -23,7 +28,7 @@ secs="${1:?usage: tools/fuzz_long.sh SECONDS [TARGET...]}"
 shift
 [ $# -gt 0 ] || set -- scenario plan_json baseline_json mesh_ply mesh_stl mesh_obj
 # the options of tools/sanitize.sh
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1${FUZZ_ASAN_OPTIONS:+:$FUZZ_ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$top/tools/sanitizers/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 for t in "$@"; do
@@ -48,8 +53,9 @@ for t in "$@"; do
       runs=(-runs="$FUZZ_CHUNK")
     fi
     run=$((run + 1))
-    log="$work/long.log"
-    [ "$run" -gt 1 ] && log="$work/long-$run.log"
+    log="$work/long${FUZZ_TAG:+-$FUZZ_TAG}"
+    [ "$run" -gt 1 ] && log="$log-$run"
+    log="$log.log"
     echo "== fuzz_$t run $run from $(date -u +%H:%M:%S) UTC"
     nice -n 10 "$top/build-sanitize/bin/fuzz_$t" -max_total_time="$left" -timeout=20 \
       -rss_limit_mb=2560 -max_len=4096 -print_final_stats=1 -artifact_prefix="$work/" \
