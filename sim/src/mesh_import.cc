@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "obj_reader.h"
 #include "ply_reader.h"
@@ -72,18 +73,24 @@ struct PositionLess {
   }
 };
 
+// every edge used by exactly two triangles (a sorted list of edges: no map)
 bool IsClosed(const TriangleMesh::Part& part) {
-  std::map<std::pair<int, int>, int> uses;
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(3 * part.triangles.size());
   for (const auto& t : part.triangles) {
     for (int k = 0; k < 3; ++k) {
       const int a = t[k], b = t[(k + 1) % 3];
-      ++uses[{std::min(a, b), std::max(a, b)}];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
     }
   }
-  for (const auto& [edge, count] : uses) {
-    if (count != 2) return false;
+  std::sort(edges.begin(), edges.end());
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i + 1;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i != 2) return false;
+    i = j;
   }
-  return !uses.empty();
+  return !edges.empty();
 }
 
 class Collector {
