@@ -205,6 +205,22 @@ bool StartsWithSolid(std::string_view bytes) {
   return bytes.substr(i, 5) == "solid";
 }
 
+// Not text, in the first 512 bytes: a control character other than tabs and
+// line ends, or a NUL byte with anything but NULs and blanks after it (some
+// writers pad an ASCII file with NULs; a binary header is often NULs and then
+// the face count and facets).
+bool LooksBinary(std::string_view bytes) {
+  bool nul = false;
+  for (const char c : bytes.substr(0, 512)) {
+    if (c == '\0') {
+      nul = true;
+    } else if (nul ? !IsBlank(c) : static_cast<unsigned char>(c) < 0x20 && !IsBlank(c)) {
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 std::vector<MeshFilePart> ReadStl(std::string_view bytes, const MeshImportOptions& options) {
@@ -220,11 +236,16 @@ std::vector<MeshFilePart> ReadStl(std::string_view bytes, const MeshImportOption
     throw MeshError("binary STL: the face count " + std::to_string(count) +
                     " does not match the file size of " + std::to_string(bytes.size()) + " bytes");
   }
-  if (StartsWithSolid(bytes)) return AsciiStl(bytes, options).Read();
   std::string binary = "shorter than a binary STL's 84 bytes";
   if (has_count) {
     binary = "a binary STL of " + std::to_string(count) + " faces (the count at byte 80) has " +
              std::to_string(binary_size) + " bytes, this file " + std::to_string(bytes.size());
+  }
+  if (StartsWithSolid(bytes)) {
+    // many binary writers start the header with "solid" too
+    if (!LooksBinary(bytes)) return AsciiStl(bytes, options).Read();
+    throw MeshError("cannot read mesh: the file starts with \"solid\" but is not text, and " +
+                    binary);
   }
   throw MeshError("cannot read mesh: not an STL file: " + binary +
                   ", and an ASCII STL starts with \"solid\"");

@@ -20,7 +20,10 @@ namespace pathwarp {
 // Reads the STL file content `bytes`. Binary, as assimp decides it, when the
 // file holds 84 + 50 x n bytes for the face count n at byte 80 (little
 // endian; the 80-byte header and each facet's normal and attribute bytes are
-// ignored); else ASCII when it starts (after blanks) with `solid`:
+// ignored); else ASCII when it starts (after blanks) with `solid` and is
+// text (no control character but tabs and line ends in its first 512 bytes,
+// NUL padding at the end allowed: binary writers start headers with `solid`
+// too):
 //   solid [name]
 //     facet normal nx ny nz
 //       outer loop              (optional, with its endloop)

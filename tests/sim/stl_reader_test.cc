@@ -153,6 +153,10 @@ TEST(StlReaderTest, MalformedFilesAreClearErrors) {
        "2 triangles, more than the limit of 1", 1},
       {"binary_nan", BinaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 0, 1, nan, 0, 0, 1, 0}}),
        "binary STL facet 2: vertex 2 is not finite"},
+      // a binary STL whose header starts with "solid", one byte short
+      {"binary_short", WithSolidHeader(BinaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}})).substr(0, 133),
+       "cannot read mesh: the file starts with \"solid\" but is not text, and a binary STL of 1 "
+       "faces (the count at byte 80) has 134 bytes, this file 133"},
       {"empty_solid", "solid x\nendsolid x\n", "no triangles (empty geometry)"},
   };
   for (const Case& c : cases) {
