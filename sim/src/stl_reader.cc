@@ -36,9 +36,9 @@ std::string Got(std::string_view word) {
 
 // The words of an ASCII STL, with their line numbers. Blanks: spaces, tabs,
 // line ends, form feeds and NUL bytes (some writers pad with them).
-class Words {
+class WordReader {
  public:
-  explicit Words(std::string_view text) : text_(text) {}
+  explicit WordReader(std::string_view text) : text_(text) {}
 
   // the next word, empty at the end of the text
   std::string_view Next() { return Take(true); }
@@ -163,7 +163,7 @@ class AsciiStl {
     return FloatCoordinate(word, words_.Where());
   }
 
-  Words words_;
+  WordReader words_;
   long max_triangles_;
   long facets_ = 0;
 };
