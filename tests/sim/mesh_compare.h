@@ -1,5 +1,6 @@
 // Comparisons of imported meshes for the tests of our own mesh readers
-// against assimp's (tests/sim/mesh_import_test.cc, stl_reader_test.cc).
+// against assimp's, and the check of a reader's error message
+// (tests/sim/mesh_import_test.cc, stl_reader_test.cc).
 #ifndef PATHWARP_TESTS_SIM_MESH_COMPARE_H_
 #define PATHWARP_TESTS_SIM_MESH_COMPARE_H_
 
@@ -70,6 +71,21 @@ inline void ExpectSameAsAssimp(const std::string& text, const std::string& name,
     EXPECT_LE((OrientedMoments(a) - moments).norm(), 1e-9 * std::max(1.0, moments.norm()))
         << name << " " << i;
     EXPECT_EQ(a.closed, b.closed) << name << " part " << i;
+  }
+}
+
+// ImportMesh(path, options) throws a MeshError of one line that begins with
+// "`path`: " and contains `text`
+inline void ExpectMeshError(const std::string& path, const std::string& text,
+                            const MeshImportOptions& options = {}) {
+  try {
+    ImportMesh(path, options);
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const MeshError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(path + ": ", 0), 0u) << what;
+    EXPECT_NE(what.find(text), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
   }
 }
 

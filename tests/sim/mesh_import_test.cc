@@ -26,6 +26,7 @@ namespace {
 
 using testing::DockMesh;
 using testing::DockPolygon;
+using testing::ExpectMeshError;
 using testing::ExpectSameAsAssimp;
 using testing::PartArea;
 using testing::SimpleMesh;
@@ -252,50 +253,39 @@ TEST(MeshFootprintTest, BandAndHoles) {
 // bad meshes: one clear MeshError naming the file, no crash
 TEST(MeshImportTest, BadMeshesAreClearErrors) {
   TempDir dir;
-  const auto expect_error = [](const std::string& path, const std::string& text,
-                               const MeshImportOptions& opt = {}) {
-    try {
-      ImportMesh(path, opt);
-      ADD_FAILURE() << "no error for " << path;
-    } catch (const MeshError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find(path), std::string::npos) << what;
-      EXPECT_NE(what.find(text), std::string::npos) << what;
-    }
-  };
-  expect_error((dir.path() / "missing.obj").string(), "no such file");
-  expect_error(dir.Write("empty.obj", ""), "empty file");
-  expect_error(dir.Write("garbage.stl", "this is not a mesh"), "cannot read mesh");
+  ExpectMeshError((dir.path() / "missing.obj").string(), "no such file");
+  ExpectMeshError(dir.Write("empty.obj", ""), "empty file");
+  ExpectMeshError(dir.Write("garbage.stl", "this is not a mesh"), "cannot read mesh");
   // assimp's PLY reader never returned on a header without end_header (found by fuzzing)
-  expect_error(dir.Write("noend.ply",
-                         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
-                         "end_head\n0\n1\n2\n"),
-               "PLY header line 5: unknown keyword \"end_head\"");
-  expect_error(dir.Write("short.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"),
-               "PLY header without an end_header line");
+  ExpectMeshError(dir.Write("noend.ply",
+                            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                            "end_head\n0\n1\n2\n"),
+                  "PLY header line 5: unknown keyword \"end_head\"");
+  ExpectMeshError(dir.Write("short.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"),
+                  "PLY header without an end_header line");
   // a PLY on which assimp's triangulation failed an internal assertion (found
   // by fuzzing): its face list holds words, which the PLY reader rejects
   const std::string assert_ply =
       std::string(PATHWARP_SOURCE_DIR) + "/tests/fuzz/corpus/mesh_ply/regress-assimp-assert.ply";
-  expect_error(assert_ply, "PLY element face 7, vertex_indices: expected an integer int");
-  expect_error(dir.Write("nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "contains no faces");
-  expect_error(dir.Write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n"),
-               "degenerate geometry: all 2 triangles have zero area");
+  ExpectMeshError(assert_ply, "PLY element face 7, vertex_indices: expected an integer int");
+  ExpectMeshError(dir.Write("nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "contains no faces");
+  ExpectMeshError(dir.Write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n"),
+                  "degenerate geometry: all 2 triangles have zero area");
   const std::string dock = (dir.path() / "dock.obj").string();
   testing::WriteObj(DockMesh(12), dock);
   MeshImportOptions small;
   small.max_triangles = 20;
-  expect_error(dock, "28 triangles, more than the limit of 20", small);
+  ExpectMeshError(dock, "28 triangles, more than the limit of 20", small);
   MeshImportOptions huge;
   huge.scale = 1000;
   huge.max_extent = 39370;  // 1 km in inches
-  expect_error(dock, "larger than the limit", huge);
+  ExpectMeshError(dock, "larger than the limit", huge);
   MeshImportOptions bad_up;
   bad_up.up = "w";
-  expect_error(dock, "up: expected x, y, z, -x, -y or -z", bad_up);
+  ExpectMeshError(dock, "up: expected x, y, z, -x, -y or -z", bad_up);
   MeshImportOptions bad_scale;
   bad_scale.scale = 0;
-  expect_error(dock, "scale: expected a positive number", bad_scale);
+  ExpectMeshError(dock, "scale: expected a positive number", bad_scale);
 }
 
 // PLY files are read by our own reader (sim/src/ply_reader.h), which checks
@@ -427,16 +417,9 @@ TEST(MeshImportTest, BinaryStlCountMustMatchTheSize) {
   std::string stl(134, '\0');
   const uint32_t count = (1u << 31) + 1;
   std::memcpy(stl.data() + 80, &count, sizeof(count));
-  const std::string path = dir.Write("wrap.stl", stl);
-  try {
-    ImportMesh(path);
-    ADD_FAILURE() << "no error";
-  } catch (const MeshError& e) {
-    EXPECT_NE(std::string(e.what()).find("binary STL: the face count 2147483649 does not match "
-                                         "the file size of 134 bytes"),
-              std::string::npos)
-        << e.what();
-  }
+  ExpectMeshError(
+      dir.Write("wrap.stl", stl),
+      "binary STL: the face count 2147483649 does not match the file size of 134 bytes");
 }
 
 // OBJ files are read by our own reader (sim/src/obj_reader.h), not by assimp

@@ -23,6 +23,7 @@
 namespace pathwarp {
 namespace {
 
+using testing::ExpectMeshError;
 using testing::ExpectSameAsAssimp;
 using testing::TempDir;
 
@@ -160,18 +161,9 @@ TEST(StlReaderTest, MalformedFilesAreClearErrors) {
       {"empty_solid", "solid x\nendsolid x\n", "no triangles (empty geometry)"},
   };
   for (const Case& c : cases) {
-    const std::string path = dir.Write(c.name + ".stl", c.content);
     MeshImportOptions options;
     options.max_triangles = c.max_triangles;
-    try {
-      ImportMesh(path, options);
-      ADD_FAILURE() << "no error for " << c.name;
-    } catch (const MeshError& e) {
-      const std::string what = e.what();
-      EXPECT_EQ(what.rfind(path + ": ", 0), 0u) << c.name << ": " << what;
-      EXPECT_NE(what.find(c.message), std::string::npos) << c.name << ": " << what;
-      EXPECT_EQ(what.find('\n'), std::string::npos) << c.name << ": " << what;
-    }
+    ExpectMeshError(dir.Write(c.name + ".stl", c.content), c.message, options);
   }
 }
 
@@ -179,17 +171,9 @@ TEST(StlReaderTest, MalformedFilesAreClearErrors) {
 // keyword): now an error that names the line, and nothing leaks (the leak
 // check of the sanitizer build runs on this test)
 TEST(StlReaderTest, TheSeedThatLeakedInAssimpIsAClearError) {
-  const std::string path =
-      std::string(PATHWARP_SOURCE_DIR) + "/tests/fuzz/corpus/mesh_stl/regress-assimp-leak.stl";
-  try {
-    ImportMesh(path);
-    ADD_FAILURE() << "no error";
-  } catch (const MeshError& e) {
-    EXPECT_NE(std::string(e.what()).find("STL line 13: expected \"vertex\" (3 of the facet's 3), "
-                                         "got \"verteh\""),
-              std::string::npos)
-        << e.what();
-  }
+  ExpectMeshError(
+      std::string(PATHWARP_SOURCE_DIR) + "/tests/fuzz/corpus/mesh_stl/regress-assimp-leak.stl",
+      "STL line 13: expected \"vertex\" (3 of the facet's 3), got \"verteh\"");
 }
 
 }  // namespace
