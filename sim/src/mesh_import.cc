@@ -12,7 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -66,12 +66,41 @@ Eigen::Matrix4d ToEigen(const aiMatrix4x4& m) {
   return e;
 }
 
-// exact position key for welding
-struct PositionLess {
-  bool operator()(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+// exact position order for welding (a strict weak order on finite positions)
+bool PositionLess(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+}
+
+// Welds exactly equal positions (0 and -0 are equal): (*welded)[v] is the
+// index in *unique of x[v]'s position, the unique positions numbered in the
+// order of their first appearance in x. A sort of the indices, not a map: no
+// node per vertex. The positions must be finite.
+void Weld(const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Vector3d>* unique,
+          std::vector<int>* welded) {
+  const int n = static_cast<int>(x.size());
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&x](int a, int b) {
+    if (PositionLess(x[a], x[b])) return true;
+    if (PositionLess(x[b], x[a])) return false;
+    return a < b;  // equal positions: the first appearance first
+  });
+  std::vector<int> first(n);  // the first index with the same position
+  for (int k = 0; k < n;) {
+    int j = k;
+    for (; j < n && !PositionLess(x[order[k]], x[order[j]]); ++j) first[order[j]] = order[k];
+    k = j;
   }
-};
+  welded->resize(n);
+  for (int v = 0; v < n; ++v) {
+    if (first[v] == v) {
+      (*welded)[v] = static_cast<int>(unique->size());
+      unique->push_back(x[v]);
+    } else {
+      (*welded)[v] = (*welded)[first[v]];
+    }
+  }
+}
 
 // every edge used by exactly two triangles (a sorted list of edges: no map)
 bool IsClosed(const TriangleMesh::Part& part) {
@@ -114,6 +143,7 @@ class Collector {
   TriangleMesh mesh;
   long raw_triangles = 0;    // triangles in the file (before dropping degenerate ones)
   double max_abs_coord = 0;  // largest |coordinate| seen (for the degeneracy tolerance)
+  bool non_finite = false;   // a NaN or infinite coordinate (after the transforms)
 
  private:
   void AddMesh(const aiMesh* m, const Eigen::Matrix4d& T, const std::string& name) {
@@ -140,13 +170,20 @@ class Collector {
     const bool mirrored = A.determinant() < 0;
     TriangleMesh::Part part;
     part.name = name;
-    std::map<Eigen::Vector3d, int, PositionLess> index;
-    std::vector<int> welded(points.size());
+    std::vector<Eigen::Vector3d> mapped(points.size());
+    bool finite = true;
     for (size_t v = 0; v < points.size(); ++v) {
-      const Eigen::Vector3d x = A * points[v] + b;
-      const auto [it, inserted] = index.try_emplace(x, static_cast<int>(part.vertices.size()));
-      if (inserted) part.vertices.push_back(x);
-      welded[v] = it->second;
+      mapped[v] = A * points[v] + b;
+      finite = finite && mapped[v].allFinite();
+    }
+    std::vector<int> welded;
+    if (finite) {
+      Weld(mapped, &part.vertices, &welded);
+    } else {  // rejected by FinishMesh: kept as it is, unwelded
+      non_finite = true;
+      part.vertices = mapped;
+      welded.resize(points.size());
+      std::iota(welded.begin(), welded.end(), 0);
     }
     for (const Eigen::Vector3d& x : part.vertices) {
       max_abs_coord = std::max(max_abs_coord, x.cwiseAbs().maxCoeff());
@@ -344,6 +381,7 @@ TriangleMesh FinishMesh(const std::string& path, const MeshImportOptions& option
                               " triangles, more than the limit of " +
                               std::to_string(options.max_triangles));
   }
+  if (collector.non_finite) throw PathError(path, "non-finite vertex coordinates");
   collector.Finish();
   TriangleMesh mesh = std::move(collector.mesh);
   if (mesh.parts.empty()) {

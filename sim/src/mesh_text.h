@@ -40,18 +40,20 @@ inline std::string Quote(std::string_view text) {
 
 // A coordinate `word` (a leading '+' allowed): a number, finite as a float,
 // rounded to float as assimp stores it; else a MeshError that begins with
-// `where` (e.g. "OBJ line 4: ").
-inline double FloatCoordinate(std::string_view word, const std::string& where) {
+// where() (e.g. "OBJ line 4: "). `where` is called only on the error path, so
+// a reader's message prefix costs nothing while the numbers are good.
+template <class WherePrefix>
+double FloatCoordinate(std::string_view word, const WherePrefix& where) {
   if (word.size() > 1 && word.front() == '+') word.remove_prefix(1);
   double value = 0;
   const auto [end, ec] = std::from_chars(word.data(), word.data() + word.size(), value);
   if (end != word.data() + word.size() ||
       (ec != std::errc() && ec != std::errc::result_out_of_range)) {
-    throw MeshError(where + "expected a number, got " + Quote(word));
+    throw MeshError(where() + "expected a number, got " + Quote(word));
   }
   if (ec == std::errc::result_out_of_range || !std::isfinite(value) ||
       std::abs(value) > std::numeric_limits<float>::max()) {
-    throw MeshError(where + Quote(word) + ", not a finite float");
+    throw MeshError(where() + Quote(word) + ", not a finite float");
   }
   return static_cast<float>(value);
 }

@@ -30,7 +30,9 @@ std::string_view Rest(std::string_view line, std::string_view keyword) {
 
 // a coordinate: a number, finite as a float, rounded to float as assimp
 // stores it
-double Coordinate(std::string_view word, int line) { return FloatCoordinate(word, Where(line)); }
+double Coordinate(std::string_view word, int line) {
+  return FloatCoordinate(word, [line] { return Where(line); });
+}
 
 // A polygon of a part: `size` vertex indices from `first` in
 // ObjParser::indices_ (0-based, unchecked against the vertex count until the

@@ -160,7 +160,7 @@ class AsciiStl {
   double Number() {
     const std::string_view word = words_.Next();
     if (word.empty()) throw MeshError(words_.Where() + "expected a number, got " + Got(word));
-    return FloatCoordinate(word, words_.Where());
+    return FloatCoordinate(word, [this] { return words_.Where(); });
   }
 
   WordReader words_;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -368,6 +369,33 @@ TEST(MeshImportTest, PlyCountsAreChecked) {
   expect_error(
       std::string("ply\nformat binary_little_endian 1.0\n") + kPlyBoxHeader + std::string(47, '\0'),
       "PLY element vertex: 4 declared, more than the rest of the file can hold");
+}
+
+// equal positions weld into one vertex (0 and -0 are equal), numbered in the
+// order of their first appearance in the file; a coordinate that is not
+// finite after the scale is rejected, not welded
+TEST(MeshImportTest, WeldsInOrderOfFirstAppearance) {
+  TempDir dir;
+  const TriangleMesh mesh =
+      ImportMesh(dir.Write("weld.obj",
+                           "v 2 0 0\nv 0 0 0\nv 0 1 0\nv -0 0 0\nv 2 0 -0\nv 0 -1 0\n"
+                           "f 1 2 3\nf 5 6 4\n"));
+  ASSERT_EQ(mesh.parts.size(), 1u);
+  const TriangleMesh::Part& part = mesh.parts[0];
+  ASSERT_EQ(part.vertices.size(), 4u);
+  EXPECT_EQ(part.vertices[0], Eigen::Vector3d(2, 0, 0));
+  EXPECT_EQ(part.vertices[1], Eigen::Vector3d(0, 0, 0));
+  EXPECT_EQ(part.vertices[2], Eigen::Vector3d(0, 1, 0));
+  EXPECT_EQ(part.vertices[3], Eigen::Vector3d(0, -1, 0));
+  ASSERT_EQ(part.triangles.size(), 2u);
+  EXPECT_EQ(part.triangles[0], (std::array<int, 3>{0, 1, 2}));
+  EXPECT_EQ(part.triangles[1], (std::array<int, 3>{0, 3, 1}));
+
+  // finite in the file, infinite once scaled
+  MeshImportOptions overflow;
+  overflow.scale = 1e300;
+  ExpectMeshError(dir.Write("far.obj", "v 0 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n"),
+                  "non-finite vertex coordinates", overflow);
 }
 
 // a binary PLY (either byte order) imports like its ASCII twin, whatever the
