@@ -24,11 +24,11 @@
 //              max_speed, max_acceleration = max_speed / 1 s and
 //              max_steering_rate = 1 rad/s (unless the scenario sets them)
 //   feasible   the exact dense check (factor 10) of both plans: no
-//              penetration, limits within the tolerance; for the shipped
-//              scenarios with --replay also the MuJoCo replay of the
-//              optimized plan under the schedule (and, to compare, of the
-//              optimized and the feasibility-only plan under the constant
-//              scale)
+//              penetration, limits within the tolerance; with --replay
+//              (randomized and shipped problems) also the MuJoCo replay of
+//              the optimized plan under the schedule (and, to compare, of
+//              the optimized and the feasibility-only plan under the
+//              constant scale)
 // Usage: pathwarp_optimizer_bench [--seed S] [--per-family N] [--budget SECONDS]
 //                                 [--objective NAME=W,...] [--scenarios DIR] [--replay]
 //                                 [--output FILE.md]
@@ -70,7 +70,7 @@ struct Row {
   double optimize_ms = 0;
   int accepted = 0;
   std::string stop;    // why the optimization stopped
-  std::string replay;  // the replay's verdict (--replay, shipped scenarios)
+  std::string replay;  // the replay's verdict (--replay)
 };
 
 double Median(std::vector<double> v) {
@@ -202,9 +202,12 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
   o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|" << (replay ? "---|" : "")
     << "\n";
   std::vector<double> length_change, duration_change, before, after, constant, schedule, room, gap;
-  int solved = 0;
+  int solved = 0, replay_feasible = 0;
   for (const Row& r : rows) {
     const bool ok = r.verdict == "solved";
+    if (ok && r.replay.rfind("schedule: feasible; constant: feasible;", 0) == 0 &&
+        r.replay.find("feasibility-only, constant: feasible") != std::string::npos)
+      ++replay_feasible;
     o << "| " << r.name << " | " << r.verdict;
     if (r.length_before > 0) {
       const double lc = r.length_after / r.length_before - 1;
@@ -243,7 +246,13 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
     << "are a median " << Fmt(100 * Median(gap), "%.1f %%")
     << " above it); duration constant scale " << Fmt(Median(constant), "%.2f") << " s -> schedule "
     << Fmt(Median(schedule), "%.2f") << " s (median change per problem "
-    << Fmt(100 * Median(duration_change), "%+.1f %%") << ")\n\n";
+    << Fmt(100 * Median(duration_change), "%+.1f %%") << ")";
+  if (replay) {
+    o << "; in MuJoCo, " << replay_feasible << " of " << solved
+      << " replay feasible in all three (the optimized plan under the schedule and at the constant "
+         "scale, the feasibility-only plan at the constant scale)";
+  }
+  o << "\n\n";
   return o.str();
 }
 
@@ -322,11 +331,11 @@ int Main(int argc, char** argv) {
     std::vector<Row> rows;
     for (const GeneratedProblem& p : GenerateProblems(seed, per_family)) {
       std::cerr << p.scenario.name << "\n";
-      rows.push_back(Measure(p.scenario, objective, false));
+      rows.push_back(Measure(p.scenario, objective, replay));
     }
     out << Table("Randomized problems (seed " + std::to_string(seed) + ", " +
                      std::to_string(per_family) + " per family)",
-                 rows, false);
+                 rows, replay);
   }
   if (!scenarios_dir.empty()) {
     std::vector<std::filesystem::path> files;
