@@ -4,14 +4,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <future>
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "pathwarp/planner/format_number.h"
 #include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/path_problem.h"
+#include "pathwarp/planner/seed_portfolio.h"
 
 namespace pathwarp {
 namespace {
@@ -191,6 +195,8 @@ void SteeringRateTerms(const PathIntegrator& integ, const PathData& d, double fe
 }
 
 using Clock = std::chrono::steady_clock;
+// OptimizePath's message when its start leaves the reference's envelope
+constexpr char kStartOutside[] = "the start leaves the reference's envelope";
 double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -236,7 +242,7 @@ void PushNormalized(const Eigen::VectorXd& v, int keep, std::vector<Eigen::Vecto
 // and step length, and every buffer.
 struct Descent {
   Descent(const PathRefiner& refiner, const PathCost& cost, const PathProblem& equalities,
-          const Eigen::VectorXd& lambda, double initial_step)
+          const Eigen::VectorXd& reference, const Eigen::VectorXd& lambda, double initial_step)
       : refiner(refiner),
         cost(cost),
         equalities(equalities),
@@ -261,8 +267,11 @@ struct Descent {
     const Eigen::VectorXd input_scale = refiner.model().InputScale();
     for (int i = 0; i < input_scale.size(); ++i)
       scale.segment(i * M, M).setConstant(input_scale[i]);
-    current = cost.Evaluate(lambda, &ws, &grad);
+    cost.Evaluate(reference, &ws);
     caps = EnvelopeCaps(refiner.scenario(), EnvelopePeaks(refiner.model(), ws.path.states));
+    current = cost.Evaluate(lambda, &ws, &grad);
+    int angle = 0, point = 0;
+    start_outside = WorstEnvelopeExcess(refiner.model(), ws.path.states, caps, &angle, &point);
   }
 
   // The direction into dir and its length: the quasi-Newton direction
@@ -378,6 +387,7 @@ struct Descent {
   PathCostWorkspace ws;
   PathWorkspace pws;
   Eigen::VectorXd r, y, gs, dir, grad, trial_grad, trial, before_refine, scale, caps;
+  bool start_outside = false;  // the start itself leaves the reference's envelope
   Eigen::MatrixXd G, Gs, GGt, A, AAt;
   std::vector<Eigen::VectorXd> blocking, memory_s, memory_y;
   ObjectiveTerms current;
@@ -530,18 +540,31 @@ bool OptimizeOptions::IsValid(std::string* error) const {
 
 OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings& weights,
                              Eigen::VectorXd* lambda, const OptimizeOptions& options) {
+  if (lambda->size() != refiner.integrator().num_parameters()) {
+    throw std::invalid_argument("OptimizePath: expected " +
+                                std::to_string(refiner.integrator().num_parameters()) +
+                                " coefficients, got " + std::to_string(lambda->size()));
+  }
+  const Eigen::VectorXd reference = *lambda;
+  return OptimizePath(refiner, weights, reference, lambda, options);
+}
+
+OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings& weights,
+                             const Eigen::VectorXd& reference, Eigen::VectorXd* lambda,
+                             const OptimizeOptions& options) {
   const auto t0 = Clock::now();
   if (std::string e; !options.IsValid(&e)) throw std::invalid_argument("OptimizeOptions: " + e);
   const Scenario& s = refiner.scenario();
   const PathIntegrator& integ = refiner.integrator();
   const int P = integ.num_parameters(), M = integ.basis().size();
-  if (lambda->size() != P) {
+  if (lambda->size() != P || reference.size() != P) {
     throw std::invalid_argument("OptimizePath: expected " + std::to_string(P) +
-                                " coefficients, got " + std::to_string(lambda->size()));
+                                " coefficients, got " + std::to_string(lambda->size()) +
+                                " and a reference of " + std::to_string(reference.size()));
   }
   OptimizeSummary out;
   out.ran = true;
-  const PathCost cost(refiner.model(), integ, weights, s.start, *lambda);
+  const PathCost cost(refiner.model(), integ, weights, s.start, reference);
 
   // the equality rows: the end point and, for rest to rest, u1(0) = u1(1) = 0
   // (the refiner's own linear equality)
@@ -551,8 +574,14 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
     E.row(0).head(M) = integ.basis().EndValueFunctional();
     equalities.SetLinearEqualities(E);
   }
-  Descent descent(refiner, cost, equalities, *lambda, options.initial_step);
+  Descent descent(refiner, cost, equalities, reference, *lambda, options.initial_step);
   out.before = descent.current;
+  if (descent.start_outside) {
+    out.message = kStartOutside;
+    out.after = descent.current;
+    out.time_ms = 1e3 * SecondsSince(t0);
+    return out;
+  }
   while (true) {
     // stop tests: time budget, iteration limit, step length
     const double left = options.time_budget_s - SecondsSince(t0);
@@ -582,6 +611,80 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
   return out;
 }
 
+namespace {
+
+// The searches of the stage's other starts: costs close to the path length
+// (reversing costs what driving forward does, a direction change half a
+// width), the heuristic less inflated than the seed stage's (1.5, then 1).
+HybridAStarOptions LengthSearchOptions(int k, double time_limit_s) {
+  HybridAStarOptions o;
+  o.reverse_cost = 1.0;
+  o.switch_per_width = 0.5;
+  o.heuristic_weight = k == 0 ? 1.5 : 1.0;
+  o.time_limit_s = std::max(time_limit_s, 1e-3);
+  return o;
+}
+
+struct StartResult {
+  OptimizeStart record;
+  OptimizeSummary summary;
+  Eigen::VectorXd lambda;
+};
+
+// The other starts, one after the other within `budget_s` (each its share of
+// what is left): search, fit, refine, descend.
+std::vector<StartResult> RunOtherStarts(const PathRefiner& refiner,
+                                        const Eigen::VectorXd& reference, int restarts,
+                                        double budget_s) {
+  const auto t0 = Clock::now();
+  const Scenario& s = refiner.scenario();
+  RefineOptions near_options;
+  near_options.collision_scale_per_width = kSearchSeedCollisionScale;
+  const PathRefiner near(s, near_options);
+  std::vector<StartResult> out(restarts);
+  for (int k = 0; k < restarts; ++k) {
+    const auto ts = Clock::now();
+    StartResult& r = out[k];
+    r.record.start = "length-search-" + std::to_string(k + 1);
+    const double share = (budget_s - SecondsSince(t0)) / (restarts - k);
+    const auto left = [&] { return share - SecondsSince(ts); };
+    if (share <= 0) {
+      r.record.message = "no time left";
+      continue;
+    }
+    SearchSeed seed = MakeSearchSeed(near, LengthSearchOptions(k, 0.5 * share));
+    r.record.search_length = seed.search.length;
+    if (!seed.search.found) {
+      r.record.message = "search: " + seed.search.message;
+    } else if (RefineSummary rs = near.Refine(&seed.lambda, std::max(left(), 1e-3));
+               rs.solver.status != SolverStatus::kConverged) {
+      r.record.message = std::string("refinement: ") + SolverStatusName(rs.solver.status);
+    } else if (rs = refiner.Refine(&seed.lambda, std::max(left(), 1e-3));
+               rs.solver.status != SolverStatus::kConverged) {
+      r.record.message = std::string("refinement: ") + SolverStatusName(rs.solver.status);
+    } else {
+      OptimizeOptions options;
+      options.time_budget_s = std::max(left(), 1e-3);
+      r.lambda = seed.lambda;
+      r.summary = OptimizePath(refiner, s.planner.objective, reference, &r.lambda, options);
+      if (r.summary.accepted == 0) {
+        r.summary.end_point_error = rs.solver.end_point_error;
+        r.summary.max_violation = rs.solver.max_violation;
+      }
+      r.record.message = r.summary.message;
+      if (r.summary.message != kStartOutside) {
+        r.record.descended = true;
+        r.record.cost = r.summary.after.cost;
+        r.record.accepted = r.summary.accepted;
+      }
+    }
+    r.record.time_ms = 1e3 * SecondsSince(ts);
+  }
+  return out;
+}
+
+}  // namespace
+
 void RunOptimizationStage(const PathRefiner& refiner, double time_left_s, Eigen::VectorXd* lambda,
                           Plan* plan) {
   const ObjectiveSettings& objective = refiner.scenario().planner.objective;
@@ -594,10 +697,44 @@ void RunOptimizationStage(const PathRefiner& refiner, double time_left_s, Eigen:
   plan->feasible_coefficients.resize(m, M);
   for (int i = 0; i < m; ++i)
     plan->feasible_coefficients.row(i) = lambda->segment(i * M, M).transpose();
+  const auto t0 = Clock::now();
+  const double budget_s = std::max(std::min(objective.time_budget, time_left_s), 1e-3);
+  const Eigen::VectorXd reference = *lambda;
+  // the other starts on a second thread, the feasibility-only plan's descent here
+  std::future<std::vector<StartResult>> others;
+  if (objective.restarts > 0) {
+    others = std::async(std::launch::async, RunOtherStarts, std::cref(refiner),
+                        std::cref(reference), objective.restarts, budget_s);
+  }
   OptimizeOptions options;
-  options.time_budget_s = std::max(std::min(objective.time_budget, time_left_s), 1e-3);
-  plan->optimization = OptimizePath(refiner, objective, lambda, options);
-  if (plan->optimization.accepted > 0) {
+  options.time_budget_s = budget_s;
+  OptimizeSummary best = OptimizePath(refiner, objective, reference, lambda, options);
+  OptimizeStart first;
+  first.start = "feasible";
+  first.descended = true;
+  first.message = best.message;
+  first.cost = best.after.cost;
+  first.accepted = best.accepted;
+  first.time_ms = best.time_ms;
+  std::vector<OptimizeStart> starts = {first};
+  const ObjectiveTerms before = best.before;
+  bool changed = best.accepted > 0;
+  if (others.valid()) {
+    for (StartResult& r : others.get()) {
+      if (r.record.descended && r.record.cost < best.after.cost) {
+        best = std::move(r.summary);
+        best.start = r.record.start;
+        *lambda = std::move(r.lambda);
+        changed = true;
+      }
+      starts.push_back(std::move(r.record));
+    }
+  }
+  best.before = before;
+  best.starts = std::move(starts);
+  best.time_ms = 1e3 * SecondsSince(t0);
+  plan->optimization = std::move(best);
+  if (changed) {
     plan->summary.end_point_error = plan->optimization.end_point_error;
     plan->summary.max_violation = plan->optimization.max_violation;
   }

@@ -110,6 +110,20 @@ std::string ValidateScenario(const Scenario& s) {
   if (!(e = CheckPositive("planner.tolerance", p.tolerance)).empty()) return e;
   if (p.max_iterations < 0) return "planner.max_iterations: expected a non-negative integer";
   if (!(e = CheckPositive("planner.time_limit", p.time_limit)).empty()) return e;
+  const ObjectiveSettings& o = p.objective;
+  for (const auto& [key, v] :
+       {std::pair{"length", o.length}, std::pair{"trailer_length", o.trailer_length},
+        std::pair{"cusps", o.cusps}, std::pair{"cusp_sharpness", o.cusp_sharpness},
+        std::pair{"steering_effort", o.steering_effort},
+        std::pair{"peak_steering_rate", o.peak_steering_rate}}) {
+    if (!std::isfinite(v) || v < 0)
+      return std::string("planner.objective.") + key + ": expected a number >= 0";
+  }
+  if (!(e = CheckPositive("planner.objective.time_budget", o.time_budget)).empty()) return e;
+  if (o.restarts < 0 || o.restarts > kMaxObjectiveRestarts) {
+    return "planner.objective.restarts: expected an integer from 0 to " +
+           std::to_string(kMaxObjectiveRestarts) + ", got " + std::to_string(o.restarts);
+  }
   const auto& segs = p.initial_guess.segments;
   double prev = 0;
   for (size_t i = 0; i < segs.size(); ++i) {

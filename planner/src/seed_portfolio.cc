@@ -98,30 +98,15 @@ Outcome RunSeed(const PathRefiner& refiner, SeedKind kind, const Eigen::VectorXd
       break;
     case SeedKind::kSearch:
     case SeedKind::kSearchGreedy: {
-      HybridAStar search(s, refiner.model(), SearchOptions(kind, 0.6 * time_limit_s));
-      const HybridAStarResult r = search.Search();
-      SearchReport rep;
-      rep.ran = true;
-      rep.found = r.found;
-      rep.expansions = r.expansions;
-      rep.generated = r.generated;
-      rep.time_ms = r.time_ms;
-      rep.length = r.length;
-      rep.cusps = r.cusps;
-      rep.message = r.message;
-      o.search = rep;
-      if (!r.found) {
+      SearchSeed seed = MakeSearchSeed(refiner, SearchOptions(kind, 0.6 * time_limit_s));
+      o.search = seed.search;
+      if (!seed.search.found) {
         o.attempt.status = SolverStatus::kInfeasible;
-        o.attempt.message = "search: " + r.message;
+        o.attempt.message = "search: " + seed.search.message;
         o.attempt.time_ms = 1e3 * SecondsSince(t0);
         return o;
       }
-      // no segments: the start is already within the goal region
-      SeedFitOptions fit;
-      fit.linear_equalities = refiner.problem().linear_equalities();
-      o.lambda = r.segments.empty()
-                     ? Eigen::VectorXd::Zero(integrator.num_parameters())
-                     : FitSearchSeed(r.segments, refiner.model(), s.start, s.goal, integrator, fit);
+      o.lambda = std::move(seed.lambda);
       break;
     }
     case SeedKind::kForwardBack:
@@ -235,6 +220,30 @@ std::string NoneConvergedMessage(const std::vector<SeedAttempt>& attempts) {
 }
 
 }  // namespace
+
+SearchSeed MakeSearchSeed(const PathRefiner& refiner, const HybridAStarOptions& options) {
+  const Scenario& s = refiner.scenario();
+  const PathIntegrator& integrator = refiner.integrator();
+  HybridAStar search(s, refiner.model(), options);
+  const HybridAStarResult r = search.Search();
+  SearchSeed seed;
+  SearchReport& rep = seed.search;
+  rep.ran = true;
+  rep.found = r.found;
+  rep.expansions = r.expansions;
+  rep.generated = r.generated;
+  rep.time_ms = r.time_ms;
+  rep.length = r.length;
+  rep.cusps = r.cusps;
+  rep.message = r.message;
+  if (!r.found) return seed;
+  SeedFitOptions fit;
+  fit.linear_equalities = refiner.problem().linear_equalities();
+  seed.lambda = r.segments.empty()
+                    ? Eigen::VectorXd::Zero(integrator.num_parameters())
+                    : FitSearchSeed(r.segments, refiner.model(), s.start, s.goal, integrator, fit);
+  return seed;
+}
 
 const char* SeedKindName(SeedKind kind) {
   switch (kind) {

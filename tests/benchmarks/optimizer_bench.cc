@@ -30,7 +30,8 @@
 //              the optimized and the feasibility-only plan under the
 //              constant scale)
 // Usage: pathwarp_optimizer_bench [--seed S] [--per-family N] [--budget SECONDS]
-//                                 [--objective NAME=W,...] [--scenarios DIR] [--replay]
+//                                 [--objective NAME=W,...] [--restarts N] [--scenarios DIR]
+//                                 [--replay]
 //                                 [--output FILE.md]
 // (default objective: length=1,trailer_length=0.5,cusps=0.2,steering_effort=0.05)
 // Prints a Markdown table per problem set and the medians; progress on stderr.
@@ -70,6 +71,7 @@ struct Row {
   double optimize_ms = 0;
   int accepted = 0;
   std::string stop;    // why the optimization stopped
+  std::string start;   // the start the optimized plan descended from
   std::string replay;  // the replay's verdict (--replay)
 };
 
@@ -139,6 +141,7 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay) {
   row.name = s.name;
   if (!s.planner.objective.enabled()) s.planner.objective = objective;
   s.planner.objective.time_budget = objective.time_budget;
+  s.planner.objective.restarts = objective.restarts;
   SetScheduleLimits(&s);
   const Plan plan = PlanScenario(s);
   if (plan.summary.status != SolverStatus::kConverged || !plan.optimization.ran) {
@@ -147,6 +150,7 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay) {
   }
   row.accepted = plan.optimization.accepted;
   row.stop = plan.optimization.message;
+  row.start = plan.optimization.start;
   row.optimize_ms = plan.optimization.time_ms;
   row.cusps_before = plan.optimization.before.cusps;
   row.cusps_after = plan.optimization.after.cusps;
@@ -197,10 +201,11 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
   std::ostringstream o;
   o << "### " << title << "\n\n";
   o << "| problem | verdict | search length | length before | after | change | bound | room | "
-       "cusps before | after | steps | optimize ms | stopped | constant s | schedule s | change |"
+       "cusps before | after | start | steps | optimize ms | stopped | constant s | schedule s | "
+       "change |"
     << (replay ? " replay |" : "") << "\n";
-  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|" << (replay ? "---|" : "")
-    << "\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    << (replay ? "---|" : "") << "\n";
   std::vector<double> length_change, duration_change, before, after, constant, schedule, room, gap;
   int solved = 0, replay_feasible = 0;
   for (const Row& r : rows) {
@@ -216,8 +221,8 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
         << Fmt(r.length_after, "%.4g") << " | " << Fmt(100 * lc, "%+.1f %%") << " | "
         << Fmt(r.bound, "%.4g") << " | " << Fmt(100 * (1 - r.bound / r.length_before), "%.1f %%")
         << " | " << Fmt(r.cusps_before, "%.2f") << " | " << Fmt(r.cusps_after, "%.2f") << " | "
-        << r.accepted << " | " << Fmt(r.optimize_ms, "%.0f") << " | " << r.stop << " | "
-        << Fmt(r.constant_s, "%.2f") << " | " << Fmt(r.schedule_s, "%.2f") << " | "
+        << r.start << " | " << r.accepted << " | " << Fmt(r.optimize_ms, "%.0f") << " | " << r.stop
+        << " | " << Fmt(r.constant_s, "%.2f") << " | " << Fmt(r.schedule_s, "%.2f") << " | "
         << Fmt(100 * dc, "%+.1f %%");
       if (ok) {
         ++solved;
@@ -231,7 +236,7 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
         schedule.push_back(r.schedule_s);
       }
     } else {
-      o << " | | | | | | | | | | | | | | |";
+      o << " | | | | | | | | | | | | | | | |";
     }
     if (replay) o << " | " << r.replay;
     o << " |\n";
@@ -262,6 +267,7 @@ int Main(int argc, char** argv) {
   std::string scenarios_dir, output;
   bool replay = false;
   ObjectiveSettings objective;
+  int restarts = objective.restarts;
   objective.length = 1;
   objective.trailer_length = 0.5;
   objective.cusps = 0.2;
@@ -282,6 +288,8 @@ int Main(int argc, char** argv) {
       per_family = std::stoi(value());
     } else if (a == "--budget") {
       objective.time_budget = std::stod(value());
+    } else if (a == "--restarts") {
+      restarts = std::stoi(value());
     } else if (a == "--objective") {
       // NAME=WEIGHT,...: replaces the default weights
       std::istringstream list(value());
@@ -314,18 +322,22 @@ int Main(int argc, char** argv) {
     } else if (a == "--output") {
       output = value();
     } else {
-      std::cerr << "unknown argument " << a
-                << " (expected --seed, --per-family, --budget, --objective, --scenarios, --replay, "
-                   "--output)\n";
+      std::cerr
+          << "unknown argument " << a
+          << " (expected --seed, --per-family, --budget, --objective, --restarts, --scenarios, "
+             "--replay, "
+             "--output)\n";
       return 1;
     }
   }
+  objective.restarts = restarts;
   std::ostringstream out;
   const ObjectiveSettings& w = objective;
   out << "Objective: length " << w.length << ", trailer_length " << w.trailer_length << ", cusps "
       << w.cusps << ", cusp_sharpness " << w.cusp_sharpness << ", steering_effort "
       << w.steering_effort << ", peak_steering_rate " << w.peak_steering_rate << ", time_budget "
-      << objective.time_budget << " s; schedule: max_acceleration = max_speed / 1 s, "
+      << objective.time_budget << " s, restarts " << objective.restarts
+      << "; schedule: max_acceleration = max_speed / 1 s, "
       << "max_steering_rate 1 rad/s where the scenario sets none.\n\n";
   if (per_family > 0) {
     std::vector<Row> rows;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "pathwarp/planner/dense_check.h"
@@ -249,6 +250,7 @@ TEST(PathOptimizerTest, KeepsTheSteeringEnvelope) {
   s.planner.initial_guess.segments = {{0.5, 8, 0, {}}, {1.0, -8, 0, {}}};
   s.planner.objective.length = 1;
   s.planner.objective.time_budget = 2;
+  s.planner.objective.restarts = 0;  // the descent from the feasibility-only plan alone
   const Plan plan = PlanScenario(s);
   ASSERT_EQ(plan.summary.status, SolverStatus::kConverged);
   ASSERT_TRUE(plan.optimization.ran);
@@ -257,6 +259,16 @@ TEST(PathOptimizerTest, KeepsTheSteeringEnvelope) {
   Plan before = plan;
   before.states = plan.feasible_states;
   EXPECT_LE(PeakSteering(plan), PeakSteering(before) + 1e-9);
+  // the other starts keep the feasibility-only plan's envelope too, whichever wins
+  s.planner.objective.restarts = 2;
+  const Plan restarted = PlanScenario(s);
+  ASSERT_EQ(restarted.summary.status, SolverStatus::kConverged);
+  ASSERT_EQ(restarted.optimization.starts.size(), 3u);
+  Plan restarted_before = restarted;
+  restarted_before.states = restarted.feasible_states;
+  EXPECT_LE(PeakSteering(restarted), PeakSteering(restarted_before) + 1e-9)
+      << "won by " << restarted.optimization.start;
+  s.planner.objective.restarts = 0;
   // a physical range wider than the plan's peak widens the envelope to it
   s.vehicle.tractor.max_steering = Deg(40);
   const Plan ranged = PlanScenario(s);
@@ -264,6 +276,95 @@ TEST(PathOptimizerTest, KeepsTheSteeringEnvelope) {
   Plan ranged_before = ranged;
   ranged_before.states = ranged.feasible_states;
   EXPECT_LE(PeakSteering(ranged), std::max(Deg(40), PeakSteering(ranged_before)) + 1e-9);
+}
+
+// A parking problem of the randomized benchmark (problem_generator.h, seed
+// 1, car-parallel-003, rounded): between parked cars along a kerb, from a
+// pose ahead of the gap. The feasibility-only plan follows the seed stage's
+// search and its descent ends at a local optimum; a length-first search
+// (planner.objective.restarts) starts the descent elsewhere.
+Scenario KerbParking() {
+  Scenario s = testing::ParkingCar();
+  s.collision_points = 28;
+  s.start.resize(4);
+  s.start << 3.15208, 5.24349, 0, 0.0847523;
+  s.goal << -1.68244, 1.177, 0, 0;
+  s.obstacles = {{{-30, -1}, {30, -1}, {30, 0}, {-30, 0}}};
+  for (const double x : {-14.24878, -8.24719, 3.74719, 9.49464, 15.36311})
+    s.obstacles.push_back({{x, 0.2}, {x + 4.5, 0.2}, {x + 4.5, 2}, {x, 2}});
+  s.planner.objective.length = 1;
+  s.planner.objective.cusps = 0.2;
+  // the descents end on their own stop rules, never on the clock
+  s.planner.objective.time_budget = kTestTimeLimitS;
+  s.planner.time_limit = kTestTimeLimitS;
+  return s;
+}
+
+// Every start is recorded; the plan is the cheapest start's, so never
+// costlier than the feasibility-only plan's own descent (which runs the same
+// with or without the others: no clock ends it), and it stays feasible in the
+// exact dense check. On this problem a length-first search wins.
+TEST(PathOptimizerTest, OtherStartsCompeteAndTheCheapestWins) {
+  Scenario single = KerbParking();
+  single.planner.objective.restarts = 0;
+  const Plan one = PlanScenario(single);
+  ASSERT_EQ(one.summary.status, SolverStatus::kConverged) << one.summary.message;
+  ASSERT_EQ(one.optimization.starts.size(), 1u);
+  EXPECT_EQ(one.optimization.start, "feasible");
+
+  const Scenario s = KerbParking();
+  ASSERT_EQ(s.planner.objective.restarts, 2);  // the default
+  const Plan plan = PlanScenario(s);
+  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
+  const OptimizeSummary& o = plan.optimization;
+  ASSERT_EQ(o.starts.size(), 3u);
+  EXPECT_EQ(o.starts[0].start, "feasible");
+  EXPECT_EQ(o.starts[1].start, "length-search-1");
+  EXPECT_EQ(o.starts[2].start, "length-search-2");
+  // the same first descent as without the other starts
+  EXPECT_EQ(o.starts[0].cost, one.optimization.after.cost);
+  EXPECT_EQ(o.before.cost, one.optimization.before.cost);
+  double cheapest = o.starts[0].cost;
+  std::string winner = "feasible";
+  for (const OptimizeStart& st : o.starts) {
+    EXPECT_FALSE(st.message.empty()) << st.start;
+    if (st.descended && st.cost < cheapest) {
+      cheapest = st.cost;
+      winner = st.start;
+    }
+  }
+  EXPECT_EQ(o.after.cost, cheapest);
+  EXPECT_EQ(o.start, winner);
+  EXPECT_NE(o.start, "feasible") << "a length-first start was expected to win here";
+  EXPECT_LT(o.after.cost, one.optimization.after.cost);
+  EXPECT_LT(o.after.length, one.optimization.after.length);
+  // the winner is feasible, within the tolerance at the goal
+  EXPECT_LE(plan.summary.end_point_error, s.planner.tolerance);
+  const int m = plan.coefficients.rows(), M = plan.coefficients.cols();
+  Eigen::VectorXd lambda(m * M);
+  for (int i = 0; i < m; ++i) lambda.segment(i * M, M) = plan.coefficients.row(i).transpose();
+  const DenseCheckResult d = DenseCheck(s, TractorTrailerModel(s.vehicle), lambda);
+  EXPECT_TRUE(d.CollisionFree()) << d.worst;
+  EXPECT_LE(d.max_limit_excursion, s.planner.tolerance);
+}
+
+TEST(PathOptimizerTest, ObjectiveSettingsAreValidated) {
+  Scenario s = KerbParking();
+  s.planner.objective.restarts = kMaxObjectiveRestarts + 1;
+  EXPECT_EQ(ValidateScenario(s),
+            "planner.objective.restarts: expected an integer from 0 to 2, got 3");
+  s.planner.objective.restarts = -1;
+  EXPECT_EQ(ValidateScenario(s),
+            "planner.objective.restarts: expected an integer from 0 to 2, got -1");
+  s.planner.objective.restarts = 0;
+  s.planner.objective.cusps = std::nan("");
+  EXPECT_EQ(ValidateScenario(s), "planner.objective.cusps: expected a number >= 0");
+  s.planner.objective.cusps = 0;
+  s.planner.objective.time_budget = 0;
+  EXPECT_EQ(ValidateScenario(s),
+            "planner.objective.time_budget: expected a positive number, got 0");
+  s.planner.objective.time_budget = 1;
+  EXPECT_EQ(ValidateScenario(s), "");
 }
 
 TEST(PathOptimizerTest, RejectsBadOptions) {

@@ -129,6 +129,22 @@ TEST(PlanIoTest, OptimizationRoundTrip) {
   o.time_ms = 87.5;
   o.before = {262.1, 249.5, 4.7, 0.36, 12.9, 8.8, 1.75};
   o.after = {231.9, 230.2, 2.1, 0.02, 17.7, 9.2, 1.52};
+  o.start = "length-search-1";
+  OptimizeStart first;
+  first.start = "feasible";
+  first.descended = true;
+  first.message = "no step length decreased the cost";
+  first.cost = 1.61;
+  first.accepted = 4;
+  first.time_ms = 40.5;
+  OptimizeStart second = first;
+  second.start = "length-search-1";
+  second.cost = 1.52;
+  second.search_length = 240.5;
+  OptimizeStart third;
+  third.start = "length-search-2";
+  third.message = "search: the time limit ran out";
+  o.starts = {first, second, third};
   plan.feasible_coefficients = plan.coefficients * 0.5;
   plan.feasible_states = plan.states * 0.25;
   const std::string path = (dir.path() / "plan.json").string();
@@ -145,6 +161,24 @@ TEST(PlanIoTest, OptimizationRoundTrip) {
   EXPECT_EQ(back.optimization.after.peak_steering_rate, 9.2);
   EXPECT_EQ(back.feasible_coefficients, plan.feasible_coefficients);
   EXPECT_EQ(back.feasible_states, plan.feasible_states);
+  // the starts: the cost only where the descent ran
+  EXPECT_EQ(j["optimization"]["start"], "length-search-1");
+  ASSERT_EQ(j["optimization"]["starts"].size(), 3u);
+  EXPECT_FALSE(j["optimization"]["starts"][0].contains("search_length"));
+  EXPECT_FALSE(j["optimization"]["starts"][2].contains("cost"));
+  EXPECT_EQ(back.optimization.start, "length-search-1");
+  ASSERT_EQ(back.optimization.starts.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    const OptimizeStart& a = o.starts[i];
+    const OptimizeStart& b = back.optimization.starts[i];
+    EXPECT_EQ(b.start, a.start);
+    EXPECT_EQ(b.descended, a.descended);
+    EXPECT_EQ(b.message, a.message);
+    EXPECT_EQ(b.cost, a.cost);
+    EXPECT_EQ(b.accepted, a.accepted);
+    EXPECT_EQ(b.search_length, a.search_length);
+    EXPECT_EQ(b.time_ms, a.time_ms);
+  }
   // without the stage: no key
   EXPECT_FALSE(nlohmann::json::parse(PlanToJson(MakePlan())).contains("optimization"));
 }

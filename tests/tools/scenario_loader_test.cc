@@ -209,7 +209,7 @@ TEST(ScenarioLoaderTest, ObjectiveAndScheduleKeys) {
   const std::string path =
       dir.Write("opt.yaml", Edit("  max_iterations: 40\n",
                                  "  max_iterations: 40\n  objective: {length: 1, cusps: 0.5, "
-                                 "steering_effort: 0.1, time_budget: 3}\n") +
+                                 "steering_effort: 0.1, time_budget: 3, restarts: 1}\n") +
                                 "  max_acceleration: 0.8\n  max_steering_rate: 45\n");
   const Scenario s = LoadScenario(path);
   EXPECT_TRUE(s.planner.objective.enabled());
@@ -218,6 +218,7 @@ TEST(ScenarioLoaderTest, ObjectiveAndScheduleKeys) {
   EXPECT_DOUBLE_EQ(s.planner.objective.steering_effort, 0.1);
   EXPECT_DOUBLE_EQ(s.planner.objective.trailer_length, 0);
   EXPECT_DOUBLE_EQ(s.planner.objective.time_budget, 3);
+  EXPECT_EQ(s.planner.objective.restarts, 1);
   EXPECT_DOUBLE_EQ(s.simulation.max_acceleration, 0.8);
   EXPECT_DOUBLE_EQ(s.simulation.max_steering_rate, 45 * kDeg);
 }
@@ -501,6 +502,12 @@ const BadCase kBadCases[] = {
     {"ZeroObjectiveBudget", "  max_iterations: 40\n",
      "  max_iterations: 40\n  objective: {length: 1, time_budget: 0}\n",
      "planner.objective.time_budget: expected a positive number, got 0"},
+    {"TooManyRestarts", "  max_iterations: 40\n",
+     "  max_iterations: 40\n  objective: {length: 1, restarts: 3}\n",
+     "planner.objective.restarts: expected an integer from 0 to 2, got 3"},
+    {"NegativeRestarts", "  max_iterations: 40\n",
+     "  max_iterations: 40\n  objective: {length: 1, restarts: -1}\n",
+     "planner.objective.restarts: expected an integer >= 0, got -1"},
     {"ZeroAcceleration", "  max_speed: 0.4\n", "  max_speed: 0.4\n  max_acceleration: 0\n",
      "simulation.max_acceleration: expected a positive number, got 0"},
     {"NegativeSteeringRate", "  max_speed: 0.4\n", "  max_speed: 0.4\n  max_steering_rate: -5\n",

@@ -65,7 +65,15 @@ int RunPlan(const PlanOptions& options) {
               << FormatNumber(o.before.length, "%.3g") << " -> "
               << FormatNumber(o.after.length, "%.3g") << ", " << o.accepted << " of "
               << o.iterations << " steps in " << FormatNumber(o.time_ms, "%.3g") << " ms ("
-              << o.message << ")\n";
+              << o.message << ")";
+    if (o.starts.size() > 1) {
+      int descended = 0;
+      for (const OptimizeStart& st : o.starts) descended += st.descended;
+      std::cout << "; from " << (o.start == "feasible" ? "the feasibility-only plan" : o.start)
+                << ", the cheapest of " << descended << " starts descended (of " << o.starts.size()
+                << ")";
+    }
+    std::cout << "\n";
   }
   std::cout << "  wrote " << json_path << " and " << csv_path << "\n";
 

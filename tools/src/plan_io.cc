@@ -122,6 +122,22 @@ OrderedJson TermsJson(const ObjectiveTerms& t) {
           {"peak_steering_rate", JsonNumber(t.peak_steering_rate)}};
 }
 
+// the optimization stage's starts (the cost only of those that descended)
+OrderedJson StartsJson(const std::vector<OptimizeStart>& starts) {
+  OrderedJson out = OrderedJson::array();
+  for (const OptimizeStart& st : starts) {
+    OrderedJson e = {{"start", st.start}, {"descended", st.descended}, {"message", st.message}};
+    if (st.descended) {
+      e["cost"] = JsonNumber(st.cost);
+      e["accepted"] = st.accepted;
+    }
+    if (st.start != "feasible") e["search_length"] = JsonNumber(st.search_length);
+    e["time_ms"] = JsonNumber(st.time_ms);
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
 // the optimization stage (planner.objective): cost terms before and after
 // and the feasibility-only plan it started from
 OrderedJson OptimizationJson(const Plan& plan) {
@@ -133,6 +149,8 @@ OrderedJson OptimizationJson(const Plan& plan) {
           {"time_ms", JsonNumber(o.time_ms)},
           {"before", TermsJson(o.before)},
           {"after", TermsJson(o.after)},
+          {"start", o.start},
+          {"starts", StartsJson(o.starts)},
           {"feasible_coefficients", Rows(plan.feasible_coefficients)},
           {"feasible_states", Rows(plan.feasible_states)}};
 }
@@ -533,6 +551,31 @@ void ReadTerms(const PlanReader& r, const json& terms, const std::string& key, O
   ReadOptionalNumber(r, terms, key, "peak_steering_rate", &t->peak_steering_rate);
 }
 
+// optimization.starts (StartsJson)
+void ReadStarts(const PlanReader& r, const json& list, std::vector<OptimizeStart>* starts) {
+  if (!list.is_array())
+    r.Fail("optimization.starts", "expected an array, got " + PlanReader::Describe(list));
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string key = "optimization.starts[" + std::to_string(i) + "]";
+    const json& e = list[i];
+    if (!e.is_object()) r.Fail(key, "expected an object, got " + PlanReader::Describe(e));
+    OptimizeStart st;
+    if (e.contains("start")) st.start = r.String(e["start"], key + ".start");
+    if (e.contains("descended")) {
+      if (!e["descended"].is_boolean())
+        r.Fail(key + ".descended",
+               "expected true or false, got " + PlanReader::Describe(e["descended"]));
+      st.descended = e["descended"].get<bool>();
+    }
+    if (e.contains("message")) st.message = r.String(e["message"], key + ".message");
+    ReadOptionalNumber(r, e, key, "cost", &st.cost);
+    if (e.contains("accepted")) st.accepted = r.Int(e["accepted"], key + ".accepted", 0);
+    ReadOptionalNumber(r, e, key, "search_length", &st.search_length);
+    ReadOptionalNumber(r, e, key, "time_ms", &st.time_ms);
+    starts->push_back(std::move(st));
+  }
+}
+
 // the optimization stage (optional): figures, cost terms and the feasible plan
 void ReadOptimization(const PlanReader& r, const json& j, Plan* plan) {
   const auto it = j.find("optimization");
@@ -549,6 +592,8 @@ void ReadOptimization(const PlanReader& r, const json& j, Plan* plan) {
   for (const auto& [name, t] : {std::pair{"before", &o.before}, std::pair{"after", &o.after}}) {
     if (it->contains(name)) ReadTerms(r, (*it)[name], std::string("optimization.") + name, t);
   }
+  if (it->contains("start")) o.start = r.String((*it)["start"], "optimization.start");
+  if (it->contains("starts")) ReadStarts(r, (*it)["starts"], &o.starts);
   if (it->contains("feasible_coefficients")) {
     plan->feasible_coefficients = ReadCoefficients(r, (*it)["feasible_coefficients"],
                                                    "optimization.feasible_coefficients", *plan);

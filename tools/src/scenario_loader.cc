@@ -435,7 +435,7 @@ void Loader::LoadPlanner(const YAML::Node& node, const VehicleGeometry& vehicle,
 void Loader::LoadObjective(const YAML::Node& node, ObjectiveSettings* objective) {
   const Map m = OpenMap(node, "planner.objective",
                         {"length", "trailer_length", "cusps", "cusp_sharpness", "steering_effort",
-                         "peak_steering_rate", "time_budget"});
+                         "peak_steering_rate", "time_budget", "restarts"});
   for (const auto& [name, value] :
        {std::pair{"length", &objective->length},
         std::pair{"trailer_length", &objective->trailer_length},
@@ -447,6 +447,15 @@ void Loader::LoadObjective(const YAML::Node& node, ObjectiveSettings* objective)
   }
   if (m.Has("time_budget")) {
     objective->time_budget = Positive(m.Get("time_budget"), "planner.objective.time_budget");
+  }
+  if (m.Has("restarts")) {
+    const YAML::Node& n = m.Get("restarts");
+    objective->restarts = Integer(n, "planner.objective.restarts", 0);
+    if (objective->restarts > kMaxObjectiveRestarts) {
+      Fail(n, "planner.objective.restarts",
+           "expected an integer from 0 to " + std::to_string(kMaxObjectiveRestarts) + ", got " +
+               Describe(n));
+    }
   }
 }
 

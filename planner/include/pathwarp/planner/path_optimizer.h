@@ -145,13 +145,30 @@ struct OptimizeOptions {
 OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings& weights,
                              Eigen::VectorXd* lambda, const OptimizeOptions& options);
 
+// The same from another start: the cost's normalizers and the envelope come
+// from `reference` (P, the feasibility-only plan) instead of *lambda, so that
+// descents from several starts compare by one cost. When the start *lambda
+// leaves the reference's envelope nothing runs: the message says so and
+// *lambda is unchanged.
+OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings& weights,
+                             const Eigen::VectorXd& reference, Eigen::VectorXd* lambda,
+                             const OptimizeOptions& options);
+
 // The pipeline stage (plan_scenario.cc, after the refinement): when
 // plan->summary is converged and the scenario's planner.objective is
 // enabled, records the feasibility-only plan in plan->feasible_coefficients
-// and plan->feasible_states, runs OptimizePath on *lambda for
-// min(objective.time_budget, time_left_s) seconds, stores its summary in
-// plan->optimization and, when a step was accepted, the new end-point error
-// and dense violation in plan->summary. Otherwise does nothing.
+// and plan->feasible_states and descends from it (OptimizePath) for
+// min(objective.time_budget, time_left_s) seconds. Beside it, on a second
+// thread and within the same seconds, the other starts
+// (objective.restarts): for each a length-first Hybrid A* search (no extra
+// cost for reversing, a less inflated heuristic than the seed stage's),
+// fitted and refined as the seed stage does (the narrow collision scale,
+// then `refiner`'s verdict), and descended under the feasibility-only plan's
+// normalizers and envelope. *lambda becomes the cheapest converged plan of
+// all starts (ties: the earlier start); plan->optimization holds the winner's
+// descent, every start in `starts`, and, when the plan changed, the new
+// end-point error and dense violation go to plan->summary. Otherwise does
+// nothing.
 void RunOptimizationStage(const PathRefiner& refiner, double time_left_s, Eigen::VectorXd* lambda,
                           Plan* plan);
 

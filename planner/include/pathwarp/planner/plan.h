@@ -43,19 +43,36 @@ struct ObjectiveTerms {
   double cost = 0;  // the weighted, normalized sum J
 };
 
+// One start of the optimization stage (plan.json "optimization.starts"):
+// the feasibility-only plan, or a plan refined from a length-first search
+// (planner.objective.restarts).
+struct OptimizeStart {
+  std::string start;         // "feasible", "length-search-1", "length-search-2", ...
+  bool descended = false;    // it was feasible and its descent ran
+  std::string message;       // why its descent stopped, or why it did not run
+  double cost = 0;           // J after its descent (the feasibility-only plan's normalizers)
+  int accepted = 0;          // accepted steps of its descent
+  double search_length = 0;  // of its search's path (length-search starts), scenario units
+  double time_ms = 0;        // its search, refinement and descent
+};
+
 // What the optimization stage (path_optimizer.h) did (plan.json "optimization").
 struct OptimizeSummary {
   bool ran = false;
-  std::string message;        // why it stopped
-  int iterations = 0;         // trial steps
-  int accepted = 0;           // accepted steps
-  int newton_iterations = 0;  // of the projections, summed
-  double time_ms = 0;
+  std::string message;        // why the winning start's descent stopped
+  int iterations = 0;         // trial steps (of the winning start's descent)
+  int accepted = 0;           // accepted steps (of the winning start's descent)
+  int newton_iterations = 0;  // of the projections, summed (the winning start's)
+  double time_ms = 0;         // the whole stage
+  // before: the feasibility-only plan; after: the returned plan
   ObjectiveTerms before, after;
-  // the metrics of the final plan (of the last accepted projection; the
-  // input plan's when nothing was accepted: then these stay 0)
+  // the metrics of the final plan (of the last accepted projection, or of the
+  // winning start's refinement; the input plan's when it is returned
+  // unchanged: then these stay 0)
   double end_point_error = 0;
   double max_violation = 0;
+  std::string start = "feasible";     // the start the returned plan descended from
+  std::vector<OptimizeStart> starts;  // every start, in order (empty from OptimizePath)
 };
 
 struct Plan {

@@ -101,6 +101,8 @@ struct InitialGuess {
 // once a plan is feasible. Each term is divided by its value on the
 // feasibility-only plan (floored, see path_optimizer.h), so the weights are
 // unitless shares; all weights 0 (the default) turns the stage off.
+inline constexpr int kMaxObjectiveRestarts = 2;  // planner.objective.restarts
+
 struct ObjectiveSettings {
   double length = 0;           // tractor rear-axle path length
   double trailer_length = 0;   // last trailer's axle path length (the tractor's without trailers)
@@ -109,6 +111,10 @@ struct ObjectiveSettings {
   double steering_effort = 0;  // integral of the squared steering rates
   double peak_steering_rate = 0;  // smooth maximum of |steering rate|
   double time_budget = 1;         // s of wall clock for the stage (within time_limit)
+  // other starts: plans refined from this many length-first global searches
+  // are descended too (beside the feasibility-only plan, on a second
+  // thread), and the cheapest plan wins; 0 .. kMaxObjectiveRestarts
+  int restarts = 2;
   bool enabled() const {
     return length > 0 || trailer_length > 0 || cusps > 0 || cusp_sharpness > 0 ||
            steering_effort > 0 || peak_steering_rate > 0;

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/hybrid_astar.h"
 #include "pathwarp/planner/path_refiner.h"
 #include "pathwarp/planner/plan.h"
 
@@ -66,6 +67,18 @@ std::vector<SeedKind> SeedRanks(const Scenario& scenario, bool given);
 PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedKind>& ranks,
                              const Eigen::VectorXd* given, const PortfolioOptions& options,
                              const PathRefiner* search_refiner = nullptr);
+
+// A search seed before its refinement: Hybrid A* with `options` from the
+// scenario's start to its goal, fitted to the refiner's basis (seed_fit.h,
+// holding the refiner's linear equalities). `lambda` is empty when the search
+// found nothing (search.message says why); zero coefficients when the start
+// is already within the goal region. The portfolio's search seeds and the
+// optimization stage's other starts (path_optimizer.h) come from here.
+struct SearchSeed {
+  SearchReport search;
+  Eigen::VectorXd lambda;
+};
+SearchSeed MakeSearchSeed(const PathRefiner& refiner, const HybridAStarOptions& options);
 
 // The collision scale of the search seeds' refiner (RefineOptions).
 constexpr double kSearchSeedCollisionScale = 0.1;
