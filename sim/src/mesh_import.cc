@@ -12,7 +12,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -66,41 +65,55 @@ Eigen::Matrix4d ToEigen(const aiMatrix4x4& m) {
   return e;
 }
 
-// exact position order for welding (a strict weak order on finite positions)
-bool PositionLess(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-}
+// Welds exactly equal positions (0 and -0 are equal) into *unique, numbered
+// in the order of their first appearance: an open-addressing hash table on
+// the coordinates' bits, kept at most half full and grown by doubling, so
+// its memory follows the unique positions (no node per vertex, as a map
+// has). The positions must be finite.
+class Welder {
+ public:
+  explicit Welder(std::vector<Eigen::Vector3d>* unique) : unique_(unique), table_(64, -1) {}
 
-// Welds exactly equal positions (0 and -0 are equal): (*welded)[v] is the
-// index in *unique of x[v]'s position, the unique positions numbered in the
-// order of their first appearance in x. A sort of the indices, not a map: no
-// node per vertex. The positions must be finite.
-void Weld(const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Vector3d>* unique,
-          std::vector<int>* welded) {
-  const int n = static_cast<int>(x.size());
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&x](int a, int b) {
-    if (PositionLess(x[a], x[b])) return true;
-    if (PositionLess(x[b], x[a])) return false;
-    return a < b;  // equal positions: the first appearance first
-  });
-  std::vector<int> first(n);  // the first index with the same position
-  for (int k = 0; k < n;) {
-    int j = k;
-    for (; j < n && !PositionLess(x[order[k]], x[order[j]]); ++j) first[order[j]] = order[k];
-    k = j;
-  }
-  welded->resize(n);
-  for (int v = 0; v < n; ++v) {
-    if (first[v] == v) {
-      (*welded)[v] = static_cast<int>(unique->size());
-      unique->push_back(x[v]);
-    } else {
-      (*welded)[v] = (*welded)[first[v]];
+  // the index in *unique of position p (appended when new)
+  int Add(const Eigen::Vector3d& p) {
+    if (2 * (unique_->size() + 1) > table_.size()) Grow();
+    size_t slot = Find(p);
+    if (table_[slot] < 0) {
+      table_[slot] = static_cast<int>(unique_->size());
+      unique_->push_back(p);
     }
+    return table_[slot];
   }
-}
+
+ private:
+  static std::uint64_t Bits(double c) {
+    c += 0.0;  // -0 -> +0
+    std::uint64_t b;
+    std::memcpy(&b, &c, sizeof(b));
+    return b;
+  }
+  static std::uint64_t Mix(std::uint64_t h) {  // splitmix64's finalizer
+    h ^= h >> 30;
+    h *= 0xbf58476d1ce4e5b9ULL;
+    h ^= h >> 27;
+    h *= 0x94d049bb133111ebULL;
+    return h ^ (h >> 31);
+  }
+  // p's slot: where it is, or the empty slot where it belongs
+  size_t Find(const Eigen::Vector3d& p) const {
+    const size_t mask = table_.size() - 1;
+    size_t slot = Mix(Bits(p[0]) ^ Mix(Bits(p[1]) ^ Mix(Bits(p[2])))) & mask;
+    while (table_[slot] >= 0 && (*unique_)[table_[slot]] != p) slot = (slot + 1) & mask;
+    return slot;
+  }
+  void Grow() {
+    table_.assign(2 * table_.size(), -1);
+    for (size_t k = 0; k < unique_->size(); ++k) table_[Find((*unique_)[k])] = static_cast<int>(k);
+  }
+
+  std::vector<Eigen::Vector3d>* unique_;
+  std::vector<int> table_;  // indices into *unique_, -1: empty; size a power of 2
+};
 
 // every edge used by exactly two triangles (a sorted list of edges: no map)
 bool IsClosed(const TriangleMesh::Part& part) {
@@ -170,20 +183,15 @@ class Collector {
     const bool mirrored = A.determinant() < 0;
     TriangleMesh::Part part;
     part.name = name;
-    std::vector<Eigen::Vector3d> mapped(points.size());
-    bool finite = true;
+    std::vector<int> welded(points.size());
+    Welder welder(&part.vertices);
     for (size_t v = 0; v < points.size(); ++v) {
-      mapped[v] = A * points[v] + b;
-      finite = finite && mapped[v].allFinite();
-    }
-    std::vector<int> welded;
-    if (finite) {
-      Weld(mapped, &part.vertices, &welded);
-    } else {  // rejected by FinishMesh: kept as it is, unwelded
-      non_finite = true;
-      part.vertices = mapped;
-      welded.resize(points.size());
-      std::iota(welded.begin(), welded.end(), 0);
+      const Eigen::Vector3d x = A * points[v] + b;
+      if (!x.allFinite()) {  // the mesh is rejected (FinishMesh)
+        non_finite = true;
+        return;
+      }
+      welded[v] = welder.Add(x);
     }
     for (const Eigen::Vector3d& x : part.vertices) {
       max_abs_coord = std::max(max_abs_coord, x.cwiseAbs().maxCoeff());
@@ -375,13 +383,13 @@ void CollectTriangles(const std::string& path, std::uintmax_t bytes,
 // the collected triangles, within the limits
 TriangleMesh FinishMesh(const std::string& path, const MeshImportOptions& options,
                         Collector&& collector) {
+  if (collector.non_finite) throw PathError(path, "non-finite vertex coordinates");
   if (collector.raw_triangles == 0) throw PathError(path, "no triangles (empty geometry)");
   if (collector.raw_triangles > options.max_triangles) {
     throw PathError(path, std::to_string(collector.raw_triangles) +
                               " triangles, more than the limit of " +
                               std::to_string(options.max_triangles));
   }
-  if (collector.non_finite) throw PathError(path, "non-finite vertex coordinates");
   collector.Finish();
   TriangleMesh mesh = std::move(collector.mesh);
   if (mesh.parts.empty()) {
