@@ -7,6 +7,9 @@
 //   length     the tractor's rear-axle path length of both plans, measured
 //              here on 1001 RK4 points (not the optimizer's own sum), and the
 //              global search's path length when the search ran
+//   start      the optimization's start the plan descended from: "feasible"
+//              (the feasibility-only plan) or "length-search-N"
+//              (planner.objective.restarts, --restarts N; default 2)
 //   bound      a lower bound on the length of any plan the optimizer may
 //              reach: the tractor alone is a car, so no path of its rear axle
 //              from the start pose to the goal pose whose steering stays
