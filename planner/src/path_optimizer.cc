@@ -654,13 +654,16 @@ std::vector<StartResult> RunOtherStarts(const PathRefiner& refiner,
     }
     SearchSeed seed = MakeSearchSeed(near, LengthSearchOptions(k, 0.5 * share));
     r.record.search_length = seed.search.length;
+    // refined as the seed stage refines its search seeds, then `refiner`'s
+    // own verdict (OptimizePath's precondition)
+    RefineSummary rs;
+    const auto refined = [&](const PathRefiner& by) {
+      rs = by.Refine(&seed.lambda, std::max(left(), 1e-3));
+      return rs.solver.status == SolverStatus::kConverged;
+    };
     if (!seed.search.found) {
       r.record.message = "search: " + seed.search.message;
-    } else if (RefineSummary rs = near.Refine(&seed.lambda, std::max(left(), 1e-3));
-               rs.solver.status != SolverStatus::kConverged) {
-      r.record.message = std::string("refinement: ") + SolverStatusName(rs.solver.status);
-    } else if (rs = refiner.Refine(&seed.lambda, std::max(left(), 1e-3));
-               rs.solver.status != SolverStatus::kConverged) {
+    } else if (!refined(near) || !refined(refiner)) {
       r.record.message = std::string("refinement: ") + SolverStatusName(rs.solver.status);
     } else {
       OptimizeOptions options;
