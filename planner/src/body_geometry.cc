@@ -70,49 +70,65 @@ std::vector<BodyPoint> OutlinePoints(const std::vector<BodyRectangle>& rects, in
 
 namespace {
 
-// q = p + a e(th) + b n(th) for body point (a, b)
-Eigen::Vector2d PointInWorld(const Eigen::Vector2d& p, double th, const Eigen::Vector2d& p_B) {
-  const double c = std::cos(th), s = std::sin(th);
+// q = p + a e(th) + b n(th) for body point (a, b), e(th) = (c, s)
+Eigen::Vector2d PointInWorld(const Eigen::Vector2d& p, const Eigen::Vector2d& e,
+                             const Eigen::Vector2d& p_B) {
+  const double c = e.x(), s = e.y();
   return p + Eigen::Vector2d(p_B.x() * c - p_B.y() * s, p_B.x() * s + p_B.y() * c);
 }
 
 }  // namespace
 
-void BodyPointPosition(const TractorTrailerModel& model, const BodyPoint& point,
+void BodyPointPosition(const TractorTrailerModel& model,
+                       const TractorTrailerModel::BodyFrames& frames, const BodyPoint& point,
+                       const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Vector2d* q_W) {
+  Eigen::Vector2d p;
+  model.BodyPose(frames, x, point.body, &p, nullptr);
+  *q_W = PointInWorld(p, frames.e[point.body], point.p_B);
+}
+
+void BodyPointPosition(const TractorTrailerModel& model,
+                       const TractorTrailerModel::BodyFrames& frames, const BodyPoint& point,
                        const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Vector2d* q_W,
                        Eigen::Ref<Eigen::Matrix2Xd> dq_dx) {
-  Eigen::Vector2d p;
-  double th = 0;
-  model.BodyPose(x, point.body, &p, &th);
-  *q_W = PointInWorld(p, th, point.p_B);
-  model.BodyPoseJacobian(x, point.body, dq_dx);
-  const double c = std::cos(th), s = std::sin(th);
+  BodyPointPosition(model, frames, point, x, q_W);
+  model.BodyPoseJacobian(frames, point.body, dq_dx);
+  const double c = frames.e[point.body].x(), s = frames.e[point.body].y();
   const double a = point.p_B.x(), b = point.p_B.y();
   dq_dx.col(model.heading_index(point.body)) += Eigen::Vector2d(-a * s - b * c, a * c - b * s);
 }
 
 void BodyPointPosition(const TractorTrailerModel& model, const BodyPoint& point,
                        const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Vector2d* q_W,
+                       Eigen::Ref<Eigen::Matrix2Xd> dq_dx) {
+  TractorTrailerModel::BodyFrames frames;
+  model.Frames(x, &frames);
+  BodyPointPosition(model, frames, point, x, q_W, dq_dx);
+}
+
+void BodyPointPosition(const TractorTrailerModel& model, const BodyPoint& point,
+                       const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Vector2d* q_W,
                        Eigen::Matrix<double, 2, Eigen::Dynamic>* dq_dx) {
+  TractorTrailerModel::BodyFrames frames;
+  model.Frames(x, &frames);
   if (dq_dx) {
-    BodyPointPosition(model, point, x, q_W, Eigen::Ref<Eigen::Matrix2Xd>(*dq_dx));
-    return;
+    BodyPointPosition(model, frames, point, x, q_W, Eigen::Ref<Eigen::Matrix2Xd>(*dq_dx));
+  } else {
+    BodyPointPosition(model, frames, point, x, q_W);
   }
-  Eigen::Vector2d p;
-  double th = 0;
-  model.BodyPose(x, point.body, &p, &th);
-  *q_W = PointInWorld(p, th, point.p_B);
 }
 
 Polygon BodyOutline(const TractorTrailerModel& model, const BodyRectangle& rect,
                     const Eigen::Ref<const Eigen::VectorXd>& x, int body) {
   Polygon out;
+  TractorTrailerModel::BodyFrames frames;
+  model.Frames(x, &frames);
   for (const Eigen::Vector2d& c :
        {Eigen::Vector2d(rect.rear, -rect.half_width), Eigen::Vector2d(rect.front, -rect.half_width),
         Eigen::Vector2d(rect.front, rect.half_width),
         Eigen::Vector2d(rect.rear, rect.half_width)}) {
     Eigen::Vector2d q;
-    BodyPointPosition(model, {body, c}, x, &q);
+    BodyPointPosition(model, frames, {body, c}, x, &q);
     out.push_back(q);
   }
   return out;

@@ -38,15 +38,18 @@ void CollisionConstraint::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
                                    bool jacobian) const {
   const int n = model_->num_states();
   Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, kMaxStates> dq(2, n);
+  // every body's heading sine and cosine, once for all points and bodies
+  TractorTrailerModel::BodyFrames frames;
+  model_->Frames(x, &frames);
   // body points against the contour map
   for (size_t i = 0; i < points_.size(); ++i) {
     Eigen::Vector2d q, grad;
     if (jacobian) {
-      BodyPointPosition(*model_, points_[i], x, &q, dq);
+      BodyPointPosition(*model_, frames, points_[i], x, &q, dq);
       c[i] = map_->Cost(q, &grad) - margin_;
       dc_dx.row(i) = grad.transpose() * dq;
     } else {
-      BodyPointPosition(*model_, points_[i], x, &q);
+      BodyPointPosition(*model_, frames, points_[i], x, &q);
       c[i] = map_->Cost(q) - margin_;
     }
   }
@@ -56,8 +59,8 @@ void CollisionConstraint::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
     const BodyRectangle& r = rects_[b];
     Eigen::Vector2d p;
     double th = 0;
-    model_->BodyPose(x, static_cast<int>(b), &p, &th);
-    const double ct = std::cos(th), st = std::sin(th);
+    model_->BodyPose(frames, x, static_cast<int>(b), &p, &th);
+    const double ct = frames.e[b].x(), st = frames.e[b].y();
     double best = -std::numeric_limits<double>::infinity();
     int best_v = -1, best_side = -1;
     for (size_t v = 0; v < vertices_.size(); ++v) {
@@ -83,7 +86,7 @@ void CollisionConstraint::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
     if (jacobian) {
       // d/dx of the active side distance of the deepest vertex: it depends on
       // the body's axle position p(x) and heading th(x)
-      model_->BodyPoseJacobian(x, static_cast<int>(b), dq);
+      model_->BodyPoseJacobian(frames, static_cast<int>(b), dq);
       const auto& Jp = dq;
       const Eigen::Vector2d d = vertices_[best_v] - p;
       // a = e . d, s = n . d with e = (ct, st), n = (-st, ct)

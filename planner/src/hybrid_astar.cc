@@ -246,12 +246,13 @@ bool HybridAStar::StateValid(const Eigen::Ref<const Eigen::VectorXd>& x) const {
         return false;
     }
   }
+  TractorTrailerModel::BodyFrames frames;
+  m.Frames(x, &frames);
   for (int b = 0; b < m.num_bodies(); ++b) {
     Eigen::Vector2d p;
-    double heading;
-    m.BodyPose(x, b, &p, &heading);
+    m.BodyPose(frames, x, b, &p, nullptr);
     const Body& body = bodies_[b];
-    const Eigen::Vector2d e(std::cos(heading), std::sin(heading)), nrm(-e.y(), e.x());
+    const Eigen::Vector2d e = frames.e[b], nrm(-e.y(), e.x());
     const Eigen::Vector2d c = p + body.centre * e;
     const double clear = grid_.ClearanceLowerBound(c);
     if (clear == -kInf) return false;  // outside the search region

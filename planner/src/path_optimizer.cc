@@ -2,11 +2,13 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <functional>
 #include <future>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -535,6 +537,10 @@ bool OptimizeOptions::IsValid(std::string* error) const {
   if (patience < 1) {
     return Invalid(error, "patience: expected at least 1, got " + std::to_string(patience));
   }
+  if (trial_newton_iterations < 1) {
+    return Invalid(error, "trial_newton_iterations: expected at least 1, got " +
+                              std::to_string(trial_newton_iterations));
+  }
   return true;
 }
 
@@ -598,7 +604,7 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
     }
     ++out.iterations;
     descent.Trial(*lambda, norm, s.planner.tolerance, out.iterations, options.trial_callback);
-    const RefineSummary rs = refiner.Refine(&descent.trial, left);
+    const RefineSummary rs = refiner.Refine(&descent.trial, left, options.trial_newton_iterations);
     out.newton_iterations += rs.solver.iterations;
     descent.Judge(rs, options, lambda, &out);
     if (descent.small >= options.patience) {
@@ -631,59 +637,69 @@ struct StartResult {
   Eigen::VectorXd lambda;
 };
 
-// The other starts, one after the other within `budget_s` (each its share of
-// what is left): search, fit, refine, descend.
-std::vector<StartResult> RunOtherStarts(const PathRefiner& refiner,
-                                        const Eigen::VectorXd& reference, int restarts,
-                                        double budget_s) {
-  const auto t0 = Clock::now();
+// One other start (LengthSearchOptions(k)) until `deadline`: search (half of
+// the time left), fit, refine, descend, into *r.
+void RunOtherStart(const PathRefiner& refiner, const PathRefiner& near,
+                   const Eigen::VectorXd& reference, int k, Clock::time_point deadline,
+                   StartResult* r_out) {
+  const auto ts = Clock::now();
   const Scenario& s = refiner.scenario();
-  RefineOptions near_options;
-  near_options.collision_scale_per_width = kSearchSeedCollisionScale;
-  const PathRefiner near(s, near_options);
-  std::vector<StartResult> out(restarts);
-  for (int k = 0; k < restarts; ++k) {
-    const auto ts = Clock::now();
-    StartResult& r = out[k];
+  StartResult& r = *r_out;
+  const auto left = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+  SearchSeed seed = MakeSearchSeed(near, LengthSearchOptions(k, 0.5 * left()));
+  r.record.search_length = seed.search.length;
+  // refined as the seed stage refines its search seeds, then `refiner`'s
+  // own verdict (OptimizePath's precondition)
+  RefineSummary rs;
+  const auto refined = [&](const PathRefiner& by) {
+    rs = by.Refine(&seed.lambda, std::max(left(), 1e-3));
+    return rs.solver.status == SolverStatus::kConverged;
+  };
+  if (!seed.search.found) {
+    r.record.message = "search: " + seed.search.message;
+  } else if (!refined(near) || !refined(refiner)) {
+    r.record.message = std::string("refinement: ") + SolverStatusName(rs.solver.status);
+  } else {
+    OptimizeOptions options;
+    options.time_budget_s = std::max(left(), 1e-3);
+    r.lambda = seed.lambda;
+    r.summary = OptimizePath(refiner, s.planner.objective, reference, &r.lambda, options);
+    if (r.summary.accepted == 0) {
+      r.summary.end_point_error = rs.solver.end_point_error;
+      r.summary.max_violation = rs.solver.max_violation;
+    }
+    r.record.message = r.summary.message;
+    if (r.summary.message != kStartOutside) {
+      r.record.descended = true;
+      r.record.cost = r.summary.after.cost;
+      r.record.accepted = r.summary.accepted;
+    }
+  }
+  r.record.time_ms = 1e3 * SecondsSince(ts);
+}
+
+// The other starts still to run: each thread of the stage takes the next one
+// not taken (`next`) until none is left; after `deadline` a start taken is
+// only recorded. A thread builds its narrow-scale refiner (the search
+// seeds', kSearchSeedCollisionScale) when it takes its first start.
+void RunOtherStarts(const PathRefiner& refiner, const Eigen::VectorXd& reference,
+                    Clock::time_point deadline, std::atomic<int>* next,
+                    std::vector<StartResult>* out) {
+  std::unique_ptr<PathRefiner> near;
+  for (int k = (*next)++; k < static_cast<int>(out->size()); k = (*next)++) {
+    StartResult& r = (*out)[k];
     r.record.start = "length-search-" + std::to_string(k + 1);
-    const double share = (budget_s - SecondsSince(t0)) / (restarts - k);
-    const auto left = [&] { return share - SecondsSince(ts); };
-    if (share <= 0) {
+    if (Clock::now() >= deadline) {
       r.record.message = "no time left";
       continue;
     }
-    SearchSeed seed = MakeSearchSeed(near, LengthSearchOptions(k, 0.5 * share));
-    r.record.search_length = seed.search.length;
-    // refined as the seed stage refines its search seeds, then `refiner`'s
-    // own verdict (OptimizePath's precondition)
-    RefineSummary rs;
-    const auto refined = [&](const PathRefiner& by) {
-      rs = by.Refine(&seed.lambda, std::max(left(), 1e-3));
-      return rs.solver.status == SolverStatus::kConverged;
-    };
-    if (!seed.search.found) {
-      r.record.message = "search: " + seed.search.message;
-    } else if (!refined(near) || !refined(refiner)) {
-      r.record.message = std::string("refinement: ") + SolverStatusName(rs.solver.status);
-    } else {
-      OptimizeOptions options;
-      options.time_budget_s = std::max(left(), 1e-3);
-      r.lambda = seed.lambda;
-      r.summary = OptimizePath(refiner, s.planner.objective, reference, &r.lambda, options);
-      if (r.summary.accepted == 0) {
-        r.summary.end_point_error = rs.solver.end_point_error;
-        r.summary.max_violation = rs.solver.max_violation;
-      }
-      r.record.message = r.summary.message;
-      if (r.summary.message != kStartOutside) {
-        r.record.descended = true;
-        r.record.cost = r.summary.after.cost;
-        r.record.accepted = r.summary.accepted;
-      }
+    if (!near) {
+      RefineOptions near_options;
+      near_options.collision_scale_per_width = kSearchSeedCollisionScale;
+      near = std::make_unique<PathRefiner>(refiner.scenario(), near_options);
     }
-    r.record.time_ms = 1e3 * SecondsSince(ts);
+    RunOtherStart(refiner, *near, reference, k, deadline, &r);
   }
-  return out;
 }
 
 }  // namespace
@@ -703,15 +719,22 @@ void RunOptimizationStage(const PathRefiner& refiner, double time_left_s, Eigen:
   const auto t0 = Clock::now();
   const double budget_s = std::max(std::min(objective.time_budget, time_left_s), 1e-3);
   const Eigen::VectorXd reference = *lambda;
-  // the other starts on a second thread, the feasibility-only plan's descent here
-  std::future<std::vector<StartResult>> others;
+  // the other starts on a second thread, the feasibility-only plan's descent
+  // here; then this thread takes the other starts not yet taken
+  const auto deadline =
+      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget_s));
+  std::vector<StartResult> results(objective.restarts);
+  std::atomic<int> next{0};
+  std::future<void> others;
   if (objective.restarts > 0) {
     others = std::async(std::launch::async, RunOtherStarts, std::cref(refiner),
-                        std::cref(reference), objective.restarts, budget_s);
+                        std::cref(reference), deadline, &next, &results);
   }
   OptimizeOptions options;
   options.time_budget_s = budget_s;
   OptimizeSummary best = OptimizePath(refiner, objective, reference, lambda, options);
+  RunOtherStarts(refiner, reference, deadline, &next, &results);
+  if (others.valid()) others.get();
   OptimizeStart first;
   first.start = "feasible";
   first.descended = true;
@@ -722,16 +745,14 @@ void RunOptimizationStage(const PathRefiner& refiner, double time_left_s, Eigen:
   std::vector<OptimizeStart> starts = {first};
   const ObjectiveTerms before = best.before;
   bool changed = best.accepted > 0;
-  if (others.valid()) {
-    for (StartResult& r : others.get()) {
-      if (r.record.descended && r.record.cost < best.after.cost) {
-        best = std::move(r.summary);
-        best.start = r.record.start;
-        *lambda = std::move(r.lambda);
-        changed = true;
-      }
-      starts.push_back(std::move(r.record));
+  for (StartResult& r : results) {
+    if (r.record.descended && r.record.cost < best.after.cost) {
+      best = std::move(r.summary);
+      best.start = r.record.start;
+      *lambda = std::move(r.lambda);
+      changed = true;
     }
+    starts.push_back(std::move(r.record));
   }
   best.before = before;
   best.starts = std::move(starts);

@@ -179,10 +179,10 @@ double PathRefiner::RequiredClearance() const {
              : kRequiredClearanceShare * kClearancePerWidth * s.vehicle.tractor.width;
 }
 
-SolverOptions PathRefiner::Options(double time_limit_s) const {
+SolverOptions PathRefiner::Options(double time_limit_s, int max_iterations) const {
   SolverOptions o;
   o.tolerance = scenario_->planner.tolerance;
-  o.max_iterations = scenario_->planner.max_iterations;
+  o.max_iterations = max_iterations > 0 ? max_iterations : scenario_->planner.max_iterations;
   o.violation_tolerance = kPathPointViolationShare * scenario_->planner.tolerance;
   o.max_step = kMaxStep;
   // the samples keep the clearance the dense check requires, so that a
@@ -194,12 +194,13 @@ SolverOptions PathRefiner::Options(double time_limit_s) const {
   return o;
 }
 
-RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) const {
+RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s,
+                                  int max_iterations) const {
   const auto t0 = Clock::now();
   const Scenario& s = *scenario_;
   const double tol = s.planner.tolerance;
   RefineSummary out;
-  out.solver = NewtonSolver(*problem_, Options(time_limit_s)).Solve(lambda);
+  out.solver = NewtonSolver(*problem_, Options(time_limit_s, max_iterations)).Solve(lambda);
 
   // verify between the path points; while it finds a violation, add samples
   // at the violating times (on the dense grid: the exchange integrator takes
@@ -241,7 +242,7 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s) 
       out.extra_samples = static_cast<int>(samples.size());
       const double left = time_limit_s - SecondsSince(t0);
       if (left <= 0) break;
-      out.solver = NewtonSolver(*problem, Options(left)).Solve(lambda);
+      out.solver = NewtonSolver(*problem, Options(left, max_iterations)).Solve(lambda);
       iterations += out.solver.iterations;
       AppendHistory(out.solver.history, &history);
       out.dense = DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold,

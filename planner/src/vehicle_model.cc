@@ -11,16 +11,19 @@ using RowScratch = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 
 using PlanarScratch = Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, kMaxStates>;
 
 inline Eigen::Vector2d E(double a) { return {std::cos(a), std::sin(a)}; }
-inline Eigen::Vector2d N(double a) { return {-std::sin(a), std::cos(a)}; }
+// n(a) = (-sin a, cos a) from e(a): one sine and cosine serve both
+inline Eigen::Vector2d Perp(const Eigen::Vector2d& e) { return {-e.y(), e.x()}; }
 
 // One body's axle velocity P and yaw rate w per unit front-wheel speed, and
-// their derivatives dP (2 x n) and dw (1 x n) by the state (when A is wanted).
+// their derivatives dP (2 x n) and dw (1 x n) by the state (when A is wanted);
+// e, nrm: e(theta) and n(theta) of the body's heading, for the body behind.
 struct BodyRates {
   explicit BodyRates(int n) : dP(2, n), dw(1, n) {}
   Eigen::Vector2d P;
   double w = 0;
   PlanarScratch dP;
   RowScratch dw;
+  Eigen::Vector2d e, nrm;
 };
 
 // The tractor: P0' = cos(phi) e(theta0), w0 = sin(phi) / L, into `body`,
@@ -32,7 +35,9 @@ void TractorRates(const Eigen::Ref<const Eigen::VectorXd>& x, double wheelbase, 
   const bool want_a = A != nullptr;
   const double phi = x[M::kSteering], th0 = x[M::kHeading];
   const double cphi = std::cos(phi), sphi = std::sin(phi);
-  Eigen::Vector2d e0 = E(th0), n0 = N(th0);
+  const Eigen::Vector2d e0 = E(th0), n0 = Perp(e0);
+  body.e = e0;
+  body.nrm = n0;
   body.P = cphi * e0;         // axle velocity of the current body
   body.w = sphi / wheelbase;  // yaw rate of the current body
   if (want_a) {
@@ -64,8 +69,8 @@ void TrailerRates(const Eigen::Ref<const Eigen::VectorXd>& x, double d, double l
   const int n = static_cast<int>(body.dw.cols());
   const Eigen::Vector2d& P = body.P;
   const double w = body.w;
-  const double thp = x[prev], th = x[ih], alpha = ia >= 0 ? x[ia] : 0.0;
-  const Eigen::Vector2d np = N(thp), ep = E(thp);
+  const double th = x[ih], alpha = ia >= 0 ? x[ia] : 0.0;
+  const Eigen::Vector2d np = body.nrm, ep = body.e;  // of x[prev], the body ahead
   // hitch velocity V = P' - d w n(theta_prev)
   const Eigen::Vector2d V = P - d * w * np;
   PlanarScratch dV(2, n);
@@ -73,13 +78,20 @@ void TrailerRates(const Eigen::Ref<const Eigen::VectorXd>& x, double d, double l
     dV = body.dP - d * np * body.dw;
     dV.col(prev) += d * w * ep;
   }
-  // w_k = n(beta) . V / (l cos alpha), beta = theta + alpha
-  const double beta = th + alpha, ca = std::cos(alpha), sa = std::sin(alpha);
-  const Eigen::Vector2d nb = N(beta), eb = E(beta);
+  // w_k = n(beta) . V / (l cos alpha), beta = theta + alpha; without a
+  // wheel angle beta = theta exactly, cos alpha = 1 and sin alpha = 0
+  const Eigen::Vector2d et = E(th), nt = Perp(et);
+  double ca = 1, sa = 0;
+  Eigen::Vector2d eb = et, nb = nt;
+  if (ia >= 0) {
+    ca = std::cos(alpha);
+    sa = std::sin(alpha);
+    eb = E(th + alpha);
+    nb = Perp(eb);
+  }
   const double nv = nb.dot(V);
   const double wk = nv / (l * ca);
   // P'_k = V - l w_k n(theta)
-  const Eigen::Vector2d nt = N(th), et = E(th);
   const Eigen::Vector2d Pk = V - l * wk * nt;
   if (want_a) {
     RowScratch dnv = nb.transpose() * dV;
@@ -95,6 +107,8 @@ void TrailerRates(const Eigen::Ref<const Eigen::VectorXd>& x, double d, double l
   }
   body.P = Pk;
   body.w = wk;
+  body.e = et;
+  body.nrm = nt;
 }
 
 }  // namespace
@@ -216,31 +230,59 @@ std::vector<std::string> TractorTrailerModel::InputNames() const {
   return names;
 }
 
-void TractorTrailerModel::BodyPose(const Eigen::Ref<const Eigen::VectorXd>& x, int body,
-                                   Eigen::Vector2d* p_W, double* heading,
-                                   Eigen::Matrix<double, 2, Eigen::Dynamic>* dp_dx) const {
+namespace {
+// the frames of bodies 0..last only (none for last < 0)
+void FramesUpTo(const Eigen::Ref<const Eigen::VectorXd>& x, int last,
+                TractorTrailerModel::BodyFrames* frames) {
+  for (int b = 0; b <= last; ++b) frames->e[b] = E(x[TractorTrailerModel::kHeading + b]);
+}
+}  // namespace
+
+void TractorTrailerModel::Frames(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                 BodyFrames* frames) const {
+  FramesUpTo(x, num_bodies() - 1, frames);
+}
+
+void TractorTrailerModel::BodyPose(const BodyFrames& frames,
+                                   const Eigen::Ref<const Eigen::VectorXd>& x, int body,
+                                   Eigen::Vector2d* p_W, double* heading) const {
   // p_k = p_{k-1} - d_k e(theta_{k-1}) - l_k e(theta_k)
   Eigen::Vector2d p(x[kX], x[kY]);
   for (int k = 1; k <= body; ++k) {
     const Trailer& tr = trailers_[k - 1];
-    p -= tr.hitch_offset * E(x[kHeading + k - 1]) + tr.length * E(x[kHeading + k]);
+    p -= tr.hitch_offset * frames.e[k - 1] + tr.length * frames.e[k];
   }
   *p_W = p;
   if (heading) *heading = x[kHeading + body];
-  if (dp_dx) BodyPoseJacobian(x, body, *dp_dx);
 }
 
-void TractorTrailerModel::BodyPoseJacobian(const Eigen::Ref<const Eigen::VectorXd>& x, int body,
+void TractorTrailerModel::BodyPoseJacobian(const BodyFrames& frames, int body,
                                            Eigen::Ref<Eigen::Matrix2Xd> dp_dx) const {
   dp_dx.setZero();
   dp_dx(0, kX) = 1;
   dp_dx(1, kY) = 1;
   for (int k = 1; k <= body; ++k) {
     const Trailer& tr = trailers_[k - 1];
-    const int ip = kHeading + k - 1, ih = kHeading + k;
-    dp_dx.col(ip) -= tr.hitch_offset * N(x[ip]);
-    dp_dx.col(ih) -= tr.length * N(x[ih]);
+    dp_dx.col(kHeading + k - 1) -= tr.hitch_offset * Perp(frames.e[k - 1]);
+    dp_dx.col(kHeading + k) -= tr.length * Perp(frames.e[k]);
   }
+}
+
+void TractorTrailerModel::BodyPose(const Eigen::Ref<const Eigen::VectorXd>& x, int body,
+                                   Eigen::Vector2d* p_W, double* heading,
+                                   Eigen::Matrix<double, 2, Eigen::Dynamic>* dp_dx) const {
+  // the tractor's pose and Jacobian need no frame
+  BodyFrames frames;
+  FramesUpTo(x, body > 0 ? body : -1, &frames);
+  BodyPose(frames, x, body, p_W, heading);
+  if (dp_dx) BodyPoseJacobian(frames, body, *dp_dx);
+}
+
+void TractorTrailerModel::BodyPoseJacobian(const Eigen::Ref<const Eigen::VectorXd>& x, int body,
+                                           Eigen::Ref<Eigen::Matrix2Xd> dp_dx) const {
+  BodyFrames frames;
+  FramesUpTo(x, body > 0 ? body : -1, &frames);
+  BodyPoseJacobian(frames, body, dp_dx);
 }
 
 }  // namespace pathwarp

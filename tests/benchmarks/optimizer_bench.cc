@@ -35,9 +35,11 @@
 // Usage: pathwarp_optimizer_bench [--seed S] [--per-family N] [--budget SECONDS]
 //                                 [--objective NAME=W,...] [--restarts N] [--scenarios DIR]
 //                                 [--replay]
-//                                 [--output FILE.md]
-// (default objective: length=1,trailer_length=0.5,cusps=0.2,steering_effort=0.05)
-// Prints a Markdown table per problem set and the medians; progress on stderr.
+//                                 [--output FILE.md] [--only NAME,...]
+// (default objective: length=1,trailer_length=0.5,cusps=0.2,steering_effort=0.05;
+// --only: just the randomized problems of these names, e.g. wall-003)
+// Prints a Markdown table per problem set and the medians; progress on stderr
+// (each problem's name, then each optimization start and how it ended).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -154,6 +156,11 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay) {
   row.accepted = plan.optimization.accepted;
   row.stop = plan.optimization.message;
   row.start = plan.optimization.start;
+  // progress: every start of the stage, and how it ended
+  for (const OptimizeStart& st : plan.optimization.starts) {
+    std::cerr << "  " << st.start << ": " << st.message << ", cost " << Fmt(st.cost, "%.4g") << ", "
+              << st.accepted << " accepted, " << Fmt(st.time_ms, "%.0f") << " ms\n";
+  }
   row.optimize_ms = plan.optimization.time_ms;
   row.cusps_before = plan.optimization.before.cusps;
   row.cusps_after = plan.optimization.after.cusps;
@@ -267,7 +274,7 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
 int Main(int argc, char** argv) {
   uint64_t seed = 1;
   int per_family = 4;
-  std::string scenarios_dir, output;
+  std::string scenarios_dir, output, only;
   bool replay = false;
   ObjectiveSettings objective;
   int restarts = objective.restarts;
@@ -324,12 +331,13 @@ int Main(int argc, char** argv) {
       replay = true;
     } else if (a == "--output") {
       output = value();
+    } else if (a == "--only") {
+      only = "," + value() + ",";
     } else {
       std::cerr
           << "unknown argument " << a
           << " (expected --seed, --per-family, --budget, --objective, --restarts, --scenarios, "
-             "--replay, "
-             "--output)\n";
+             "--replay, --output, --only)\n";
       return 1;
     }
   }
@@ -345,6 +353,7 @@ int Main(int argc, char** argv) {
   if (per_family > 0) {
     std::vector<Row> rows;
     for (const GeneratedProblem& p : GenerateProblems(seed, per_family)) {
+      if (!only.empty() && only.find("," + p.scenario.name + ",") == std::string::npos) continue;
       std::cerr << p.scenario.name << "\n";
       rows.push_back(Measure(p.scenario, objective, replay));
     }

@@ -374,6 +374,12 @@ TEST(PathOptimizerTest, RejectsBadOptions) {
   OptimizeOptions o;
   o.time_budget_s = 0;
   EXPECT_THROW(OptimizePath(refiner, AllTerms(), &lambda, o), std::invalid_argument);
+  o = OptimizeOptions{};
+  o.trial_newton_iterations = 0;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("trial_newton_iterations"), std::string::npos) << error;
+  EXPECT_THROW(OptimizePath(refiner, AllTerms(), &lambda, o), std::invalid_argument);
   Eigen::VectorXd wrong(3);
   EXPECT_THROW(OptimizePath(refiner, AllTerms(), &wrong, {}), std::invalid_argument);
 }

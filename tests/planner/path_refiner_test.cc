@@ -86,6 +86,22 @@ TEST(PathRefiner, ExchangeMethodRemovesTheViolationBetweenPathPoints) {
   EXPECT_LE(r.solver.end_point_error, s.planner.tolerance);
 }
 
+// Refine's own iteration cap (the optimization's trials use it) bounds each
+// Newton run below the scenario's planner.max_iterations.
+TEST(PathRefiner, IterationCapBoundsEachNewtonRun) {
+  const Scenario s = PostBetweenPathPoints();
+  const PathRefiner refiner(s);
+  Eigen::VectorXd free_lambda = StraightSeed(refiner), capped_lambda = free_lambda;
+  const RefineSummary free = refiner.Refine(&free_lambda, kTestTimeLimitS);
+  ASSERT_EQ(free.solver.status, SolverStatus::kConverged) << free.solver.message;
+  ASSERT_GE(free.solver.iterations, 2);
+  ASSERT_LT(free.solver.iterations, s.planner.max_iterations);
+  const RefineSummary capped = refiner.Refine(&capped_lambda, kTestTimeLimitS, 1);
+  EXPECT_EQ(capped.solver.status, SolverStatus::kMaxIterations) << capped.solver.message;
+  // one Newton run of at most one iteration per round of samples
+  EXPECT_LE(capped.solver.iterations, 1 + capped.exchange_rounds);
+}
+
 // The fitted seed drives the car close to where the search ended.
 TEST(SeedFit, FittedInputsFollowTheSearchedPath) {
   Scenario s = Car();

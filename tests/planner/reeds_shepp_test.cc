@@ -10,6 +10,7 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <vector>
 
 #include "pathwarp/planner/math_util.h"
 #include "planner/allocation_counter.h"  // counts allocations in this program
@@ -43,6 +44,29 @@ double PoseError(const Pose2& p, const Pose2& q, double scale) {
 double Scale(const Case& c) {
   return std::max(
       {c.radius, std::abs(c.from.x), std::abs(c.from.y), std::abs(c.to.x), std::abs(c.to.y)});
+}
+
+// WrapAngle's shortcut for angles already in [-pi, pi] returns what
+// std::remainder returns, bit for bit, at the edges and beyond them.
+TEST(WrapAngle, EqualsTheRemainderBitForBit) {
+  std::vector<double> angles = {0.0,      -0.0,   kPi,   -kPi,   kTwoPi,   -kTwoPi,   3 * kPi,
+                                -3 * kPi, 1e-300, 1e300, -1e300, INFINITY, -INFINITY, NAN};
+  for (double edge : {kPi, -kPi, kTwoPi, -kTwoPi}) {
+    angles.push_back(std::nextafter(edge, 0.0));
+    angles.push_back(std::nextafter(edge, 2 * edge));
+  }
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> wide(-20, 20);
+  for (int i = 0; i < 10000; ++i) angles.push_back(wide(rng));
+  for (double a : angles) {
+    const double want = std::remainder(a, kTwoPi), got = WrapAngle(a);
+    if (std::isnan(want)) {
+      EXPECT_TRUE(std::isnan(got)) << a;
+    } else {
+      EXPECT_EQ(std::signbit(got), std::signbit(want)) << a;
+      EXPECT_EQ(got, want) << a;
+    }
+  }
 }
 
 TEST(ReedsShepp, ShortestPathReachesTheGoal) {

@@ -6,6 +6,7 @@
 #include <memory>
 #include <random>
 
+#include "pathwarp/planner/body_geometry.h"
 #include "pathwarp/planner/jacobian_checker.h"
 
 namespace pathwarp {
@@ -188,6 +189,46 @@ TEST(TractorTrailerModel, BodyPoseJacobianMatchesCentralDifferences) {
     };
     const JacobianCheckResult r = CheckJacobian(fn, x, dp);
     EXPECT_TRUE(r.ok) << "body " << body << ": " << r.message;
+  }
+}
+
+// The frames' overloads (the sines and cosines computed once per state) give
+// exactly what the per-call ones give, for every body and body point.
+TEST(TractorTrailerModel, FramesGiveExactlyThePerCallPoses) {
+  const TractorTrailerModel f(3.0, {{1.0, 4.0, false}, {-0.5, 3.5, true}, {0.7, 2.0, false}});
+  const int n = f.num_states();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-50, 50), ang(-3, 3), local(-2, 2);
+  for (int trial = 0; trial < 50; ++trial) {
+    Eigen::VectorXd x(n);
+    for (int i = 0; i < n; ++i) x[i] = i < 2 ? pos(rng) : ang(rng);
+    TractorTrailerModel::BodyFrames frames;
+    f.Frames(x, &frames);
+    for (int body = 0; body < f.num_bodies(); ++body) {
+      Eigen::Vector2d p, q;
+      double heading = NAN;
+      Eigen::Matrix<double, 2, Eigen::Dynamic> dp(2, n), dq(2, n);
+      f.BodyPose(x, body, &p, &heading, &dp);
+      f.BodyPose(frames, x, body, &q, nullptr);
+      f.BodyPoseJacobian(frames, body, dq);
+      EXPECT_EQ(p, q) << "body " << body;
+      EXPECT_EQ(dp, dq) << "body " << body;
+      EXPECT_EQ(heading, x[f.heading_index(body)]);
+      EXPECT_EQ(frames.e[body], Eigen::Vector2d(std::cos(heading), std::sin(heading)));
+
+      const BodyPoint point{body, Eigen::Vector2d(local(rng), local(rng))};
+      Eigen::Vector2d a, b, c;
+      Eigen::Matrix<double, 2, Eigen::Dynamic> da(2, n), db(2, n);
+      BodyPointPosition(f, point, x, &a, &da);
+      BodyPointPosition(f, frames, point, x, &b, db);
+      BodyPointPosition(f, frames, point, x, &c);
+      EXPECT_EQ(a, b) << "body " << body;
+      EXPECT_EQ(a, c) << "body " << body;
+      EXPECT_EQ(da, db) << "body " << body;
+      // and the point is where the body's pose puts it
+      const Eigen::Vector2d e = frames.e[body], nrm(-e.y(), e.x());
+      EXPECT_LT((a - (p + point.p_B.x() * e + point.p_B.y() * nrm)).norm(), 1e-12);
+    }
   }
 }
 

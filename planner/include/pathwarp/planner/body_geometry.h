@@ -43,6 +43,15 @@ void BodyPointPosition(const TractorTrailerModel& model, const BodyPoint& point,
 void BodyPointPosition(const TractorTrailerModel& model, const BodyPoint& point,
                        const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Vector2d* q_W,
                        Eigen::Ref<Eigen::Matrix2Xd> dq_dx);
+// The same from x's frames (TractorTrailerModel::Frames), computed once for
+// all the points of one state: the same values, no sine or cosine here.
+void BodyPointPosition(const TractorTrailerModel& model,
+                       const TractorTrailerModel::BodyFrames& frames, const BodyPoint& point,
+                       const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Vector2d* q_W);
+void BodyPointPosition(const TractorTrailerModel& model,
+                       const TractorTrailerModel::BodyFrames& frames, const BodyPoint& point,
+                       const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Vector2d* q_W,
+                       Eigen::Ref<Eigen::Matrix2Xd> dq_dx);
 
 // The four world corners of body `body` at state x, counter-clockwise.
 Polygon BodyOutline(const TractorTrailerModel& model, const BodyRectangle& rect,

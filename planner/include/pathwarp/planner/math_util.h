@@ -15,8 +15,10 @@ inline constexpr double kDegPerRad = 180 / std::numbers::pi;  // degrees = radia
 inline constexpr double kRadPerDeg = std::numbers::pi / 180;  // radians = degrees * kRadPerDeg
 
 // `a` wrapped to [-pi, pi] (std::remainder: an odd multiple of pi keeps its
-// sign, so -pi stays -pi).
-inline double WrapAngle(double a) { return std::remainder(a, kTwoPi); }
+// sign, so -pi stays -pi). An angle already within [-pi, pi] is returned as
+// it is, which is exactly what std::remainder returns for it (the quotient
+// rounds to 0, ties to even), without its cost.
+inline double WrapAngle(double a) { return a >= -kPi && a <= kPi ? a : std::remainder(a, kTwoPi); }
 
 }  // namespace pathwarp
 

@@ -127,6 +127,10 @@ struct OptimizeOptions {
   // less than this share
   double min_relative_improvement = 1e-4;
   int patience = 3;
+  // each Newton run of the refiner on a trial takes at most this many
+  // iterations: a trial it cannot bring back within the constraints by then
+  // is rejected and the step shrinks (docs/method.md)
+  int trial_newton_iterations = 25;
   // called at every trial step when set (diagnostics, tests): the step runs
   // along the null space of the end-point Jacobian, so the end point moves
   // only to second order in its length
@@ -154,20 +158,17 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
                              const Eigen::VectorXd& reference, Eigen::VectorXd* lambda,
                              const OptimizeOptions& options);
 
-// The pipeline stage (plan_scenario.cc, after the refinement): when
-// plan->summary is converged and the scenario's planner.objective is
-// enabled, records the feasibility-only plan in plan->feasible_coefficients
-// and plan->feasible_states and descends from it (OptimizePath) for
-// min(objective.time_budget, time_left_s) seconds. Beside it, on a second
-// thread and within the same seconds, the other starts
-// (objective.restarts): for each a length-first Hybrid A* search (no extra
-// cost for reversing, a less inflated heuristic than the seed stage's),
-// fitted and refined as the seed stage does (the narrow collision scale,
-// then `refiner`'s verdict), and descended under the feasibility-only plan's
-// normalizers and envelope. *lambda becomes the cheapest converged plan of
-// all starts (ties: the earlier start); plan->optimization holds the winner's
-// descent, every start in `starts`, and, when the plan changed, the new
-// end-point error and dense violation go to plan->summary. Otherwise does
+// The pipeline stage (plan_scenario.cc, after the refinement): when plan->summary is converged and
+// the scenario's planner.objective is enabled, records the feasibility-only plan in
+// plan->feasible_coefficients and plan->feasible_states and descends from it (OptimizePath) for
+// min(objective.time_budget, time_left_s) seconds. Beside it, within the same seconds, the other
+// starts (objective.restarts), taken one at a time by a second thread and, once its descent has
+// ended, by this one: for each a length-first Hybrid A* search (no extra cost for reversing, a less
+// inflated heuristic than the seed stage's), fitted and refined as the seed stage does (the narrow
+// collision scale, then `refiner`'s verdict), and descended under the feasibility-only plan's
+// normalizers and envelope. *lambda becomes the cheapest converged plan of all starts (ties: the
+// earlier start); plan->optimization holds the winner's descent, every start in `starts`, and, when
+// the plan changed, the new end-point error and dense violation go to plan->summary. Otherwise does
 // nothing.
 void RunOptimizationStage(const PathRefiner& refiner, double time_left_s, Eigen::VectorXd* lambda,
                           Plan* plan);

@@ -71,11 +71,13 @@ class PathRefiner {
   const PathProblem& problem() const { return *problem_; }
 
   // Newton from *lambda (m M), then verify and exchange; *lambda receives the
-  // last iterate. `time_limit_s` (> 0) bounds the whole call.
-  RefineSummary Refine(Eigen::VectorXd* lambda, double time_limit_s) const;
+  // last iterate. `time_limit_s` (> 0) bounds the whole call; each Newton run
+  // takes at most `max_iterations` iterations when positive, else the
+  // scenario's planner.max_iterations.
+  RefineSummary Refine(Eigen::VectorXd* lambda, double time_limit_s, int max_iterations = 0) const;
 
  private:
-  SolverOptions Options(double time_limit_s) const;
+  SolverOptions Options(double time_limit_s, int max_iterations) const;
   // the clearance a converged plan keeps from every obstacle (0 without)
   double RequiredClearance() const;
   std::unique_ptr<PathProblem> MakeProblem(const PathIntegrator& integrator) const;

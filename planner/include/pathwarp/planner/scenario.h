@@ -112,8 +112,9 @@ struct ObjectiveSettings {
   double peak_steering_rate = 0;  // smooth maximum of |steering rate|
   double time_budget = 1;         // s of wall clock for the stage (within time_limit)
   // other starts: plans refined from this many length-first global searches
-  // are descended too (beside the feasibility-only plan, on a second
-  // thread), and the cheapest plan wins; 0 .. kMaxObjectiveRestarts
+  // are descended too (beside the feasibility-only plan, on a second thread
+  // and on the first once its descent has ended), and the cheapest plan
+  // wins; 0 .. kMaxObjectiveRestarts
   int restarts = 2;
   bool enabled() const {
     return length > 0 || trailer_length > 0 || cusps > 0 || cusp_sharpness > 0 ||

@@ -4,6 +4,7 @@
 #define PATHWARP_PLANNER_VEHICLE_MODEL_H_
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -129,6 +130,21 @@ class TractorTrailerModel final : public KinematicModel {
   // dp_W/dx of body b's axle midpoint (2 x n) into any 2 x n buffer (e.g. on
   // the stack); allocates nothing.
   void BodyPoseJacobian(const Eigen::Ref<const Eigen::VectorXd>& x, int body,
+                        Eigen::Ref<Eigen::Matrix2Xd> dp_dx) const;
+
+  // The heading unit vectors e(theta_b) = (cos, sin) of every body at one
+  // state, each computed once: the poses and Jacobians of many points at one
+  // state share them (the two calls below give exactly what BodyPose and
+  // BodyPoseJacobian of that state give). On the stack; allocates nothing.
+  struct BodyFrames {
+    std::array<Eigen::Vector2d, kMaxStates> e;
+  };
+  void Frames(const Eigen::Ref<const Eigen::VectorXd>& x, BodyFrames* frames) const;
+  // BodyPose(x, body, p_W, heading) from x's frames
+  void BodyPose(const BodyFrames& frames, const Eigen::Ref<const Eigen::VectorXd>& x, int body,
+                Eigen::Vector2d* p_W, double* heading) const;
+  // BodyPoseJacobian(x, body, dp_dx) from x's frames
+  void BodyPoseJacobian(const BodyFrames& frames, int body,
                         Eigen::Ref<Eigen::Matrix2Xd> dp_dx) const;
 
  private:
