@@ -621,12 +621,14 @@ namespace {
 
 // The searches of the stage's other starts: costs close to the path length
 // (reversing costs what driving forward does, a direction change half a
-// width), the heuristic less inflated than the seed stage's (1.5, then 1).
-HybridAStarOptions LengthSearchOptions(int k, double time_limit_s) {
+// width), the heuristic inflated 1.5x first, then 1x for a car; with
+// trailers the second search inflates it 2x as the seed stage does (1x
+// rarely completes within the budget there: docs/performance.md).
+HybridAStarOptions LengthSearchOptions(int k, bool trailers, double time_limit_s) {
   HybridAStarOptions o;
   o.reverse_cost = 1.0;
   o.switch_per_width = 0.5;
-  o.heuristic_weight = k == 0 ? 1.5 : 1.0;
+  o.heuristic_weight = k == 0 ? 1.5 : trailers ? 2.0 : 1.0;
   o.time_limit_s = std::max(time_limit_s, 1e-3);
   return o;
 }
@@ -646,7 +648,8 @@ void RunOtherStart(const PathRefiner& refiner, const PathRefiner& near,
   const Scenario& s = refiner.scenario();
   StartResult& r = *r_out;
   const auto left = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
-  SearchSeed seed = MakeSearchSeed(near, LengthSearchOptions(k, 0.5 * left()));
+  SearchSeed seed = MakeSearchSeed(
+      near, LengthSearchOptions(k, refiner.model().num_trailers() > 0, 0.5 * left()));
   r.record.search_length = seed.search.length;
   // refined as the seed stage refines its search seeds, then `refiner`'s
   // own verdict (OptimizePath's precondition)
