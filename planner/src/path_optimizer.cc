@@ -622,8 +622,9 @@ namespace {
 // The searches of the stage's other starts: costs close to the path length
 // (reversing costs what driving forward does, a direction change half a
 // width), the heuristic inflated 1.5x first, then 1x for a car; with
-// trailers the second search inflates it 2x as the seed stage does (1x
-// rarely completes within the budget there: docs/performance.md).
+// trailers the second search inflates it 2x as the seed stage does (at 1x
+// it found no path in time on 13 of the benchmark's 28 trailer problems:
+// docs/performance.md).
 HybridAStarOptions LengthSearchOptions(int k, bool trailers, double time_limit_s) {
   HybridAStarOptions o;
   o.reverse_cost = 1.0;

@@ -1,5 +1,6 @@
 #include "pathwarp/planner/path_refiner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -182,7 +183,9 @@ double PathRefiner::RequiredClearance() const {
 SolverOptions PathRefiner::Options(double time_limit_s, int max_iterations) const {
   SolverOptions o;
   o.tolerance = scenario_->planner.tolerance;
-  o.max_iterations = max_iterations > 0 ? max_iterations : scenario_->planner.max_iterations;
+  o.max_iterations = max_iterations > 0
+                         ? std::min(max_iterations, scenario_->planner.max_iterations)
+                         : scenario_->planner.max_iterations;
   o.violation_tolerance = kPathPointViolationShare * scenario_->planner.tolerance;
   o.max_step = kMaxStep;
   // the samples keep the clearance the dense check requires, so that a

@@ -79,10 +79,12 @@ void TrailerRates(const Eigen::Ref<const Eigen::VectorXd>& x, double d, double l
     dV.col(prev) += d * w * ep;
   }
   // w_k = n(beta) . V / (l cos alpha), beta = theta + alpha; without a
-  // wheel angle beta = theta exactly, cos alpha = 1 and sin alpha = 0
+  // wheel angle cos alpha = 1, sin alpha = 0 and e(beta) = e(theta + 0.0):
+  // sin(theta) + 0.0, which is sin(theta + 0.0) exactly (-0.0 becomes +0.0)
   const Eigen::Vector2d et = E(th), nt = Perp(et);
   double ca = 1, sa = 0;
-  Eigen::Vector2d eb = et, nb = nt;
+  Eigen::Vector2d eb(et.x(), et.y() + 0.0);
+  Eigen::Vector2d nb = Perp(eb);
   if (ia >= 0) {
     ca = std::cos(alpha);
     sa = std::sin(alpha);

@@ -158,8 +158,10 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay) {
   row.start = plan.optimization.start;
   // progress: every start of the stage, and how it ended
   for (const OptimizeStart& st : plan.optimization.starts) {
-    std::cerr << "  " << st.start << ": " << st.message << ", cost " << Fmt(st.cost, "%.4g") << ", "
-              << st.accepted << " accepted, " << Fmt(st.time_ms, "%.0f") << " ms\n";
+    std::cerr << "  " << st.start << ": " << st.message;
+    if (st.descended)
+      std::cerr << ", cost " << Fmt(st.cost, "%.4g") << ", " << st.accepted << " accepted";
+    std::cerr << ", " << Fmt(st.time_ms, "%.0f") << " ms\n";
   }
   row.optimize_ms = plan.optimization.time_ms;
   row.cusps_before = plan.optimization.before.cusps;

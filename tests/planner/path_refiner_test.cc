@@ -100,6 +100,14 @@ TEST(PathRefiner, IterationCapBoundsEachNewtonRun) {
   EXPECT_EQ(capped.solver.status, SolverStatus::kMaxIterations) << capped.solver.message;
   // one Newton run of at most one iteration per round of samples
   EXPECT_LE(capped.solver.iterations, 1 + capped.exchange_rounds);
+  // a cap above the scenario's own limit does not raise it
+  Scenario tight = PostBetweenPathPoints();
+  tight.planner.max_iterations = 1;
+  const PathRefiner tight_refiner(tight);
+  Eigen::VectorXd tight_lambda = StraightSeed(tight_refiner);
+  const RefineSummary above = tight_refiner.Refine(&tight_lambda, kTestTimeLimitS, 25);
+  EXPECT_EQ(above.solver.status, SolverStatus::kMaxIterations) << above.solver.message;
+  EXPECT_LE(above.solver.iterations, 1 + above.exchange_rounds);
 }
 
 // The fitted seed drives the car close to where the search ended.

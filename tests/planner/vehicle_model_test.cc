@@ -8,6 +8,7 @@
 
 #include "pathwarp/planner/body_geometry.h"
 #include "pathwarp/planner/jacobian_checker.h"
+#include "pathwarp/planner/math_util.h"
 
 namespace pathwarp {
 namespace {
@@ -229,6 +230,39 @@ TEST(TractorTrailerModel, FramesGiveExactlyThePerCallPoses) {
       const Eigen::Vector2d e = frames.e[body], nrm(-e.y(), e.x());
       EXPECT_LT((a - (p + point.p_B.x() * e + point.p_B.y() * nrm)).norm(), 1e-12);
     }
+  }
+}
+
+// A trailer without steered wheels is a steerable one held at alpha = +0:
+// the rates and Jacobians agree bit for bit (the skipped sine and cosine of
+// alpha included), at headings of -0, +0, +-pi and in between.
+TEST(TractorTrailerModel, UnsteeredTrailerIsASteerableOneAtZeroExactly) {
+  const TractorTrailerModel fixed(26.5, {{-12.25, 39, false}});
+  const TractorTrailerModel steer(26.5, {{-12.25, 39, true}});
+  const int n = fixed.num_states();  // steer: one more state (alpha) and input
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ang(-3, 3);
+  const double special[] = {-0.0, 0.0, kPi, -kPi, 1.0};
+  for (int trial = 0; trial < 60; ++trial) {
+    Eigen::VectorXd x(n), xs(n + 1), u(2), us(3);
+    x << ang(rng), ang(rng), ang(rng) / 4, ang(rng), ang(rng);
+    if (trial < 25) {
+      x[TractorTrailerModel::kHeading] = special[trial % 5];
+      x[TractorTrailerModel::kHeading + 1] = special[trial / 5];
+    }
+    xs << x, 0.0;
+    u << ang(rng), ang(rng);
+    us << u, ang(rng);
+    Eigen::VectorXd xdot(n), xsdot(n + 1);
+    Eigen::MatrixXd A(n, n), As(n + 1, n + 1), B(n, 2), Bs(n + 1, 3);
+    fixed.Evaluate(x, u, xdot, &A, &B);
+    steer.Evaluate(xs, us, xsdot, &As, &Bs);
+    for (int i = 0; i < n; ++i) {
+      EXPECT_EQ(std::signbit(xdot[i]), std::signbit(xsdot[i])) << "row " << i;
+      EXPECT_EQ(xdot[i], xsdot[i]) << "row " << i;
+    }
+    EXPECT_EQ(A, As.topLeftCorner(n, n));
+    EXPECT_EQ(B, Bs.topLeftCorner(n, 2));
   }
 }
 

@@ -72,8 +72,8 @@ class PathRefiner {
 
   // Newton from *lambda (m M), then verify and exchange; *lambda receives the
   // last iterate. `time_limit_s` (> 0) bounds the whole call; each Newton run
-  // takes at most `max_iterations` iterations when positive, else the
-  // scenario's planner.max_iterations.
+  // takes at most the scenario's planner.max_iterations iterations, and at
+  // most `max_iterations` when that is positive.
   RefineSummary Refine(Eigen::VectorXd* lambda, double time_limit_s, int max_iterations = 0) const;
 
  private:
