@@ -1,0 +1,55 @@
+// Global search benchmarks (hybrid_astar.h): one whole search on a shipped
+// scenario, with the seed stage's options and with the length-first ones of
+// the optimization's other starts (path_optimizer.cc: reversing costs what
+// driving forward does, a direction change half a width, the heuristic
+// inflated 1.5x). Counters: expansions, generated children, the path's length.
+// Run: build/bin/pathwarp_bench --benchmark_filter=Search
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "pathwarp/planner/hybrid_astar.h"
+#include "pathwarp/planner/vehicle_model.h"
+#include "pathwarp/tools/scenario_loader.h"
+
+namespace pathwarp {
+namespace {
+
+void BM_Search(benchmark::State& state, const std::string& name, bool length_first) {
+  const Scenario s =
+      LoadScenario(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+  const TractorTrailerModel model(s.vehicle);
+  HybridAStarOptions o;
+  if (length_first) {
+    o.reverse_cost = 1.0;
+    o.switch_per_width = 0.5;
+    o.heuristic_weight = 1.5;
+  }
+  o.time_limit_s = 600;
+  HybridAStar search(s, model, o);
+  HybridAStarResult r;
+  for (auto _ : state) {
+    r = search.Search();
+    // (not DoNotOptimize(r.length): with GCC 12 and benchmark 1.7.1 that
+    // left a garbage double in r.length)
+    benchmark::DoNotOptimize(r.segments.data());
+  }
+  state.counters["found"] = r.found;
+  state.counters["expansions"] = r.expansions;
+  state.counters["generated"] = r.generated;
+  state.counters["length"] = r.length;
+}
+BENCHMARK_CAPTURE(BM_Search, tt_dock_collision, std::string("tt-dock-collision"), false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Search, tt_dock_collision_length_first, std::string("tt-dock-collision"), true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Search, stt_dock_collision, std::string("stt-dock-collision"), false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Search, stt_dock_collision_length_first, std::string("stt-dock-collision"),
+                  true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Search, tt2_turn, std::string("tt2-turn"), false)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace pathwarp
