@@ -20,7 +20,11 @@
 //     control durations 1..20 steps of 0.01. Success: the loose goal region
 //     (rear axle within 5 in, every angle within 10 deg; OMPL stops there);
 //     reaching the exact one (max |x - goal| <= 0.01) is counted too.
-// OMPL's time limit is wall time.
+// OMPL's time limit is wall time. For the car, the solution's length (the
+// Reeds-Shepp distances between its states, scenario units; with RRTstar
+// the best found within the time limit) goes to stderr and the JSON
+// (ompl_length), a reference for the optimization's path lengths
+// (docs/performance.md, issue 14).
 //
 // Usage: pathwarp_random_ompl [--seed S] [--per-family N] [--family NAME]...
 //          [--time-limit S] [--geometric-planner RRTConnect|RRTstar]
@@ -81,6 +85,9 @@ struct Record {
   bool ompl_solved = false;  // car: exact; trailers: loose region
   bool ompl_exact = false;
   double ompl_time_s = NAN;  // to the success above
+  // car: the solution's length (Reeds-Shepp distances between its states,
+  // scenario units; RRTstar: the best within the time limit)
+  double ompl_length = NAN;
 };
 
 bool IsCar(const Scenario& s) { return s.vehicle.trailers.empty(); }
@@ -139,7 +146,10 @@ void RunGeometric(const Scenario& s, const Options& o, Record* r) {
   const ob::PlannerStatus status = ss.solve(o.time_limit);
   r->ompl_exact = status == ob::PlannerStatus::EXACT_SOLUTION;
   r->ompl_solved = r->ompl_exact;
-  if (r->ompl_solved) r->ompl_time_s = ss.getLastPlanComputationTime();
+  if (r->ompl_solved) {
+    r->ompl_time_s = ss.getLastPlanComputationTime();
+    r->ompl_length = ss.getSolutionPath().length();
+  }
 }
 
 // the trailers with the control-based planners
@@ -370,7 +380,9 @@ int main(int argc, char** argv) {
       }
       std::cerr << s.name << ": pathwarp " << pw.verdict << "; OMPL " << r.ompl_planner << " "
                 << (r.ompl_solved ? "solved in " + Fmt(r.ompl_time_s, "%.2f") + " s" : "failed")
-                << (r.ompl_exact ? " (exact)" : "") << "\n";
+                << (r.ompl_exact ? " (exact)" : "")
+                << (std::isfinite(r.ompl_length) ? ", length " + Fmt(r.ompl_length, "%.4g") : "")
+                << "\n";
       records.push_back(std::move(r));
     }
   }
@@ -393,6 +405,8 @@ int main(int argc, char** argv) {
              {"ompl_solved", r.ompl_solved},
              {"ompl_exact", r.ompl_exact},
              {"ompl_time_s", std::isfinite(r.ompl_time_s) ? nlohmann::json(r.ompl_time_s)
+                                                          : nlohmann::json(nullptr)},
+             {"ompl_length", std::isfinite(r.ompl_length) ? nlohmann::json(r.ompl_length)
                                                           : nlohmann::json(nullptr)}});
       }
       const nlohmann::json doc = {{"seed", seed},
