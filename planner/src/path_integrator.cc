@@ -1,10 +1,75 @@
 #include "pathwarp/planner/path_integrator.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
 namespace pathwarp {
+namespace {
+
+struct TableCache {
+  struct Entry {
+    int harmonics = 0, nodes = 0;
+    std::shared_ptr<const Eigen::MatrixXd> table;
+    std::uint64_t used = 0;  // the cache's clock at the last lookup
+  };
+  std::mutex mutex;
+  std::vector<Entry> entries;
+  size_t bytes = 0;
+  std::uint64_t clock = 0;
+};
+
+TableCache& Tables() {
+  static TableCache cache;
+  return cache;
+}
+
+size_t TableBytes(int harmonics, int nodes) {
+  return sizeof(double) * static_cast<size_t>(2 * harmonics + 1) * static_cast<size_t>(nodes);
+}
+
+}  // namespace
+
+std::shared_ptr<const Eigen::MatrixXd> BasisTable(const FourierBasis& basis, int nodes) {
+  if (nodes < 2) throw std::invalid_argument("BasisTable: nodes must be >= 2");
+  TableCache& cache = Tables();
+  {
+    std::lock_guard<std::mutex> lock(cache.mutex);
+    for (TableCache::Entry& e : cache.entries) {
+      if (e.harmonics == basis.harmonics() && e.nodes == nodes) {
+        e.used = ++cache.clock;
+        return e.table;
+      }
+    }
+  }
+  // made outside the lock (another thread may make the same one meanwhile:
+  // the first stored wins, both are the same numbers)
+  auto table = std::make_shared<Eigen::MatrixXd>(basis.size(), nodes);
+  for (int i = 0; i < nodes; ++i)
+    basis.Evaluate(static_cast<double>(i) / (nodes - 1), table->col(i));
+  std::lock_guard<std::mutex> lock(cache.mutex);
+  for (TableCache::Entry& e : cache.entries) {
+    if (e.harmonics == basis.harmonics() && e.nodes == nodes) {
+      e.used = ++cache.clock;
+      return e.table;
+    }
+  }
+  const size_t bytes = TableBytes(basis.harmonics(), nodes);
+  while (!cache.entries.empty() && cache.bytes + bytes > kBasisTableCacheBytes) {
+    auto oldest = std::min_element(
+        cache.entries.begin(), cache.entries.end(),
+        [](const TableCache::Entry& a, const TableCache::Entry& b) { return a.used < b.used; });
+    cache.bytes -= TableBytes(oldest->harmonics, oldest->nodes);
+    cache.entries.erase(oldest);
+  }
+  if (bytes <= kBasisTableCacheBytes) {
+    cache.entries.push_back({basis.harmonics(), nodes, table, ++cache.clock});
+    cache.bytes += bytes;
+  }
+  return table;
+}
 
 PathIntegrator::PathIntegrator(const KinematicModel& model, int harmonics, int path_points,
                                int substeps)
@@ -12,10 +77,7 @@ PathIntegrator::PathIntegrator(const KinematicModel& model, int harmonics, int p
   if (path_points < 2) throw std::invalid_argument("path_points must be >= 2");
   if (substeps < 1) throw std::invalid_argument("substeps must be >= 1");
   // the basis at every RK4 node (half steps), shared by all integrations
-  const int nodes = 2 * (path_points_ - 1) * substeps_ + 1;
-  phi_nodes_.resize(basis_.size(), nodes);
-  for (int i = 0; i < nodes; ++i)
-    basis_.Evaluate(static_cast<double>(i) / (nodes - 1), phi_nodes_.col(i));
+  phi_nodes_ = BasisTable(basis_, 2 * (path_points_ - 1) * substeps_ + 1);
 }
 
 PathData PathIntegrator::CreateData(bool sensitivity) const {
@@ -67,7 +129,7 @@ void PathIntegrator::Inputs(const Eigen::VectorXd& lambda, double t,
 void PathIntegrator::NodeInputs(const Eigen::VectorXd& lambda, int node, Eigen::VectorXd* u) const {
   const int M = basis_.size();
   for (int i = 0; i < num_inputs(); ++i)
-    (*u)[i] = lambda.segment(i * M, M).dot(phi_nodes_.col(node));
+    (*u)[i] = lambda.segment(i * M, M).dot(phi_nodes_->col(node));
 }
 
 // Classical RK4 on x, and the exact derivative of that discrete map for S.
@@ -136,7 +198,7 @@ void PathIntegrator::SensitivityStep(int node, double h, PathData* d) const {
   // product per input over the nodes t, t + h/2, t + h
   d->S_next.noalias() = d->T.lazyProduct(d->S);
   d->S.swap(d->S_next);
-  const auto phi3 = phi_nodes_.middleCols(node, 3).transpose();
+  const auto phi3 = phi_nodes_->middleCols(node, 3).transpose();
   for (int i = 0; i < m; ++i) {
     d->C.col(0) = d->WB1.col(i);
     d->C.col(1) = d->WB2.col(i);

@@ -60,6 +60,6 @@ list(FILTER PATHWARP_BENCH_SOURCES EXCLUDE REGEX ".*/(random|optimizer)_bench\\.
 if(NOT PATHWARP_BENCH_SOURCES)
   return()
 endif()
-add_executable(pathwarp_bench ${PATHWARP_BENCH_SOURCES})
+add_executable(pathwarp_bench ${PATHWARP_BENCH_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/bench_allocator.cc)
 target_link_libraries(pathwarp_bench PRIVATE pathwarp::tools benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(pathwarp_bench PRIVATE PATHWARP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -59,6 +59,7 @@
 #include "pathwarp/sim/reference_trajectory.h"
 #include "pathwarp/sim/replay.h"
 #include "pathwarp/sim/wheel_commands.h"
+#include "pathwarp/tools/allocator.h"
 #include "pathwarp/tools/atomic_file.h"
 #include "pathwarp/tools/scenario_loader.h"
 #include "problem_generator.h"
@@ -274,6 +275,7 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
 }
 
 int Main(int argc, char** argv) {
+  TuneAllocator();  // as the pathwarp executables (pathwarp/tools/allocator.h)
   uint64_t seed = 1;
   int per_family = 4;
   std::string scenarios_dir, output, only;

@@ -63,8 +63,9 @@ void BM_PlanSolve(benchmark::State& state, const std::string& name, bool rest_to
   }
   state.counters["iterations"] = iterations;
   state.counters["converged"] = converged;
-  // the Newton iterations alone (no set-up, no dense check), last run
-  state.counters["newton_ms"] = solver_ms;
+  // plan.json's solve_time_ms, last run: the seed, the Newton iterations,
+  // the dense check with its exchange rounds (no set-up, no sampling)
+  state.counters["solve_ms"] = solver_ms;
 }
 BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_free, std::string("tt-dock-free"), true)
     ->Unit(benchmark::kMillisecond);

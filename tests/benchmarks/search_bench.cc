@@ -3,6 +3,9 @@
 // the optimization's other starts (path_optimizer.cc: reversing costs what
 // driving forward does, a direction change half a width, the heuristic
 // inflated 1.5x). Counters: expansions, generated children, the path's length.
+// BM_SearchWithSetUp constructs the search in every iteration too (its
+// obstacle grid, the grid's goal distances, the buffers for the node
+// budget), as every plan does.
 // Run: build/bin/pathwarp_bench --benchmark_filter=Search
 #include <benchmark/benchmark.h>
 
@@ -15,7 +18,7 @@
 namespace pathwarp {
 namespace {
 
-void BM_Search(benchmark::State& state, const std::string& name, bool length_first) {
+void RunSearch(benchmark::State& state, const std::string& name, bool length_first, bool set_up) {
   const Scenario s =
       LoadScenario(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
   const TractorTrailerModel model(s.vehicle);
@@ -29,7 +32,11 @@ void BM_Search(benchmark::State& state, const std::string& name, bool length_fir
   HybridAStar search(s, model, o);
   HybridAStarResult r;
   for (auto _ : state) {
-    r = search.Search();
+    if (set_up) {
+      r = HybridAStar(s, model, o).Search();
+    } else {
+      r = search.Search();
+    }
     // (not DoNotOptimize(r.length): with GCC 12 and benchmark 1.7.1 that
     // left a garbage double in r.length)
     benchmark::DoNotOptimize(r.segments.data());
@@ -39,6 +46,18 @@ void BM_Search(benchmark::State& state, const std::string& name, bool length_fir
   state.counters["generated"] = r.generated;
   state.counters["length"] = r.length;
 }
+
+void BM_Search(benchmark::State& state, const std::string& name, bool length_first) {
+  RunSearch(state, name, length_first, false);
+}
+
+void BM_SearchWithSetUp(benchmark::State& state, const std::string& name) {
+  RunSearch(state, name, false, true);
+}
+BENCHMARK_CAPTURE(BM_SearchWithSetUp, tt_dock_collision, std::string("tt-dock-collision"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SearchWithSetUp, tt2_turn, std::string("tt2-turn"))
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Search, tt_dock_collision, std::string("tt-dock-collision"), false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Search, tt_dock_collision_length_first, std::string("tt-dock-collision"), true)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "pathwarp/planner/jacobian_checker.h"
 #include "pathwarp/planner/plan_scenario.h"
@@ -89,6 +90,48 @@ TEST(PathIntegrator, UnicycleStraightLineIsExact) {
   in.Integrate(Eigen::Vector3d(1, 1, M_PI / 2), lambda, &d);
   EXPECT_NEAR(d.states(0, 10), 1.0, 1e-12);
   EXPECT_NEAR(d.states(1, 10), 3.0, 1e-12);
+}
+
+// The basis tables are shared between integrators of the same harmonics and
+// node count (however the nodes split into path points and substeps), hold
+// exactly FourierBasis::Evaluate's numbers, and integrators on a shared
+// table integrate exactly as before; the cache stays within its budget,
+// and an evicted table lives on in the integrators that hold it.
+TEST(BasisTable, SharedExactAndBounded) {
+  const FourierBasis basis(7);
+  const auto a = BasisTable(basis, 201);
+  const auto b = BasisTable(basis, 201);
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_NE(BasisTable(FourierBasis(6), 201).get(), a.get());
+  ASSERT_EQ(a->rows(), basis.size());
+  ASSERT_EQ(a->cols(), 201);
+  Eigen::VectorXd phi(basis.size());
+  for (int i = 0; i < 201; ++i) {
+    basis.Evaluate(static_cast<double>(i) / 200, phi);
+    ASSERT_TRUE((a->col(i).array() == phi.array()).all()) << "node " << i;
+  }
+  EXPECT_THROW(BasisTable(basis, 1), std::invalid_argument);
+
+  // 101 points x 2 substeps and 201 points x 1: the same 401 nodes
+  const UnicycleModel model;
+  const PathIntegrator coarse(model, 7, 101, 2), fine(model, 7, 201, 1);
+  Eigen::VectorXd lambda = Eigen::VectorXd::LinSpaced(coarse.num_parameters(), -1, 1);
+  PathData dc = coarse.CreateData(false), df = fine.CreateData(false);
+  coarse.Integrate(Eigen::Vector3d(0, 0, 0), lambda, &dc);
+  fine.Integrate(Eigen::Vector3d(0, 0, 0), lambda, &df);
+  for (int j = 0; j < 101; ++j)
+    EXPECT_TRUE((dc.states.col(j).array() == df.states.col(2 * j).array()).all()) << j;
+
+  // tables of 8 MB (500 harmonics, 1001 nodes) until the budget evicts the
+  // first one: it is then made anew, while a holder keeps the old one
+  const FourierBasis big(500);
+  const size_t table_bytes = sizeof(double) * big.size() * 1001;
+  const auto first = BasisTable(big, 1001);
+  const int fill = static_cast<int>(kBasisTableCacheBytes / table_bytes) + 1;
+  for (int k = 1; k <= fill; ++k) BasisTable(big, 1001 + k);
+  const auto again = BasisTable(big, 1001);
+  EXPECT_NE(again.get(), first.get()) << "evicted and made anew";
+  EXPECT_TRUE((again->array() == first->array()).all());
 }
 
 }  // namespace

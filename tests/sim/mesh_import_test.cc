@@ -495,7 +495,7 @@ TEST(MeshImportTest, ObjPolygonsAreTriangulatedInside) {
     text += "v " + std::to_string(p.x()) + " " + std::to_string(p.y()) + " 0\n";
   }
   text += "f";
-  for (size_t i = 0; i < comb.size(); ++i) text += " " + std::to_string(i + 1);
+  for (size_t i = 0; i < comb.size(); ++i) text += std::string(" ") + std::to_string(i + 1);
   text += "\n";
   const TriangleMesh mesh = ImportMesh(dir.Write("comb.obj", text));
   ASSERT_EQ(mesh.parts.size(), 1u);

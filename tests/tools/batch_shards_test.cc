@@ -20,8 +20,8 @@ std::vector<BatchRow> Rows(int n) {
   std::vector<BatchRow> rows;
   for (int i = 0; i < n; ++i) {
     BatchRow r;
-    r.file = "s/" + std::to_string(i) + ".yaml";
-    r.scenario = "s" + std::to_string(i);
+    r.file = std::string("s/") + std::to_string(i) + ".yaml";
+    r.scenario = std::string("s") + std::to_string(i);
     r.planned = true;
     r.status = "converged";
     r.iterations = i + 1;

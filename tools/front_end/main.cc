@@ -19,6 +19,7 @@
 #include "cli_main.h"
 #include "commands.h"
 #include "pathwarp/output_file.h"
+#include "pathwarp/tools/allocator.h"
 
 namespace {
 
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
     if (std::strncmp(argv[i], "--figures", 9) == 0) RunFull(argv);
   }
 
+  pathwarp::TuneAllocator();  // (pathwarp/tools/allocator.h)
   pathwarp::InstallInterruptHandlers();
   CLI::App app{cli::kAppDescription, "pathwarp"};
   cli::ConfigureApp(app);

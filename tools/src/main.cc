@@ -7,9 +7,11 @@
 #include "cli_main.h"
 #include "commands.h"
 #include "pathwarp/output_file.h"
+#include "pathwarp/tools/allocator.h"
 
 int main(int argc, char** argv) {
   namespace cli = pathwarp::cli;
+  pathwarp::TuneAllocator();  // repeated plans reuse pages (pathwarp/tools/allocator.h)
   // SIGINT/SIGTERM: remove temporary files, exit 130/143 (pathwarp/output_file.h)
   pathwarp::InstallInterruptHandlers();
   CLI::App app{cli::kAppDescription, "pathwarp"};

@@ -14,6 +14,7 @@
 #define PATHWARP_PLANNER_PATH_INTEGRATOR_H_
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "pathwarp/planner/fourier_basis.h"
@@ -47,6 +48,8 @@ class PathIntegrator {
  public:
   // path_points N >= 2 evenly spaced in [0, 1]; substeps >= 1 RK4 steps
   // between consecutive path points. The model must outlive the integrator.
+  // The basis at the RK4 nodes comes from a process-wide table shared by
+  // every integrator with the same harmonics and node count (BasisTable).
   PathIntegrator(const KinematicModel& model, int harmonics, int path_points, int substeps);
 
   const KinematicModel& model() const { return *model_; }
@@ -102,8 +105,18 @@ class PathIntegrator {
   FourierBasis basis_;
   int path_points_;
   int substeps_;
-  Eigen::MatrixXd phi_nodes_;  // M x (2 (N-1) substeps + 1): phi at every half step
+  // M x (2 (N-1) substeps + 1): phi at every half step (shared, read-only)
+  std::shared_ptr<const Eigen::MatrixXd> phi_nodes_;
 };
+
+// phi(i / (nodes - 1)) for i = 0 .. nodes - 1 in the columns of an M x nodes
+// matrix, the same numbers as FourierBasis::Evaluate gives. Tables are kept
+// for reuse up to kBasisTableCacheBytes in all (least recently used out), so
+// that the dense check's integrators (a 0.66 MB table at 1001 path points
+// and 20 harmonics, made at every check) do not take fresh pages from the
+// kernel each time. Thread-safe; the tables are immutable.
+constexpr size_t kBasisTableCacheBytes = size_t{64} << 20;
+std::shared_ptr<const Eigen::MatrixXd> BasisTable(const FourierBasis& basis, int nodes);
 
 }  // namespace pathwarp
 
