@@ -21,8 +21,10 @@ struct TableCache {
   std::uint64_t clock = 0;
 };
 
+// never destroyed: a thread still planning while the process exits finds
+// it whole
 TableCache& Tables() {
-  static TableCache cache;
+  static TableCache& cache = *new TableCache;
   return cache;
 }
 
@@ -57,6 +59,7 @@ std::shared_ptr<const Eigen::MatrixXd> BasisTable(const FourierBasis& basis, int
     }
   }
   const size_t bytes = TableBytes(basis.harmonics(), nodes);
+  if (bytes > kBasisTableCacheBytes) return table;  // never kept: evict nothing for it
   while (!cache.entries.empty() && cache.bytes + bytes > kBasisTableCacheBytes) {
     auto oldest = std::min_element(
         cache.entries.begin(), cache.entries.end(),
@@ -64,10 +67,8 @@ std::shared_ptr<const Eigen::MatrixXd> BasisTable(const FourierBasis& basis, int
     cache.bytes -= TableBytes(oldest->harmonics, oldest->nodes);
     cache.entries.erase(oldest);
   }
-  if (bytes <= kBasisTableCacheBytes) {
-    cache.entries.push_back({basis.harmonics(), nodes, table, ++cache.clock});
-    cache.bytes += bytes;
-  }
+  cache.entries.push_back({basis.harmonics(), nodes, table, ++cache.clock});
+  cache.bytes += bytes;
   return table;
 }
 

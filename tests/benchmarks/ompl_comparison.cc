@@ -50,6 +50,7 @@
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/scenario.h"
 #include "pathwarp/planner/vehicle_model.h"
+#include "pathwarp/tools/allocator.h"
 #include "pathwarp/tools/plan_chain.h"
 #include "pathwarp/tools/scenario_loader.h"
 
@@ -214,6 +215,7 @@ std::string Table(const std::vector<Row>& rows, int seeds, double time_limit,
 
 int main(int argc, char** argv) {
   using namespace pathwarp;
+  TuneAllocator();  // as the pathwarp executables (pathwarp/tools/allocator.h)
   int seeds = 3;
   double time_limit = 30;
   std::string output;

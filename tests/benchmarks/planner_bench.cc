@@ -63,8 +63,8 @@ void BM_PlanSolve(benchmark::State& state, const std::string& name, bool rest_to
   }
   state.counters["iterations"] = iterations;
   state.counters["converged"] = converged;
-  // plan.json's solve_time_ms, last run: the seed, the Newton iterations,
-  // the dense check with its exchange rounds (no set-up, no sampling)
+  // plan.json's solve_time_ms, last run: the whole job but the sampling
+  // (set-up, seed, Newton iterations, dense check with its exchange rounds)
   state.counters["solve_ms"] = solver_ms;
 }
 BENCHMARK_CAPTURE(BM_PlanSolve, tt_dock_free, std::string("tt-dock-free"), true)

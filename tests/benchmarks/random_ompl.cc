@@ -55,6 +55,7 @@
 #include <vector>
 
 #include "ompl_vehicle.h"
+#include "pathwarp/tools/allocator.h"
 #include "pathwarp/tools/atomic_file.h"
 #include "problem_generator.h"
 #include "problem_solve.h"
@@ -286,6 +287,7 @@ int Usage(int code) {
 
 int main(int argc, char** argv) {
   using namespace pathwarp::bench;
+  pathwarp::TuneAllocator();  // as the pathwarp executables (pathwarp/tools/allocator.h)
   uint64_t seed = 1;
   int per_family = 34;
   std::vector<std::string> families;

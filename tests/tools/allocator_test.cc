@@ -12,19 +12,26 @@
 #include <malloc.h>
 #endif
 
-// AddressSanitizer replaces malloc: mallopt does not reach its allocator
-#if defined(__SANITIZE_ADDRESS__)
-#define PATHWARP_TEST_ASAN 1
+// the sanitizers replace malloc: mallopt does not reach their allocators
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || defined(__SANITIZE_HWADDRESS__)
+#define PATHWARP_TEST_OWN_MALLOC 1
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define PATHWARP_TEST_ASAN 1
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer) || __has_feature(hwaddress_sanitizer)
+#define PATHWARP_TEST_OWN_MALLOC 1
 #endif
 #endif
 
 namespace pathwarp {
 namespace {
 
-#if defined(__GLIBC__) && !defined(PATHWARP_TEST_ASAN)
+#if defined(__GLIBC__) && !defined(PATHWARP_TEST_OWN_MALLOC)
+#if __GLIBC_PREREQ(2, 33)
+#define PATHWARP_TEST_GLIBC_MALLOC 1
+#endif
+#endif
+
+#if defined(PATHWARP_TEST_GLIBC_MALLOC)
 TEST(TuneAllocator, LargeBlocksStayInTheProcess) {
   ASSERT_TRUE(TuneAllocator());
   constexpr size_t kBytes = size_t{8} << 20;  // above glibc's default mmap threshold
@@ -38,8 +45,8 @@ TEST(TuneAllocator, LargeBlocksStayInTheProcess) {
 }
 #else
 TEST(TuneAllocator, LargeBlocksStayInTheProcess) {
-  GTEST_SKIP() << "glibc's malloc is not the allocator here (AddressSanitizer, or another C "
-                  "library)";
+  GTEST_SKIP() << "glibc's malloc (2.33 or later, for mallinfo2) is not the allocator here (a "
+                  "sanitizer's, or another C library's)";
 }
 #endif
 

@@ -10,9 +10,10 @@ namespace pathwarp {
 
 bool TuneAllocator() {
 #if defined(__GLIBC__)
-  // blocks up to 32 MB (glibc's largest mmap threshold on 64-bit) from the
-  // heap; freed memory stays in the process up to 1 GB above the heap's top
-  constexpr int kMmapThreshold = 32 << 20;
+  // blocks up to glibc's largest mmap threshold (DEFAULT_MMAP_THRESHOLD_MAX:
+  // 32 MB on 64-bit, 16 MB on 32-bit) from the heap; freed memory stays in
+  // the process up to 1 GB above the heap's top
+  constexpr int kMmapThreshold = static_cast<int>(4 * 1024 * 1024 * sizeof(long));
   constexpr int kTrimThreshold = 1 << 30;
   const bool mmap_ok = mallopt(M_MMAP_THRESHOLD, kMmapThreshold) == 1;
   const bool trim_ok = mallopt(M_TRIM_THRESHOLD, kTrimThreshold) == 1;

@@ -111,7 +111,8 @@ class PathIntegrator {
 
 // phi(i / (nodes - 1)) for i = 0 .. nodes - 1 in the columns of an M x nodes
 // matrix, the same numbers as FourierBasis::Evaluate gives. Tables are kept
-// for reuse up to kBasisTableCacheBytes in all (least recently used out), so
+// for reuse up to kBasisTableCacheBytes in all (least recently used out; a
+// table larger than that is made for its caller alone), so
 // that the dense check's integrators (a 0.66 MB table at 1001 path points
 // and 20 harmonics, made at every check) do not take fresh pages from the
 // kernel each time. Thread-safe; the tables are immutable.
