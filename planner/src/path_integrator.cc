@@ -19,6 +19,18 @@ struct TableCache {
   std::vector<Entry> entries;
   size_t bytes = 0;
   std::uint64_t clock = 0;
+
+  // the table of (harmonics, nodes), marked as used now, or null; under the
+  // lock
+  std::shared_ptr<const Eigen::MatrixXd> Find(int harmonics, int nodes) {
+    for (Entry& e : entries) {
+      if (e.harmonics == harmonics && e.nodes == nodes) {
+        e.used = ++clock;
+        return e.table;
+      }
+    }
+    return nullptr;
+  }
 };
 
 // never destroyed: a thread still planning while the process exits finds
@@ -28,8 +40,8 @@ TableCache& Tables() {
   return cache;
 }
 
-size_t TableBytes(int harmonics, int nodes) {
-  return sizeof(double) * static_cast<size_t>(2 * harmonics + 1) * static_cast<size_t>(nodes);
+size_t TableBytes(const Eigen::MatrixXd& table) {
+  return sizeof(double) * static_cast<size_t>(table.size());
 }
 
 }  // namespace
@@ -39,12 +51,7 @@ std::shared_ptr<const Eigen::MatrixXd> BasisTable(const FourierBasis& basis, int
   TableCache& cache = Tables();
   {
     std::lock_guard<std::mutex> lock(cache.mutex);
-    for (TableCache::Entry& e : cache.entries) {
-      if (e.harmonics == basis.harmonics() && e.nodes == nodes) {
-        e.used = ++cache.clock;
-        return e.table;
-      }
-    }
+    if (auto found = cache.Find(basis.harmonics(), nodes)) return found;
   }
   // made outside the lock (another thread may make the same one meanwhile:
   // the first stored wins, both are the same numbers)
@@ -52,19 +59,14 @@ std::shared_ptr<const Eigen::MatrixXd> BasisTable(const FourierBasis& basis, int
   for (int i = 0; i < nodes; ++i)
     basis.Evaluate(static_cast<double>(i) / (nodes - 1), table->col(i));
   std::lock_guard<std::mutex> lock(cache.mutex);
-  for (TableCache::Entry& e : cache.entries) {
-    if (e.harmonics == basis.harmonics() && e.nodes == nodes) {
-      e.used = ++cache.clock;
-      return e.table;
-    }
-  }
-  const size_t bytes = TableBytes(basis.harmonics(), nodes);
+  if (auto found = cache.Find(basis.harmonics(), nodes)) return found;
+  const size_t bytes = TableBytes(*table);
   if (bytes > kBasisTableCacheBytes) return table;  // never kept: evict nothing for it
   while (!cache.entries.empty() && cache.bytes + bytes > kBasisTableCacheBytes) {
     auto oldest = std::min_element(
         cache.entries.begin(), cache.entries.end(),
         [](const TableCache::Entry& a, const TableCache::Entry& b) { return a.used < b.used; });
-    cache.bytes -= TableBytes(oldest->harmonics, oldest->nodes);
+    cache.bytes -= TableBytes(*oldest->table);
     cache.entries.erase(oldest);
   }
   cache.entries.push_back({basis.harmonics(), nodes, table, ++cache.clock});

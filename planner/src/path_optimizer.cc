@@ -617,14 +617,6 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
   return out;
 }
 
-namespace {
-
-// The searches of the stage's other starts: costs close to the path length
-// (reversing costs what driving forward does, a direction change half a
-// width), the heuristic inflated 1.5x first, then 1x for a car; with
-// trailers the second search inflates it 2x as the seed stage does (at 1x
-// it found no path in time on 13 of the benchmark's 28 trailer problems:
-// docs/performance.md).
 HybridAStarOptions LengthSearchOptions(int k, bool trailers, double time_limit_s) {
   HybridAStarOptions o;
   o.reverse_cost = 1.0;
@@ -633,6 +625,8 @@ HybridAStarOptions LengthSearchOptions(int k, bool trailers, double time_limit_s
   o.time_limit_s = std::max(time_limit_s, 1e-3);
   return o;
 }
+
+namespace {
 
 struct StartResult {
   OptimizeStart record;

@@ -1,17 +1,20 @@
 // Global search benchmarks (hybrid_astar.h): one whole search on a shipped
 // scenario, with the seed stage's options and with the length-first ones of
-// the optimization's other starts (path_optimizer.cc: reversing costs what
-// driving forward does, a direction change half a width, the heuristic
-// inflated 1.5x). Counters: expansions, generated children, the path's length.
+// the optimization's first other start (LengthSearchOptions(0, ...),
+// path_optimizer.h: reversing costs what driving forward does, a direction
+// change half a width, the heuristic inflated 1.5x). Counters: expansions,
+// generated children, the path's length.
 // BM_SearchWithSetUp constructs the search in every iteration too (its
 // obstacle grid, the grid's goal distances, the buffers for the node
 // budget), as every plan does.
 // Run: build/bin/pathwarp_bench --benchmark_filter=Search
 #include <benchmark/benchmark.h>
 
+#include <optional>
 #include <string>
 
 #include "pathwarp/planner/hybrid_astar.h"
+#include "pathwarp/planner/path_optimizer.h"
 #include "pathwarp/planner/vehicle_model.h"
 #include "pathwarp/tools/scenario_loader.h"
 
@@ -23,20 +26,13 @@ void RunSearch(benchmark::State& state, const std::string& name, bool length_fir
       LoadScenario(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
   const TractorTrailerModel model(s.vehicle);
   HybridAStarOptions o;
-  if (length_first) {
-    o.reverse_cost = 1.0;
-    o.switch_per_width = 0.5;
-    o.heuristic_weight = 1.5;
-  }
+  if (length_first) o = LengthSearchOptions(0, s.vehicle.num_trailers() > 0, 600);
   o.time_limit_s = 600;
-  HybridAStar search(s, model, o);
+  std::optional<HybridAStar> reused;
+  if (!set_up) reused.emplace(s, model, o);
   HybridAStarResult r;
   for (auto _ : state) {
-    if (set_up) {
-      r = HybridAStar(s, model, o).Search();
-    } else {
-      r = search.Search();
-    }
+    r = set_up ? HybridAStar(s, model, o).Search() : reused->Search();
     // (not DoNotOptimize(r.length): with GCC 12 and benchmark 1.7.1 that
     // left a garbage double in r.length)
     benchmark::DoNotOptimize(r.segments.data());

@@ -57,6 +57,7 @@
 #include <functional>
 #include <string>
 
+#include "pathwarp/planner/hybrid_astar.h"
 #include "pathwarp/planner/path_integrator.h"
 #include "pathwarp/planner/path_refiner.h"
 #include "pathwarp/planner/plan.h"
@@ -172,6 +173,15 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
 // nothing.
 void RunOptimizationStage(const PathRefiner& refiner, double time_left_s, Eigen::VectorXd* lambda,
                           Plan* plan);
+
+// The options of other start k's length-first search (k = 0, 1, ...;
+// `trailers`: the vehicle has any) within time_limit_s: costs close to the
+// path length (reversing costs what driving forward does, a direction change
+// half a width), the heuristic inflated 1.5x first, then 1x for a car; with
+// trailers the second search inflates it 2x as the seed stage does (at 1x it
+// found no path in time on 13 of the benchmark's 28 trailer problems:
+// docs/performance.md).
+HybridAStarOptions LengthSearchOptions(int k, bool trailers, double time_limit_s);
 
 }  // namespace pathwarp
 
