@@ -116,8 +116,10 @@ std::string ValidateScenario(const Scenario& s) {
         std::pair{"cusps", o.cusps}, std::pair{"cusp_sharpness", o.cusp_sharpness},
         std::pair{"steering_effort", o.steering_effort},
         std::pair{"peak_steering_rate", o.peak_steering_rate}}) {
-    if (!std::isfinite(v) || v < 0)
-      return std::string("planner.objective.") + key + ": expected a number >= 0";
+    if (!(v >= 0 && v <= kMaxObjectiveWeight)) {
+      return std::string("planner.objective.") + key + ": expected a number from 0 to " +
+             FormatNumber(kMaxObjectiveWeight) + ", got " + FormatNumber(v);
+    }
   }
   if (!(e = CheckPositive("planner.objective.time_budget", o.time_budget)).empty()) return e;
   if (o.restarts < 0 || o.restarts > kMaxObjectiveRestarts) {

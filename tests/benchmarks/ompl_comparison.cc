@@ -45,6 +45,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_stats.h"
 #include "ompl_vehicle.h"
 #include "pathwarp/planner/dense_check.h"
 #include "pathwarp/planner/plan.h"
@@ -57,6 +58,9 @@
 namespace pathwarp {
 namespace {
 
+using bench::Fmt;
+using bench::Median;
+
 namespace ob = ompl::base;
 namespace oc = ompl::control;
 using Clock = std::chrono::steady_clock;
@@ -64,20 +68,6 @@ using ompl_vehicle::AxleProjection;
 using ompl_vehicle::DockGoal;
 using ompl_vehicle::Propagator;
 using ompl_vehicle::VehicleSpace;
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
-std::string Fmt(double v, const char* format) {
-  if (!std::isfinite(v)) return "-";
-  char b[48];
-  std::snprintf(b, sizeof(b), format, v);
-  return b;
-}
 
 struct Row {
   std::string problem, planner;

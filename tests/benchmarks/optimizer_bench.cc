@@ -50,6 +50,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_stats.h"
 #include "pathwarp/planner/dense_check.h"
 #include "pathwarp/planner/path_integrator.h"
 #include "pathwarp/planner/plan_scenario.h"
@@ -80,20 +81,6 @@ struct Row {
   std::string start;   // the start the optimized plan descended from
   std::string replay;  // the replay's verdict (--replay)
 };
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
-std::string Fmt(double v, const char* format = "%.3g") {
-  if (!std::isfinite(v)) return "-";
-  char b[48];
-  std::snprintf(b, sizeof(b), format, v);
-  return b;
-}
 
 Eigen::VectorXd Stacked(const Eigen::MatrixXd& coefficients) {
   Eigen::VectorXd lambda(coefficients.size());

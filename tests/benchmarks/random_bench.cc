@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_stats.h"
 #include "pathwarp/planner/solver.h"
 #include "pathwarp/tools/allocator.h"
 #include "pathwarp/tools/atomic_file.h"
@@ -40,28 +41,6 @@ struct Record {
          min_clearance_bound = 0;
   bool solved = false;
 };
-
-// nearest-rank percentile, p in (0, 1]
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t rank = static_cast<size_t>(std::ceil(p * static_cast<double>(v.size())));
-  return v[std::clamp<size_t>(rank, 1, v.size()) - 1];
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
-std::string Fmt(double v, const char* format) {
-  if (!std::isfinite(v)) return "-";
-  char b[48];
-  std::snprintf(b, sizeof(b), format, v);
-  return b;
-}
 
 std::string Row(const std::string& label, const std::vector<const Record*>& rs) {
   std::vector<double> times, cpu, iterations;

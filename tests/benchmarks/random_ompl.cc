@@ -54,6 +54,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_stats.h"
 #include "ompl_vehicle.h"
 #include "pathwarp/tools/allocator.h"
 #include "pathwarp/tools/atomic_file.h"
@@ -197,20 +198,6 @@ void RunControl(const Scenario& s, const Options& o, Record* r) {
   r->ompl_solved = rec.time_to_loose >= 0;
   r->ompl_exact = rec.time_to_exact >= 0;
   if (r->ompl_solved) r->ompl_time_s = rec.time_to_loose;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t k = v.size() / 2;
-  return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
-}
-
-std::string Fmt(double v, const char* format) {
-  if (!std::isfinite(v)) return "-";
-  char b[48];
-  std::snprintf(b, sizeof(b), format, v);
-  return b;
 }
 
 std::string Percent(int k, size_t n) {

@@ -358,7 +358,15 @@ TEST(PathOptimizerTest, ObjectiveSettingsAreValidated) {
             "planner.objective.restarts: expected an integer from 0 to 2, got -1");
   s.planner.objective.restarts = 0;
   s.planner.objective.cusps = std::nan("");
-  EXPECT_EQ(ValidateScenario(s), "planner.objective.cusps: expected a number >= 0");
+  EXPECT_EQ(ValidateScenario(s),
+            "planner.objective.cusps: expected a number from 0 to 1e+06, got nan");
+  // the weights only count by their ratios; beyond the maximum the weighted
+  // terms could overflow
+  s.planner.objective.cusps = 1e308;
+  EXPECT_EQ(ValidateScenario(s),
+            "planner.objective.cusps: expected a number from 0 to 1e+06, got 1e+308");
+  s.planner.objective.cusps = kMaxObjectiveWeight;
+  EXPECT_EQ(ValidateScenario(s), "");
   s.planner.objective.cusps = 0;
   s.planner.objective.time_budget = 0;
   EXPECT_EQ(ValidateScenario(s),

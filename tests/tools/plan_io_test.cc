@@ -152,6 +152,9 @@ TEST(PlanIoTest, OptimizationRoundTrip) {
   const nlohmann::json j = nlohmann::json::parse(ReadAll(path));
   EXPECT_EQ(j["optimization"]["before"]["length"], 262.1);
   EXPECT_EQ(j["optimization"]["after"]["cost"], 1.52);
+  // INTERFACES.md section 6: cost {before, after} at the top level
+  EXPECT_EQ(j["cost"]["before"], 1.75);
+  EXPECT_EQ(j["cost"]["after"], 1.52);
   const Plan back = ReadPlanJson(path);
   ExpectSamePlan(plan, back);
   EXPECT_TRUE(back.optimization.ran);
@@ -181,6 +184,7 @@ TEST(PlanIoTest, OptimizationRoundTrip) {
   }
   // without the stage: no key
   EXPECT_FALSE(nlohmann::json::parse(PlanToJson(MakePlan())).contains("optimization"));
+  EXPECT_FALSE(nlohmann::json::parse(PlanToJson(MakePlan())).contains("cost"));
 }
 
 TEST(PlanIoTest, JsonHasTheContractFields) {

@@ -223,6 +223,18 @@ TEST(ScenarioLoaderTest, ObjectiveAndScheduleKeys) {
   EXPECT_DOUBLE_EQ(s.simulation.max_steering_rate, 45 * kDeg);
 }
 
+// INTERFACES.md section 6 names the steering effort's weight `effort`
+TEST(ScenarioLoaderTest, EffortIsTheSteeringEffortWeight) {
+  TempDir dir;
+  const Scenario s = LoadScenario(
+      dir.Write("effort.yaml", Edit("  max_iterations: 40\n",
+                                    "  max_iterations: 40\n  objective: {length: 1, effort: 0.3, "
+                                    "peak_steering_rate: 0.2}\n")));
+  EXPECT_DOUBLE_EQ(s.planner.objective.steering_effort, 0.3);
+  EXPECT_DOUBLE_EQ(s.planner.objective.peak_steering_rate, 0.2);
+  EXPECT_DOUBLE_EQ(s.planner.objective.length, 1);
+}
+
 TEST(ScenarioLoaderTest, TrailersDefaultToTheTractorHeading) {
   TempDir dir;
   const Scenario s =
@@ -497,6 +509,13 @@ const BadCase kBadCases[] = {
     {"NegativeObjectiveWeight", "  max_iterations: 40\n",
      "  max_iterations: 40\n  objective: {length: -1}\n",
      "planner.objective.length: expected a number >= 0, got -1"},
+    {"HugeObjectiveWeight", "  max_iterations: 40\n",
+     "  max_iterations: 40\n  objective: {length: 1e308}\n",
+     "planner.objective.length: expected a number from 0 to 1e+06, got 1e308"},
+    {"EffortTwice", "  max_iterations: 40\n",
+     "  max_iterations: 40\n  objective: {effort: 1, steering_effort: 1}\n",
+     "planner.objective.effort: expected either effort or steering_effort (the same weight), got "
+     "both"},
     {"UnknownObjectiveKey", "  max_iterations: 40\n",
      "  max_iterations: 40\n  objective: {lenght: 1}\n", "planner.objective.lenght: unknown key"},
     {"ZeroObjectiveBudget", "  max_iterations: 40\n",

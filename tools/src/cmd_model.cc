@@ -26,8 +26,7 @@ struct ModelOptions {
 int RunModel(const ModelOptions& options) {
   const Scenario scenario = LoadScenario(options.scenario);
 #ifndef PATHWARP_HAVE_SIM
-  std::cerr << "pathwarp model: built without MuJoCo (PATHWARP_BUILD_SIM=OFF)\n";
-  return kExitInternal;
+  return WithoutSim("model");
 #else
   std::string xml;
   try {

@@ -152,8 +152,7 @@ int RunReplay(const ReplayCliOptions& options) {
   const std::string scenario_file =
       options.scenario.empty() ? plan.scenario_file : options.scenario;
 #ifndef PATHWARP_HAVE_SIM
-  std::cerr << "pathwarp replay: built without MuJoCo (PATHWARP_BUILD_SIM=OFF)\n";
-  return kExitInternal;
+  return WithoutSim("replay");
 #else
   const bool video = !options.video.empty();
   const RenderOptions render = video ? VideoRenderOptions(options) : RenderOptions{};
@@ -230,15 +229,7 @@ Command AddReplayCommand(CLI::App& app) {
   sub->add_option("--sample", options->sample,
                   "Replay one validation sample: its seed from validation.json (results[].seed, "
                   "worst[].seed), with the scenario's validation.perturbations")
-      ->check(CLI::Validator(
-          [](std::string& text) -> std::string {
-            if (text.empty() || text.size() > 20 ||
-                text.find_first_not_of("0123456789") != std::string::npos) {
-              return "expected an integer >= 0, got " + text;
-            }
-            return "";
-          },
-          "SEED"));
+      ->check(SeedValidator());
   return {sub, [options] { return RunReplay(*options); }};
 }
 

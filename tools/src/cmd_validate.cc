@@ -195,15 +195,7 @@ Command AddValidateCommand(CLI::App& app) {
                   "Number of samples (default: the scenario's validation.samples, 100)")
       ->check(CLI::Range(1, 100000000));
   sub->add_option("--seed", options->seed, "Base seed (default: the scenario's validation.seed)")
-      ->check(CLI::Validator(
-          [](std::string& text) -> std::string {
-            if (text.empty() || text.size() > 20 ||
-                text.find_first_not_of("0123456789") != std::string::npos) {
-              return "expected an integer >= 0, got " + text;
-            }
-            return "";
-          },
-          "SEED"));
+      ->check(SeedValidator());
   sub->add_option("-j,--jobs", options->jobs, "Threads (default 1); results do not depend on it")
       ->check(CLI::Range(1, 1024));
   sub->add_option("-o,--output", options->output_dir, "Output folder (default: beside the plan)");
@@ -216,10 +208,7 @@ Command AddValidateCommand(CLI::App& app) {
 #ifdef PATHWARP_HAVE_SIM
   return {sub, [options] { return RunValidate(*options); }};
 #else
-  return {sub, [] {
-            std::cerr << "pathwarp validate: built without MuJoCo (PATHWARP_BUILD_SIM=OFF)\n";
-            return kExitInternal;
-          }};
+  return {sub, [] { return WithoutSim("validate"); }};
 #endif
 }
 
@@ -236,10 +225,7 @@ Command AddMergeCommand(CLI::App& app) {
 #ifdef PATHWARP_HAVE_SIM
   return {sub, [options] { return RunMerge(*options); }};
 #else
-  return {sub, [] {
-            std::cerr << "pathwarp merge: built without MuJoCo (PATHWARP_BUILD_SIM=OFF)\n";
-            return kExitInternal;
-          }};
+  return {sub, [] { return WithoutSim("merge"); }};
 #endif
 }
 

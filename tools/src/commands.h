@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <iostream>
+#include <string>
 
 namespace pathwarp::cli {
 
@@ -13,6 +15,27 @@ inline constexpr int kExitSuccess = 0;
 inline constexpr int kExitBadInput = 1;    // bad usage or bad input
 inline constexpr int kExitInfeasible = 2;  // not converged, or the replay found the plan infeasible
 inline constexpr int kExitInternal = 3;    // anything else
+
+// What a command that needs MuJoCo does in a build without it
+// (PATHWARP_BUILD_SIM=OFF): one line on stderr naming the command, exit 3.
+inline int WithoutSim(const char* command) {
+  std::cerr << "pathwarp " << command << ": built without MuJoCo (PATHWARP_BUILD_SIM=OFF)\n";
+  return kExitInternal;
+}
+
+// The check of a seed option (validate --seed, replay --sample): an integer
+// >= 0 of at most 20 digits.
+inline CLI::Validator SeedValidator() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty() || text.size() > 20 ||
+            text.find_first_not_of("0123456789") != std::string::npos) {
+          return "expected an integer >= 0, got " + text;
+        }
+        return "";
+      },
+      "SEED");
+}
 
 // A subcommand added to the main CLI::App. After parsing, main calls `run`
 // of the one whose `app` was selected. `run` returns the exit code; it may

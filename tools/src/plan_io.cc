@@ -183,7 +183,13 @@ OrderedJson PlanToJsonValue(const Plan& plan) {
   if (!plan.seed.empty()) j["seed"] = plan.seed;
   if (plan.search.ran) j["search"] = SearchJson(plan.search);
   if (!plan.attempts.empty()) j["seeds"] = SeedsJson(plan.attempts);
-  if (plan.optimization.ran) j["optimization"] = OptimizationJson(plan);
+  if (plan.optimization.ran) {
+    // INTERFACES.md's name for the cost before and after; the terms are in
+    // "optimization"
+    j["cost"] = {{"before", JsonNumber(plan.optimization.before.cost)},
+                 {"after", JsonNumber(plan.optimization.after.cost)}};
+    j["optimization"] = OptimizationJson(plan);
+  }
   return j;
 }
 

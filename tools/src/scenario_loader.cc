@@ -435,15 +435,27 @@ void Loader::LoadPlanner(const YAML::Node& node, const VehicleGeometry& vehicle,
 void Loader::LoadObjective(const YAML::Node& node, ObjectiveSettings* objective) {
   const Map m = OpenMap(node, "planner.objective",
                         {"length", "trailer_length", "cusps", "cusp_sharpness", "steering_effort",
-                         "peak_steering_rate", "time_budget", "restarts"});
+                         "effort", "peak_steering_rate", "time_budget", "restarts"});
+  // `effort` is the name INTERFACES.md gives the steering effort's weight
+  if (m.Has("effort") && m.Has("steering_effort")) {
+    Fail(m.Get("effort"), "planner.objective.effort",
+         "expected either effort or steering_effort (the same weight), got both");
+  }
+  const char* effort_key = m.Has("effort") ? "effort" : "steering_effort";
   for (const auto& [name, value] :
        {std::pair{"length", &objective->length},
         std::pair{"trailer_length", &objective->trailer_length},
         std::pair{"cusps", &objective->cusps},
         std::pair{"cusp_sharpness", &objective->cusp_sharpness},
-        std::pair{"steering_effort", &objective->steering_effort},
+        std::pair{effort_key, &objective->steering_effort},
         std::pair{"peak_steering_rate", &objective->peak_steering_rate}}) {
-    if (m.Has(name)) *value = NonNegative(m.Get(name), Join("planner.objective", name));
+    if (!m.Has(name)) continue;
+    *value = NonNegative(m.Get(name), Join("planner.objective", name));
+    if (*value > kMaxObjectiveWeight) {
+      Fail(m.Get(name), Join("planner.objective", name),
+           "expected a number from 0 to " + FormatNumber(kMaxObjectiveWeight) + ", got " +
+               Describe(m.Get(name)));
+    }
   }
   if (m.Has("time_budget")) {
     objective->time_budget = Positive(m.Get("time_budget"), "planner.objective.time_budget");

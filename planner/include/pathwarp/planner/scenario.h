@@ -102,6 +102,10 @@ struct InitialGuess {
 // feasibility-only plan (floored, see path_optimizer.h), so the weights are
 // unitless shares; all weights 0 (the default) turns the stage off.
 inline constexpr int kMaxObjectiveRestarts = 2;  // planner.objective.restarts
+// planner.objective's weights are unitless (each term is divided by its value
+// at the feasibility-only plan), so only their ratios matter; this maximum
+// keeps the weighted terms and their gradients far from overflow
+inline constexpr double kMaxObjectiveWeight = 1e6;
 
 struct ObjectiveSettings {
   double length = 0;           // tractor rear-axle path length
