@@ -267,12 +267,8 @@ int Main(int argc, char** argv) {
   int per_family = 4;
   std::string scenarios_dir, output, only;
   bool replay = false;
-  ObjectiveSettings objective;
+  ObjectiveSettings objective = DefaultObjectiveWeights();
   int restarts = objective.restarts;
-  objective.length = 1;
-  objective.trailer_length = 0.5;
-  objective.cusps = 0.2;
-  objective.steering_effort = 0.05;
   objective.time_budget = 2;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

@@ -57,6 +57,31 @@ TEST(Cli, PlanWritesTheFilesAndFigures) {
   }
 }
 
+// --optimize turns planner.objective on with the default weights: plan.json
+// then holds the optimization stage and the cost before and after
+TEST(Cli, PlanOptimizeRunsTheOptimizationStage) {
+  testing::TempDir tmp;
+  const std::string scenario = kScenarios + "car-parallel-park.yaml";
+  const auto read_plan = [&](const std::string& dir) {
+    std::ifstream in(tmp.path() / dir / "plan.json");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  Result r = RunCli("plan " + scenario + " -o " + (tmp.path() / "plain").string(), tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read_plan("plain").find("\"optimization\""), std::string::npos);
+  r = RunCli("plan " + scenario + " --optimize -o " + (tmp.path() / "optimized").string(), tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string json = read_plan("optimized");
+  EXPECT_NE(json.find("\"optimization\""), std::string::npos);
+  EXPECT_NE(json.find("\"cost\": {\"before\""), std::string::npos) << json.substr(0, 400);
+  std::ifstream out(tmp.path() / "stdout.txt");
+  std::stringstream ss;
+  ss << out.rdbuf();
+  EXPECT_NE(ss.str().find("optimized: cost"), std::string::npos) << ss.str();
+}
+
 TEST(Cli, MissingFileIsOneLineAndExitOne) {
   testing::TempDir tmp;
   const Result r = RunCli("plan " + (tmp.path() / "nope.yaml").string(), tmp);

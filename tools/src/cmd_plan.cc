@@ -1,6 +1,7 @@
-// pathwarp plan SCENARIO.yaml [-o DIR] [--figures]
+// pathwarp plan SCENARIO.yaml [-o DIR] [--figures] [--optimize]
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -24,11 +25,21 @@ struct PlanOptions {
   std::string scenario;
   std::string output_dir;  // empty: out/<scenario name>/
   bool figures = false;
+  bool optimize = false;  // planner.objective on (DefaultObjectiveWeights without weights)
 };
 
 int RunPlan(const PlanOptions& options) {
   Scenario scenario;
-  const Plan plan = PlanScenarioFile(options.scenario, &scenario);
+  const auto optimize = [](Scenario* s) {
+    if (s->planner.objective.enabled()) return;
+    const ObjectiveSettings given = s->planner.objective;
+    s->planner.objective = DefaultObjectiveWeights();
+    s->planner.objective.time_budget = given.time_budget;
+    s->planner.objective.restarts = given.restarts;
+  };
+  const Plan plan =
+      PlanScenarioFile(options.scenario, &scenario,
+                       options.optimize ? std::function<void(Scenario*)>(optimize) : nullptr);
 
   // write the files
   const std::filesystem::path dir = options.output_dir.empty()
@@ -101,6 +112,10 @@ Command AddPlanCommand(CLI::App& app) {
                   "Output folder (default: out/<scenario name>/)");
   sub->add_flag("--figures", options->figures,
                 "Also draw DIR/path.svg, path.png, angles.svg, angles.png");
+  sub->add_flag("--optimize", options->optimize,
+                "Once feasible, shorten and smooth the plan (planner.objective: the scenario's "
+                "weights, or length 1, trailer_length 0.5, cusps 0.2, steering_effort 0.05 "
+                "when it gives none; its time_budget and restarts)");
   return {sub, [options] { return RunPlan(*options); }};
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,8 +27,10 @@ std::string Identity(const std::string& path) {
 
 // `chain`: the files being planned, outermost first
 Plan PlanChain(const std::string& path, std::vector<std::string>* chain,
-               std::vector<std::string>* chain_paths, Scenario* scenario_out) {
-  const Scenario scenario = LoadScenario(path);
+               std::vector<std::string>* chain_paths, Scenario* scenario_out,
+               const std::function<void(Scenario*)>& adjust) {
+  Scenario scenario = LoadScenario(path);
+  if (adjust) adjust(&scenario);
   chain->push_back(Identity(path));
   chain_paths->push_back(path);
 
@@ -46,7 +49,7 @@ Plan PlanChain(const std::string& path, std::vector<std::string>* chain,
       }
       throw InputError(path, key, "cycle of initial guesses: " + cycle + from_path);
     }
-    const Plan from_plan = PlanChain(from_path, chain, chain_paths, nullptr);
+    const Plan from_plan = PlanChain(from_path, chain, chain_paths, nullptr, {});
     coefficients = GuessFromPlan(from_plan, scenario, "the plan of " + from_path, key);
     have_coefficients = true;
   } else if (!guess.from_plan.empty()) {
@@ -86,10 +89,11 @@ Plan PlanChain(const std::string& path, std::vector<std::string>* chain,
 
 }  // namespace
 
-Plan PlanScenarioFile(const std::string& path, Scenario* scenario) {
+Plan PlanScenarioFile(const std::string& path, Scenario* scenario,
+                      const std::function<void(Scenario*)>& adjust) {
   std::vector<std::string> chain;
   std::vector<std::string> chain_paths;
-  return PlanChain(path, &chain, &chain_paths, scenario);
+  return PlanChain(path, &chain, &chain_paths, scenario, adjust);
 }
 
 }  // namespace pathwarp

@@ -126,6 +126,18 @@ struct ObjectiveSettings {
   }
 };
 
+// The weights `pathwarp plan --optimize` uses for a scenario without any, and
+// those docs/performance.md measures: length 1, trailer_length 0.5, cusps
+// 0.2, steering_effort 0.05 (time_budget and restarts: their defaults).
+inline ObjectiveSettings DefaultObjectiveWeights() {
+  ObjectiveSettings o;
+  o.length = 1;
+  o.trailer_length = 0.5;
+  o.cusps = 0.2;
+  o.steering_effort = 0.05;
+  return o;
+}
+
 struct PlannerSettings {
   int harmonics = 20;       // K: 2K+1 Fourier terms per input
   int path_points = 101;    // N

@@ -4,6 +4,7 @@
 #ifndef PATHWARP_TOOLS_PLAN_CHAIN_H_
 #define PATHWARP_TOOLS_PLAN_CHAIN_H_
 
+#include <functional>
 #include <string>
 
 #include "pathwarp/planner/plan.h"
@@ -21,7 +22,12 @@ namespace pathwarp {
 // non-finite coefficients). Non-convergence, of `path` or of a scenario in
 // its chain, is not an error: see plan.summary.status (a `from` plan that
 // did not converge still serves as initial guess).
-Plan PlanScenarioFile(const std::string& path, Scenario* scenario = nullptr);
+// `adjust`, when set, changes the scenario of `path` after it is loaded and
+// before it is planned (not the scenarios of its chain): pathwarp plan
+// --optimize. A scenario it leaves invalid (ValidateScenario) is an
+// InputError naming `path`, as a bad file is.
+Plan PlanScenarioFile(const std::string& path, Scenario* scenario = nullptr,
+                      const std::function<void(Scenario*)>& adjust = {});
 
 }  // namespace pathwarp
 
