@@ -163,15 +163,20 @@ class Validation(_Record):
                 f"feasible, passed={d.get('passed', '?')}>")
 
 
-def plan(scenario):
+def plan(scenario, optimize=False):
     """Plans `scenario` (a Scenario). Returns a Plan: numpy arrays t (N), states (N x n),
     inputs (N x m), coefficients (m x (2K+1)); status, iterations, history, ...
     Non-convergence is not an error: see plan.status / plan.converged.
+    optimize=True runs the optimization once feasible as `pathwarp plan --optimize` does: the
+    scenario's planner.objective, or the default weights when it gives none (the scenario
+    itself is not changed); plan.to_json() then holds "cost" and "optimization".
     plan.solve_interval is the (start, end) of the solve in seconds of time.monotonic(),
     the span during which the GIL was released."""
     if not isinstance(scenario, _core.Scenario):
         raise TypeError(f"plan(): expected a pathwarp.Scenario, got {type(scenario).__name__}")
-    p, start, end = _core.plan(scenario)
+    if not isinstance(optimize, bool):
+        raise TypeError(f"plan(): optimize: expected True or False, got {optimize!r}")
+    p, start, end = _core.plan(scenario, optimize)
     p._scenario = scenario  # replay() and render() use it
     p.solve_interval = (start, end)
     return p

@@ -95,8 +95,10 @@ double MonotonicSeconds() {
 }
 
 // the plan, and the (start, end) of the section run without the GIL
-std::tuple<Plan, double, double> PlanWithoutGil(const Scenario& s) {
+std::tuple<Plan, double, double> PlanWithoutGil(const Scenario& scenario, bool optimize) {
   py::gil_scoped_release release;
+  Scenario s = scenario;
+  if (optimize) EnableObjective(&s.planner.objective);
   const double start = MonotonicSeconds();
   const std::optional<Eigen::MatrixXd> guess = ResolveInitialGuess(s);
   Plan plan;
@@ -363,7 +365,7 @@ void BindPlan(py::module_& m) {
 
 // plan, replay, render, batch, validate and report
 void BindFunctions(py::module_& m) {
-  m.def("plan", &PlanWithoutGil, py::arg("scenario"));
+  m.def("plan", &PlanWithoutGil, py::arg("scenario"), py::arg("optimize"));
 
   m.def(
       "replay",

@@ -47,6 +47,24 @@ def test_plan_has_numpy_arrays_and_the_solver_summary():
     assert os.path.samefile(p.scenario_file, CAR)
 
 
+def test_plan_optimize_runs_the_optimization_as_the_command_line_does(tmp_path):
+    s = pathwarp.Scenario.load(CAR)
+    plain = json.loads(pathwarp.plan(s).to_json())
+    assert "optimization" not in plain and "cost" not in plain
+    p = json.loads(pathwarp.plan(s, optimize=True).to_json())
+    assert p["status"] == "converged"
+    assert p["cost"]["after"] <= p["cost"]["before"]
+    assert p["optimization"]["after"]["cost"] == p["cost"]["after"]
+    code, _, err = run_cli("plan", CAR, "--optimize", "-o", str(tmp_path))
+    assert code == 0, err
+    cli = json.loads((tmp_path / "plan.json").read_text())
+    assert cli["cost"]["before"] == p["cost"]["before"]
+    # the scenario object itself is not changed: a plain plan again has no stage
+    assert "optimization" not in json.loads(pathwarp.plan(s).to_json())
+    with pytest.raises(TypeError, match="optimize"):
+        pathwarp.plan(s, optimize="yes")
+
+
 def test_plan_equals_the_command_line_plan(tmp_path):
     code, _, err = run_cli("plan", CAR, "-o", str(tmp_path))
     assert code == 0, err

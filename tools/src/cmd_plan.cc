@@ -30,13 +30,7 @@ struct PlanOptions {
 
 int RunPlan(const PlanOptions& options) {
   Scenario scenario;
-  const auto optimize = [](Scenario* s) {
-    if (s->planner.objective.enabled()) return;
-    const ObjectiveSettings given = s->planner.objective;
-    s->planner.objective = DefaultObjectiveWeights();
-    s->planner.objective.time_budget = given.time_budget;
-    s->planner.objective.restarts = given.restarts;
-  };
+  const auto optimize = [](Scenario* s) { EnableObjective(&s->planner.objective); };
   const Plan plan =
       PlanScenarioFile(options.scenario, &scenario,
                        options.optimize ? std::function<void(Scenario*)>(optimize) : nullptr);

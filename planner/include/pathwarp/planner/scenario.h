@@ -138,6 +138,17 @@ inline ObjectiveSettings DefaultObjectiveWeights() {
   return o;
 }
 
+// Switches the optimization on: `objective` unchanged when it has a weight,
+// else DefaultObjectiveWeights() with its own time_budget and restarts
+// (pathwarp plan --optimize, pathwarp.plan(..., optimize=True)).
+inline void EnableObjective(ObjectiveSettings* objective) {
+  if (objective->enabled()) return;
+  ObjectiveSettings o = DefaultObjectiveWeights();
+  o.time_budget = objective->time_budget;
+  o.restarts = objective->restarts;
+  *objective = o;
+}
+
 struct PlannerSettings {
   int harmonics = 20;       // K: 2K+1 Fourier terms per input
   int path_points = 101;    // N
