@@ -12,6 +12,7 @@
 #include "pathwarp/sim/reference_trajectory.h"
 #include "pathwarp/sim/replay.h"
 #include "pathwarp/sim/wheel_commands.h"
+#include "pathwarp/tools/plan_chain.h"
 #include "pathwarp/tools/scenario_loader.h"
 #include "sim/mujoco_fixture.h"
 #include "sim/test_plans.h"
@@ -96,6 +97,37 @@ TEST_F(ReplayScheduleTest, ReplayUsesTheSchedule) {
               scheduled.plan_duration_s, scheduled.Verdict().c_str());
   EXPECT_TRUE(scheduled.feasible) << scheduled.Verdict();
   EXPECT_TRUE(constant.feasible) << constant.Verdict();
+}
+
+// Issue 14's promise end to end: the docking plan optimized as `pathwarp plan
+// --optimize` does (whatever the clock lets the descent reach) replays
+// feasible in MuJoCo on the time-optimal schedule, which is shorter than the
+// constant scale at the same peak speed, and so does the feasibility-only plan
+TEST_F(ReplayScheduleTest, OptimizedDockingReplaysFeasibleOnTheSchedule) {
+  Scenario s;
+  const Plan plan =
+      PlanScenarioFile(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/tt-dock-collision.yaml", &s,
+                       [](Scenario* sc) { EnableObjective(&sc->planner.objective); });
+  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
+  ASSERT_TRUE(plan.optimization.ran);
+  EXPECT_LE(plan.optimization.after.cost, plan.optimization.before.cost);
+  const ReplayReport constant = Replay(s, plan);
+  s.simulation.max_acceleration = s.simulation.max_speed / 1.0;
+  s.simulation.max_steering_rate = 1.0;
+  const ReplayReport scheduled = Replay(s, plan);
+  std::printf("optimized docking: length %.1f -> %.1f, constant %.2f s, time-optimal %.2f s (%s)\n",
+              plan.optimization.before.length, plan.optimization.after.length,
+              constant.plan_duration_s, scheduled.plan_duration_s, scheduled.Verdict().c_str());
+  EXPECT_EQ(scheduled.schedule, "time-optimal");
+  EXPECT_TRUE(scheduled.feasible) << scheduled.Verdict();
+  EXPECT_TRUE(constant.feasible) << constant.Verdict();
+  EXPECT_LT(scheduled.plan_duration_s, constant.plan_duration_s);
+  // the feasibility-only plan the stage started from
+  Plan feasible = plan;
+  feasible.coefficients = plan.feasible_coefficients;
+  feasible.states = plan.feasible_states;
+  const ReplayReport before = Replay(s, feasible);
+  EXPECT_TRUE(before.feasible) << before.Verdict();
 }
 
 }  // namespace
