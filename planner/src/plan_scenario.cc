@@ -121,6 +121,12 @@ std::string ValidateScenario(const Scenario& s) {
              FormatNumber(kMaxObjectiveWeight) + ", got " + FormatNumber(v);
     }
   }
+  if ((o.steering_effort > 0 || o.peak_steering_rate > 0) &&
+      !(o.length > 0 || o.trailer_length > 0)) {
+    return "planner.objective: expected a length or trailer_length weight beside "
+           "steering_effort and peak_steering_rate (the steering rates are per unit of "
+           "normalized time: on their own, ever longer paths lower them)";
+  }
   if (!(e = CheckPositive("planner.objective.time_budget", o.time_budget)).empty()) return e;
   if (o.restarts < 0 || o.restarts > kMaxObjectiveRestarts) {
     return "planner.objective.restarts: expected an integer from 0 to " +

@@ -365,7 +365,7 @@ void BindPlan(py::module_& m) {
 
 // plan, replay, render, batch, validate and report
 void BindFunctions(py::module_& m) {
-  m.def("plan", &PlanWithoutGil, py::arg("scenario"), py::arg("optimize"));
+  m.def("plan", &PlanWithoutGil, py::arg("scenario"), py::arg("optimize") = false);
 
   m.def(
       "replay",

@@ -58,7 +58,9 @@ def test_plan_optimize_runs_the_optimization_as_the_command_line_does(tmp_path):
     code, _, err = run_cli("plan", CAR, "--optimize", "-o", str(tmp_path))
     assert code == 0, err
     cli = json.loads((tmp_path / "plan.json").read_text())
-    assert cli["cost"]["before"] == p["cost"]["before"]
+    # the same feasibility-only plan and the same objective's terms on it
+    assert cli["optimization"]["feasible_coefficients"] == p["optimization"]["feasible_coefficients"]
+    assert cli["optimization"]["before"] == p["optimization"]["before"]
     # the scenario object itself is not changed: a plain plan again has no stage
     assert "optimization" not in json.loads(pathwarp.plan(s).to_json())
     with pytest.raises(TypeError, match="optimize"):

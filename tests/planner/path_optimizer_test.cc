@@ -368,6 +368,16 @@ TEST(PathOptimizerTest, ObjectiveSettingsAreValidated) {
   s.planner.objective.cusps = kMaxObjectiveWeight;
   EXPECT_EQ(ValidateScenario(s), "");
   s.planner.objective.cusps = 0;
+  // the steering-rate terms alone are lowest on ever longer paths
+  const ObjectiveSettings valid = s.planner.objective;
+  s.planner.objective.length = 0;
+  s.planner.objective.steering_effort = 1;
+  EXPECT_EQ(ValidateScenario(s).rfind("planner.objective: expected a length or trailer_length", 0),
+            0u)
+      << ValidateScenario(s);
+  s.planner.objective.trailer_length = 0.5;
+  EXPECT_EQ(ValidateScenario(s), "");
+  s.planner.objective = valid;
   s.planner.objective.time_budget = 0;
   EXPECT_EQ(ValidateScenario(s),
             "planner.objective.time_budget: expected a positive number, got 0");

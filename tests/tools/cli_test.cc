@@ -80,6 +80,25 @@ TEST(Cli, PlanOptimizeRunsTheOptimizationStage) {
   std::stringstream ss;
   ss << out.rdbuf();
   EXPECT_NE(ss.str().find("optimized: cost"), std::string::npos) << ss.str();
+
+  // a scenario's own weights are kept: length alone, so the cost starts at 1
+  // (each term is divided by its value on the feasibility-only plan), where
+  // the default weights start at their sum, 1.75
+  EXPECT_NE(json.find("\"cost\": {\"before\": 1.75,"), std::string::npos);
+  std::ifstream in(scenario);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string own = text.str();
+  const size_t planner = own.find("\nplanner:\n");
+  ASSERT_NE(planner, std::string::npos);
+  own.insert(planner + 10, "  objective: {length: 1, restarts: 0}\n");
+  const std::string own_path = (tmp.path() / "own.yaml").string();
+  std::ofstream(own_path) << own;
+  r = RunCli("plan " + own_path + " --optimize -o " + (tmp.path() / "own").string(), tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string own_json = read_plan("own");
+  EXPECT_NE(own_json.find("\"cost\": {\"before\": 1.0,"), std::string::npos)
+      << own_json.substr(own_json.find("\"cost\""), 80);
 }
 
 TEST(Cli, MissingFileIsOneLineAndExitOne) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "pathwarp/planner/dense_check.h"
 #include "pathwarp/planner/solver.h"
@@ -61,6 +62,35 @@ TEST(PlanChainTest, PlansTheFromScenarioFirst) {
       << "next\n"
       << plan.coefficients << "\nbase\n"
       << base.coefficients;
+}
+
+// the adjustment (pathwarp plan --optimize) reaches the top scenario only:
+// the `from` scenario is planned as it is written; an adjustment that leaves
+// the scenario invalid is an InputError naming the file
+TEST(PlanChainTest, AdjustmentReachesTheTopScenarioOnly) {
+  TempDir dir;
+  dir.Write("base.yaml", Car("[{until: 1, speed: 10}]"));
+  const std::string path = dir.Write("next.yaml", Car("{from: base}"));
+  std::vector<std::string> adjusted;
+  Scenario scenario;
+  const Plan plan = PlanScenarioFile(path, &scenario, [&](Scenario* s) {
+    adjusted.push_back(s->name);
+    s->planner.max_iterations = 77;
+  });
+  EXPECT_EQ(adjusted, std::vector<std::string>{"next"});
+  EXPECT_EQ(scenario.planner.max_iterations, 77);
+  // next starts from base's unadjusted plan, so it converges at once as above
+  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
+  EXPECT_LE(plan.summary.iterations, 1);
+
+  std::string message;
+  try {
+    PlanScenarioFile(path, nullptr, [](Scenario* s) { s->planner.tolerance = -1; });
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(message.rfind(path + ": planner.tolerance: expected a positive number", 0), 0u)
+      << message;
 }
 
 TEST(PlanChainTest, CycleIsAnInputError) {

@@ -233,6 +233,11 @@ TEST(ScenarioLoaderTest, EffortIsTheSteeringEffortWeight) {
   EXPECT_DOUBLE_EQ(s.planner.objective.steering_effort, 0.3);
   EXPECT_DOUBLE_EQ(s.planner.objective.peak_steering_rate, 0.2);
   EXPECT_DOUBLE_EQ(s.planner.objective.length, 1);
+  // the largest weight allowed
+  const Scenario most = LoadScenario(dir.Write(
+      "most.yaml",
+      Edit("  max_iterations: 40\n", "  max_iterations: 40\n  objective: {length: 1e6}\n")));
+  EXPECT_DOUBLE_EQ(most.planner.objective.length, kMaxObjectiveWeight);
 }
 
 TEST(ScenarioLoaderTest, TrailersDefaultToTheTractorHeading) {
@@ -508,7 +513,11 @@ const BadCase kBadCases[] = {
      "simulation.friction: expected a positive number, got -1"},
     {"NegativeObjectiveWeight", "  max_iterations: 40\n",
      "  max_iterations: 40\n  objective: {length: -1}\n",
-     "planner.objective.length: expected a number >= 0, got -1"},
+     "planner.objective.length: expected a number from 0 to 1e+06, got -1"},
+    {"SteeringEffortWithoutLength", "  max_iterations: 40\n",
+     "  max_iterations: 40\n  objective: {steering_effort: 1, cusps: 0.2}\n",
+     "planner.objective: expected a length or trailer_length weight beside steering_effort and "
+     "peak_steering_rate"},
     {"HugeObjectiveWeight", "  max_iterations: 40\n",
      "  max_iterations: 40\n  objective: {length: 1e308}\n",
      "planner.objective.length: expected a number from 0 to 1e+06, got 1e308"},

@@ -30,7 +30,10 @@ Plan PlanChain(const std::string& path, std::vector<std::string>* chain,
                std::vector<std::string>* chain_paths, Scenario* scenario_out,
                const std::function<void(Scenario*)>& adjust) {
   Scenario scenario = LoadScenario(path);
-  if (adjust) adjust(&scenario);
+  if (adjust) {
+    adjust(&scenario);
+    if (std::string e = ValidateScenario(scenario); !e.empty()) throw InputError(path, "", e);
+  }
   chain->push_back(Identity(path));
   chain_paths->push_back(path);
 

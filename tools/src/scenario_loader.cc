@@ -450,8 +450,8 @@ void Loader::LoadObjective(const YAML::Node& node, ObjectiveSettings* objective)
         std::pair{effort_key, &objective->steering_effort},
         std::pair{"peak_steering_rate", &objective->peak_steering_rate}}) {
     if (!m.Has(name)) continue;
-    *value = NonNegative(m.Get(name), Join("planner.objective", name));
-    if (*value > kMaxObjectiveWeight) {
+    *value = Number(m.Get(name), Join("planner.objective", name));
+    if (!(*value >= 0 && *value <= kMaxObjectiveWeight)) {
       Fail(m.Get(name), Join("planner.objective", name),
            "expected a number from 0 to " + FormatNumber(kMaxObjectiveWeight) + ", got " +
                Describe(m.Get(name)));

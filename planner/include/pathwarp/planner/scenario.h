@@ -97,16 +97,19 @@ struct InitialGuess {
   std::string from_plan;               // path to a plan.json (resolved by the loader)
 };
 
-// planner.objective: what the optimization stage (path_optimizer.h) minimizes
-// once a plan is feasible. Each term is divided by its value on the
-// feasibility-only plan (floored, see path_optimizer.h), so the weights are
-// unitless shares; all weights 0 (the default) turns the stage off.
 inline constexpr int kMaxObjectiveRestarts = 2;  // planner.objective.restarts
 // planner.objective's weights are unitless (each term is divided by its value
 // at the feasibility-only plan), so only their ratios matter; this maximum
 // keeps the weighted terms and their gradients far from overflow
 inline constexpr double kMaxObjectiveWeight = 1e6;
 
+// planner.objective: what the optimization stage (path_optimizer.h) minimizes
+// once a plan is feasible. Each term is divided by its value on the
+// feasibility-only plan (floored, see path_optimizer.h), so the weights are
+// unitless shares; all weights 0 (the default) turns the stage off. The
+// steering-rate terms need a length term beside them (ValidateScenario): the
+// rates are per unit of normalized time, so on their own ever longer paths
+// lower them.
 struct ObjectiveSettings {
   double length = 0;           // tractor rear-axle path length
   double trailer_length = 0;   // last trailer's axle path length (the tractor's without trailers)

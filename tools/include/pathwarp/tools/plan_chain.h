@@ -25,7 +25,7 @@ namespace pathwarp {
 // `adjust`, when set, changes the scenario of `path` after it is loaded and
 // before it is planned (not the scenarios of its chain): pathwarp plan
 // --optimize. A scenario it leaves invalid (ValidateScenario) is an
-// InputError naming `path`, as a bad file is.
+// InputError naming `path`, before anything is planned.
 Plan PlanScenarioFile(const std::string& path, Scenario* scenario = nullptr,
                       const std::function<void(Scenario*)>& adjust = {});
 
