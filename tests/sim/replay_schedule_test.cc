@@ -99,17 +99,23 @@ TEST_F(ReplayScheduleTest, ReplayUsesTheSchedule) {
   EXPECT_TRUE(constant.feasible) << constant.Verdict();
 }
 
-// Issue 14's promise end to end: the docking plan optimized as `pathwarp plan
-// --optimize` does (whatever the clock lets the descent reach) replays
-// feasible in MuJoCo on the time-optimal schedule, which is shorter than the
-// constant scale at the same peak speed, and so does the feasibility-only plan
+// Issue 14's promise end to end: the docking plan optimized with --optimize's
+// weights replays feasible in MuJoCo on the time-optimal schedule, which is
+// shorter than the constant scale at the same peak speed, and so does the
+// feasibility-only plan. One start and a budget no run reaches, so that the
+// descent ends on its own criteria and the plan does not depend on the
+// machine's speed.
 TEST_F(ReplayScheduleTest, OptimizedDockingReplaysFeasibleOnTheSchedule) {
   Scenario s;
-  const Plan plan =
-      PlanScenarioFile(std::string(PATHWARP_SOURCE_DIR) + "/scenarios/tt-dock-collision.yaml", &s,
-                       [](Scenario* sc) { EnableObjective(&sc->planner.objective); });
+  const Plan plan = PlanScenarioFile(
+      std::string(PATHWARP_SOURCE_DIR) + "/scenarios/tt-dock-collision.yaml", &s, [](Scenario* sc) {
+        EnableObjective(&sc->planner.objective);
+        sc->planner.objective.restarts = 0;
+        sc->planner.time_limit = sc->planner.objective.time_budget = 600;
+      });
   ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
   ASSERT_TRUE(plan.optimization.ran);
+  EXPECT_NE(plan.optimization.message, "time budget reached");
   EXPECT_LE(plan.optimization.after.cost, plan.optimization.before.cost);
   const ReplayReport constant = Replay(s, plan);
   s.simulation.max_acceleration = s.simulation.max_speed / 1.0;
