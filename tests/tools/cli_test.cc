@@ -5,8 +5,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,10 +25,7 @@ Result RunCli(const std::string& args, const testing::TempDir& tmp) {
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
+  r.err = testing::ReadAll(err_file);
   return r;
 }
 
@@ -39,11 +34,9 @@ const std::string kScenarios = std::string(PATHWARP_SOURCE_DIR) + "/scenarios/";
 TEST(Cli, HelpListsTheCommands) {
   testing::TempDir tmp;
   EXPECT_EQ(RunCli("--help", tmp).code, 0);
-  std::ifstream in(tmp.path() / "stdout.txt");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string help = testing::ReadAll((tmp.path() / "stdout.txt").string());
   for (const char* c : {"plan", "model", "replay", "batch"})
-    EXPECT_NE(ss.str().find(c), std::string::npos) << c;
+    EXPECT_NE(help.find(c), std::string::npos) << c;
 }
 
 TEST(Cli, PlanWritesTheFilesAndFigures) {
@@ -63,10 +56,7 @@ TEST(Cli, PlanOptimizeRunsTheOptimizationStage) {
   testing::TempDir tmp;
   const std::string scenario = kScenarios + "car-parallel-park.yaml";
   const auto read_plan = [&](const std::string& dir) {
-    std::ifstream in(tmp.path() / dir / "plan.json");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    return testing::ReadAll((tmp.path() / dir / "plan.json").string());
   };
   Result r = RunCli("plan " + scenario + " -o " + (tmp.path() / "plain").string(), tmp);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -76,24 +66,18 @@ TEST(Cli, PlanOptimizeRunsTheOptimizationStage) {
   const std::string json = read_plan("optimized");
   EXPECT_NE(json.find("\"optimization\""), std::string::npos);
   EXPECT_NE(json.find("\"cost\": {\"before\""), std::string::npos) << json.substr(0, 400);
-  std::ifstream out(tmp.path() / "stdout.txt");
-  std::stringstream ss;
-  ss << out.rdbuf();
-  EXPECT_NE(ss.str().find("optimized: cost"), std::string::npos) << ss.str();
+  const std::string out = testing::ReadAll((tmp.path() / "stdout.txt").string());
+  EXPECT_NE(out.find("optimized: cost"), std::string::npos) << out;
 
   // a scenario's own weights are kept: length alone, so the cost starts at 1
   // (each term is divided by its value on the feasibility-only plan), where
   // the default weights start at their sum, 1.75
   EXPECT_NE(json.find("\"cost\": {\"before\": 1.75,"), std::string::npos);
-  std::ifstream in(scenario);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string own = text.str();
+  std::string own = testing::ReadAll(scenario);
   const size_t planner = own.find("\nplanner:\n");
   ASSERT_NE(planner, std::string::npos);
   own.insert(planner + 10, "  objective: {length: 1, restarts: 0}\n");
-  const std::string own_path = (tmp.path() / "own.yaml").string();
-  std::ofstream(own_path) << own;
+  const std::string own_path = tmp.Write("own.yaml", own);
   r = RunCli("plan " + own_path + " --optimize -o " + (tmp.path() / "own").string(), tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string own_json = read_plan("own");
@@ -111,20 +95,16 @@ TEST(Cli, MissingFileIsOneLineAndExitOne) {
 
 TEST(Cli, NotConvergedIsExitTwoWithTheStatusInTheFile) {
   testing::TempDir tmp;
-  std::ifstream in(kScenarios + "tt-dock-free.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
+  std::string text = testing::ReadAll(kScenarios + "tt-dock-free.yaml");
   // no Newton iteration at all: no seed of the portfolio can converge
   text.replace(text.find("max_iterations: 100"), 19, "max_iterations: 0");
   text.replace(text.find("name: tt-dock-free"), 18, "name: short");
   const std::string file = tmp.Write("short.yaml", text);
   const Result r = RunCli("plan " + file + " -o " + tmp.path().string(), tmp);
   EXPECT_EQ(r.code, 2) << r.err;
-  std::ifstream plan(tmp.path() / "plan.json");
-  std::stringstream ps;
-  ps << plan.rdbuf();
-  EXPECT_NE(ps.str().find("\"status\": \"max_iterations\""), std::string::npos);
+  EXPECT_NE(
+      testing::ReadAll((tmp.path() / "plan.json").string()).find("\"status\": \"max_iterations\""),
+      std::string::npos);
 }
 
 TEST(Cli, ReplayRejectsAnAbsurdVideoSizeBeforeReplaying) {

@@ -30,10 +30,9 @@ struct PlanOptions {
 
 int RunPlan(const PlanOptions& options) {
   Scenario scenario;
-  const auto optimize = [](Scenario* s) { EnableObjective(&s->planner.objective); };
-  const Plan plan =
-      PlanScenarioFile(options.scenario, &scenario,
-                       options.optimize ? std::function<void(Scenario*)>(optimize) : nullptr);
+  std::function<void(Scenario*)> adjust;
+  if (options.optimize) adjust = [](Scenario* s) { EnableObjective(&s->planner.objective); };
+  const Plan plan = PlanScenarioFile(options.scenario, &scenario, adjust);
 
   // write the files
   const std::filesystem::path dir = options.output_dir.empty()
