@@ -26,7 +26,8 @@ endif()
 # the benchmark counts it, shared by the runner, the OMPL side and the
 # benchmark-sample test
 add_library(pathwarp_problem_generator STATIC
-  ${CMAKE_CURRENT_SOURCE_DIR}/problem_generator.cc ${CMAKE_CURRENT_SOURCE_DIR}/problem_solve.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/problem_generator.cc ${CMAKE_CURRENT_SOURCE_DIR}/problem_solve.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/length_bound.cc)
 target_include_directories(pathwarp_problem_generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pathwarp_problem_generator PUBLIC pathwarp::planner)
 pathwarp_warnings(pathwarp_problem_generator)
@@ -46,6 +47,13 @@ target_link_libraries(benchmark_sample_test PRIVATE pathwarp_problem_generator p
 pathwarp_warnings(benchmark_sample_test)
 gtest_discover_tests(benchmark_sample_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   PROPERTIES LABELS benchmark-sample DISCOVERY_TIMEOUT 60)
+# the optimizer bench's lower bound on the path length holds on random paths
+add_executable(length_bound_test ${CMAKE_CURRENT_SOURCE_DIR}/length_bound_test.cc)
+target_link_libraries(length_bound_test PRIVATE pathwarp_problem_generator GTest::gtest
+  GTest::gtest_main)
+pathwarp_warnings(length_bound_test)
+gtest_discover_tests(length_bound_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  DISCOVERY_TIMEOUT 60)
 # OMPL on the same generated problems (tools/bench.sh turns it on)
 if(PATHWARP_BUILD_OMPL_COMPARISON)
   add_executable(pathwarp_random_ompl ${CMAKE_CURRENT_SOURCE_DIR}/random_ompl.cc)

@@ -11,16 +11,18 @@
 //              (the feasibility-only plan) or "length-search-N"
 //              (planner.objective.restarts, --restarts N; default 2)
 //   bound      a lower bound on the length of any plan the optimizer may
-//              reach: the tractor alone is a car, so no path of its rear axle
-//              from the start pose to the goal pose whose steering stays
-//              within phi is shorter than the Reeds-Shepp distance at the
-//              turning radius L / tan(phi) (obstacles and trailers only add
-//              constraints). phi: the steering limit (limits.steering; else
-//              the optimizer's envelope, the larger of the physical range and
-//              the feasibility-only plan's peak), and at least both plans'
-//              measured peaks, so that the bound holds for both. "room" is
-//              1 - bound / length before: the most any such plan could
-//              shorten the feasibility-only one
+//              reach (length_bound.h): the largest of the tractor's
+//              Reeds-Shepp distance at the turning radius L / tan(phi) and,
+//              with trailers, each trailer's motion over the speed factors
+//              of its hitches ("by" names the argument; "tractor bound" is
+//              the tractor's alone); obstacles only add constraints. The
+//              envelope: the steering limit (limits.steering; else the
+//              optimizer's envelope, the larger of the physical range and the
+//              feasibility-only plan's peak), limits.jackknife (none without
+//              it), limits.trailer_steering or the trailers' physical range,
+//              each at least both plans' measured peaks, so that the bound
+//              holds for both. "room" is 1 - bound / length before: the most
+//              any such plan could shorten the feasibility-only one
 //   duration   the optimized plan at the scenario's simulation.max_speed,
 //              with one constant scale (peak driven-wheel speed at
 //              max_speed) and with the time-optimal schedule under the same
@@ -35,9 +37,11 @@
 // Usage: pathwarp_optimizer_bench [--seed S] [--per-family N] [--budget SECONDS]
 //                                 [--objective NAME=W,...] [--restarts N] [--scenarios DIR]
 //                                 [--replay]
-//                                 [--output FILE.md] [--only NAME,...]
+//                                 [--output FILE.md] [--only NAME,...] [--figures DIR]
 // (default objective: length=1,trailer_length=0.5,cusps=0.2,steering_effort=0.05;
-// --only: just the randomized problems of these names, e.g. wall-003)
+// --only: just the randomized problems of these names, e.g. wall-003;
+// --figures: each converged plan's path and angle figures, both plans drawn,
+// in DIR/NAME/, as pathwarp plan --figures writes them)
 // Prints a Markdown table per problem set and the medians; progress on stderr
 // (each problem's name, then each optimization start and how it ended).
 #include <algorithm>
@@ -51,10 +55,9 @@
 #include <vector>
 
 #include "bench_stats.h"
+#include "length_bound.h"
 #include "pathwarp/planner/dense_check.h"
-#include "pathwarp/planner/path_integrator.h"
 #include "pathwarp/planner/plan_scenario.h"
-#include "pathwarp/planner/reeds_shepp.h"
 #include "pathwarp/planner/vehicle_model.h"
 #include "pathwarp/sim/mjcf_builder.h"
 #include "pathwarp/sim/reference_trajectory.h"
@@ -62,6 +65,7 @@
 #include "pathwarp/sim/wheel_commands.h"
 #include "pathwarp/tools/allocator.h"
 #include "pathwarp/tools/atomic_file.h"
+#include "pathwarp/tools/figures.h"
 #include "pathwarp/tools/scenario_loader.h"
 #include "problem_generator.h"
 
@@ -72,7 +76,9 @@ struct Row {
   std::string name;
   std::string verdict;  // "solved", the solver status, "dense" (a plan failed the dense check)
   double length_before = 0, length_after = 0, search_length = NAN;
-  double bound = NAN;  // Reeds-Shepp lower bound on the length (see the top)
+  double bound = NAN;          // lower bound on the length (see the top)
+  std::string bound_by;        // which argument gave it
+  double tractor_bound = NAN;  // the tractor's own Reeds-Shepp bound
   double cusps_before = 0, cusps_after = 0;
   double constant_s = 0, schedule_s = 0, feasible_constant_s = 0;
   double optimize_ms = 0;
@@ -82,43 +88,9 @@ struct Row {
   std::string replay;  // the replay's verdict (--replay)
 };
 
-Eigen::VectorXd Stacked(const Eigen::MatrixXd& coefficients) {
-  Eigen::VectorXd lambda(coefficients.size());
-  for (int i = 0; i < coefficients.rows(); ++i)
-    lambda.segment(i * coefficients.cols(), coefficients.cols()) = coefficients.row(i).transpose();
-  return lambda;
-}
-
-struct Trace {
-  double length = 0;         // the tractor's rear-axle path
-  double peak_steering = 0;  // max |steering angle|, radians
-};
-
-// the plan measured on 1001 points
-Trace TracePlan(const Scenario& s, const Eigen::MatrixXd& coefficients) {
-  const TractorTrailerModel model(s.vehicle);
-  const PathIntegrator integ(model, static_cast<int>(coefficients.cols() - 1) / 2, 1001, 1);
-  PathData d = integ.CreateData(false);
-  integ.Integrate(s.start, Stacked(coefficients), &d);
-  Trace t;
-  for (int j = 0; j < d.states.cols(); ++j) {
-    if (j > 0) t.length += (d.states.block<2, 1>(0, j) - d.states.block<2, 1>(0, j - 1)).norm();
-    t.peak_steering =
-        std::max(t.peak_steering, std::abs(d.states(TractorTrailerModel::kSteering, j)));
-  }
-  return t;
-}
-
-// the Reeds-Shepp lower bound of the top, for steering within `phi`
-double LengthBound(const Scenario& s, double phi) {
-  const double radius = s.vehicle.tractor.wheelbase / std::tan(std::min(phi, 1.5));
-  const int h = TractorTrailerModel::kHeading;
-  return ReedsSheppDistance({s.start[0], s.start[1], s.start[h]}, {s.goal[0], s.goal[1], s.goal[h]},
-                            radius);
-}
-
 bool DenseFeasible(const Scenario& s, const Eigen::MatrixXd& coefficients) {
-  const DenseCheckResult d = DenseCheck(s, TractorTrailerModel(s.vehicle), Stacked(coefficients));
+  const DenseCheckResult d =
+      DenseCheck(s, TractorTrailerModel(s.vehicle), StackedCoefficients(coefficients));
   return d.CollisionFree() && d.max_limit_excursion <= s.planner.tolerance;
 }
 
@@ -129,7 +101,8 @@ void SetScheduleLimits(Scenario* s) {
   if (!(sim.max_steering_rate > 0)) sim.max_steering_rate = 1.0;
 }
 
-Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay) {
+Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay,
+            const std::string& figures_dir) {
   Row row;
   row.name = s.name;
   if (!s.planner.objective.enabled()) s.planner.objective = objective;
@@ -155,17 +128,35 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay) {
   row.cusps_before = plan.optimization.before.cusps;
   row.cusps_after = plan.optimization.after.cusps;
   if (plan.search.ran && plan.search.found) row.search_length = plan.search.length;
-  const Trace before = TracePlan(s, plan.feasible_coefficients);
-  const Trace after = TracePlan(s, plan.coefficients);
+  const PathTrace before = TracePath(s, plan.feasible_coefficients);
+  const PathTrace after = TracePath(s, plan.coefficients);
   row.length_before = before.length;
   row.length_after = after.length;
-  double phi = s.limits.steering ? *s.limits.steering
-                                 : std::max(s.vehicle.tractor.max_steering, before.peak_steering);
-  phi = std::max({phi, before.peak_steering, after.peak_steering});
-  row.bound = LengthBound(s, phi);
+  // the envelope: the scenario's limits (the steering's, else the
+  // optimizer's envelope: the larger of the physical range and the
+  // feasibility-only plan's peak; a steerable trailer's wheel angle, else its
+  // physical range) and at least both plans' measured peaks
+  AngleEnvelope e;
+  e.steering = s.limits.steering ? *s.limits.steering
+                                 : std::max(s.vehicle.tractor.max_steering, before.peaks.steering);
+  e.steering = std::max({e.steering, before.peaks.steering, after.peaks.steering});
+  if (s.limits.jackknife)
+    e.jackknife = std::max({*s.limits.jackknife, before.peaks.jackknife, after.peaks.jackknife});
+  double trailer_range = 0;
+  for (const TrailerGeometry& t : s.vehicle.trailers)
+    trailer_range = std::max(trailer_range, t.max_steering);
+  if (s.limits.trailer_steering || trailer_range > 0)
+    e.trailer_steering = std::max({s.limits.trailer_steering.value_or(0.0), trailer_range,
+                                   before.peaks.trailer_steering, after.peaks.trailer_steering});
+  const LengthBound bound = PathLengthBound(s.vehicle, s.start, s.goal, e);
+  row.bound = bound.length;
+  row.bound_by = bound.by;
+  row.tractor_bound = bound.tractor;
   const bool feasible =
       DenseFeasible(s, plan.feasible_coefficients) && DenseFeasible(s, plan.coefficients);
   row.verdict = feasible ? "solved" : "dense";
+  if (!figures_dir.empty())
+    WritePlanFigures(s, plan, (std::filesystem::path(figures_dir) / s.name).string());
 
   const VehicleLayout layout = MakeVehicleLayout(s);
   const WheelCommandMap map(layout);
@@ -200,14 +191,15 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay) {
 std::string Table(const std::string& title, const std::vector<Row>& rows, bool replay) {
   std::ostringstream o;
   o << "### " << title << "\n\n";
-  o << "| problem | verdict | search length | length before | after | change | bound | room | "
+  o << "| problem | verdict | search length | length before | after | change | bound | by | "
+       "tractor bound | room | "
        "cusps before | after | start | steps | optimize ms | stopped | constant s | schedule s | "
        "change |"
     << (replay ? " replay |" : "") << "\n";
-  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     << (replay ? "---|" : "") << "\n";
   std::vector<double> length_change, duration_change, before, after, constant, schedule, room, gap;
-  int solved = 0, replay_feasible = 0;
+  int solved = 0, replay_feasible = 0, little_room = 0;
   for (const Row& r : rows) {
     const bool ok = r.verdict == "solved";
     if (ok && r.replay.rfind("schedule: feasible; constant: feasible;", 0) == 0 &&
@@ -219,15 +211,17 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
       const double dc = r.schedule_s / r.constant_s - 1;
       o << " | " << Fmt(r.search_length, "%.4g") << " | " << Fmt(r.length_before, "%.4g") << " | "
         << Fmt(r.length_after, "%.4g") << " | " << Fmt(100 * lc, "%+.1f %%") << " | "
-        << Fmt(r.bound, "%.4g") << " | " << Fmt(100 * (1 - r.bound / r.length_before), "%.1f %%")
-        << " | " << Fmt(r.cusps_before, "%.2f") << " | " << Fmt(r.cusps_after, "%.2f") << " | "
-        << r.start << " | " << r.accepted << " | " << Fmt(r.optimize_ms, "%.0f") << " | " << r.stop
-        << " | " << Fmt(r.constant_s, "%.2f") << " | " << Fmt(r.schedule_s, "%.2f") << " | "
+        << Fmt(r.bound, "%.4g") << " | " << r.bound_by << " | " << Fmt(r.tractor_bound, "%.4g")
+        << " | " << Fmt(100 * (1 - r.bound / r.length_before), "%.1f %%") << " | "
+        << Fmt(r.cusps_before, "%.2f") << " | " << Fmt(r.cusps_after, "%.2f") << " | " << r.start
+        << " | " << r.accepted << " | " << Fmt(r.optimize_ms, "%.0f") << " | " << r.stop << " | "
+        << Fmt(r.constant_s, "%.2f") << " | " << Fmt(r.schedule_s, "%.2f") << " | "
         << Fmt(100 * dc, "%+.1f %%");
       if (ok) {
         ++solved;
         length_change.push_back(lc);
         room.push_back(1 - r.bound / r.length_before);
+        if (room.back() < 0.2) ++little_room;
         gap.push_back(r.length_after / r.bound - 1);
         duration_change.push_back(dc);
         before.push_back(r.length_before);
@@ -236,7 +230,7 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
         schedule.push_back(r.schedule_s);
       }
     } else {
-      o << " | | | | | | | | | | | | | | | |";
+      o << " | | | | | | | | | | | | | | | | | |";
     }
     if (replay) o << " | " << r.replay;
     o << " |\n";
@@ -246,8 +240,9 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
     << " converged with both plans passing the dense check. Medians over them: path length "
     << Fmt(Median(before), "%.4g") << " -> " << Fmt(Median(after), "%.4g")
     << " (median change per problem " << Fmt(100 * Median(length_change), "%+.1f %%")
-    << "); the Reeds-Shepp bound leaves room for at most " << Fmt(100 * Median(room), "%.1f %%")
-    << " shorter (median per problem; the optimized plans "
+    << "); the lower bound leaves room for at most " << Fmt(100 * Median(room), "%.1f %%")
+    << " shorter (median per problem; less than 20 % on " << little_room << " of " << solved
+    << "; the optimized plans "
     << "are a median " << Fmt(100 * Median(gap), "%.1f %%")
     << " above it); duration constant scale " << Fmt(Median(constant), "%.2f") << " s -> schedule "
     << Fmt(Median(schedule), "%.2f") << " s (median change per problem "
@@ -265,7 +260,7 @@ int Main(int argc, char** argv) {
   TuneAllocator();  // as the pathwarp executables (pathwarp/tools/allocator.h)
   uint64_t seed = 1;
   int per_family = 4;
-  std::string scenarios_dir, output, only;
+  std::string scenarios_dir, output, only, figures_dir;
   bool replay = false;
   ObjectiveSettings objective = DefaultObjectiveWeights();
   int restarts = objective.restarts;
@@ -318,13 +313,15 @@ int Main(int argc, char** argv) {
       replay = true;
     } else if (a == "--output") {
       output = value();
+    } else if (a == "--figures") {
+      figures_dir = value();
     } else if (a == "--only") {
       only = "," + value() + ",";
     } else {
       std::cerr
           << "unknown argument " << a
           << " (expected --seed, --per-family, --budget, --objective, --restarts, --scenarios, "
-             "--replay, --output, --only)\n";
+             "--replay, --output, --only, --figures)\n";
       return 1;
     }
   }
@@ -342,7 +339,7 @@ int Main(int argc, char** argv) {
     for (const GeneratedProblem& p : GenerateProblems(seed, per_family)) {
       if (!only.empty() && only.find("," + p.scenario.name + ",") == std::string::npos) continue;
       std::cerr << p.scenario.name << "\n";
-      rows.push_back(Measure(p.scenario, objective, replay));
+      rows.push_back(Measure(p.scenario, objective, replay, figures_dir));
     }
     out << Table("Randomized problems (seed " + std::to_string(seed) + ", " +
                      std::to_string(per_family) + " per family)",
@@ -356,7 +353,7 @@ int Main(int argc, char** argv) {
     std::vector<Row> rows;
     for (const auto& f : files) {
       std::cerr << f.filename().string() << "\n";
-      rows.push_back(Measure(LoadScenario(f.string()), objective, replay));
+      rows.push_back(Measure(LoadScenario(f.string()), objective, replay, figures_dir));
     }
     out << Table("Shipped scenarios", rows, replay);
   }

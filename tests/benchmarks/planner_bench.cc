@@ -28,10 +28,7 @@ void BM_PlanJacobianEvaluation(benchmark::State& state) {
   const PathProblem problem(in, s.start, s.goal);
   PathWorkspace ws = problem.CreateWorkspace();
   const Plan plan = PlanScenario(s);
-  Eigen::VectorXd lambda(in.num_parameters());
-  for (int i = 0; i < in.num_inputs(); ++i) {
-    lambda.segment(i * in.basis().size(), in.basis().size()) = plan.coefficients.row(i).transpose();
-  }
+  const Eigen::VectorXd lambda = StackedCoefficients(plan.coefficients);
   Eigen::VectorXd r(problem.num_residuals());
   Eigen::MatrixXd G(problem.num_residuals(), problem.num_parameters());
   for (auto _ : state) {

@@ -38,10 +38,7 @@ SolveOutcome SolveProblem(const Scenario& scenario) {
   out.cpu_ms = CpuMs() - cpu0;
 
   const TractorTrailerModel model(scenario.vehicle);
-  const Eigen::MatrixXd& c = out.plan.coefficients;
-  Eigen::VectorXd lambda(c.size());
-  for (int i = 0; i < c.rows(); ++i) lambda.segment(i * c.cols(), c.cols()) = c.row(i).transpose();
-  out.dense = DenseCheck(scenario, model, lambda);
+  out.dense = DenseCheck(scenario, model, StackedCoefficients(out.plan.coefficients));
 
   const bool converged = out.plan.summary.status == SolverStatus::kConverged;
   if (!converged) {

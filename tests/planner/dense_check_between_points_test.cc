@@ -55,9 +55,7 @@ TEST(DenseCheckBetweenPoints, SteeringPeakBetweenPathPointsEndsStalled) {
 
   // the goal is where the planner's own integration of the guess ends
   s.goal = Eigen::VectorXd::Zero(4);
-  Eigen::VectorXd lambda(guess.size());
-  for (int i = 0; i < guess.rows(); ++i)
-    lambda.segment(i * guess.cols(), guess.cols()) = guess.row(i).transpose();
+  Eigen::VectorXd lambda = StackedCoefficients(guess);
   {
     const PathRefiner probe(s);
     PathData d = probe.integrator().CreateData(/*sensitivity=*/false);

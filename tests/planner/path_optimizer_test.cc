@@ -144,9 +144,7 @@ void ExpectOptimizedAndFeasible(const Scenario& s, std::vector<OptimizeTrial>* t
     return PlanScenario(plain);
   }();
   ASSERT_EQ(feasible.summary.status, SolverStatus::kConverged) << feasible.summary.message;
-  const int m = refiner.model().num_inputs(), M = refiner.integrator().basis().size();
-  Eigen::VectorXd lambda(m * M);
-  for (int i = 0; i < m; ++i) lambda.segment(i * M, M) = feasible.coefficients.row(i).transpose();
+  Eigen::VectorXd lambda = StackedCoefficients(feasible.coefficients);
 
   ObjectiveSettings w;
   w.length = 1;
@@ -340,10 +338,8 @@ TEST(PathOptimizerTest, OtherStartsCompeteAndTheCheapestWins) {
   EXPECT_LT(o.after.length, one.optimization.after.length);
   // the winner is feasible, within the tolerance at the goal
   EXPECT_LE(plan.summary.end_point_error, s.planner.tolerance);
-  const int m = plan.coefficients.rows(), M = plan.coefficients.cols();
-  Eigen::VectorXd lambda(m * M);
-  for (int i = 0; i < m; ++i) lambda.segment(i * M, M) = plan.coefficients.row(i).transpose();
-  const DenseCheckResult d = DenseCheck(s, TractorTrailerModel(s.vehicle), lambda);
+  const DenseCheckResult d =
+      DenseCheck(s, TractorTrailerModel(s.vehicle), StackedCoefficients(plan.coefficients));
   EXPECT_TRUE(d.CollisionFree()) << d.worst;
   EXPECT_LE(d.max_limit_excursion, s.planner.tolerance);
 }

@@ -67,11 +67,8 @@ Scenario Mirrored(Scenario s) {
 
 void ExpectSolved(const Scenario& s, const Plan& p) {
   ASSERT_EQ(p.summary.status, SolverStatus::kConverged) << s.name << ": " << p.summary.message;
-  Eigen::VectorXd lambda(p.coefficients.size());
-  for (int i = 0; i < p.coefficients.rows(); ++i)
-    lambda.segment(i * p.coefficients.cols(), p.coefficients.cols()) =
-        p.coefficients.row(i).transpose();
-  const DenseCheckResult d = DenseCheck(s, TractorTrailerModel(s.vehicle), lambda, 10);
+  const DenseCheckResult d =
+      DenseCheck(s, TractorTrailerModel(s.vehicle), StackedCoefficients(p.coefficients), 10);
   EXPECT_EQ(d.max_penetration, 0) << s.name << ": " << d.worst;
 }
 

@@ -55,11 +55,8 @@ TEST(DockingScenario, SteerableTrailerGuessSpeedPerturbedTenPercentConverges) {
     const Plan plan = PlanScenario(s);
     EXPECT_EQ(plan.summary.status, SolverStatus::kConverged)
         << "speed x" << factor << ": " << plan.summary.message;
-    Eigen::VectorXd lambda(plan.coefficients.size());
-    for (int i = 0; i < plan.coefficients.rows(); ++i)
-      lambda.segment(i * plan.coefficients.cols(), plan.coefficients.cols()) =
-          plan.coefficients.row(i).transpose();
-    const DenseCheckResult d = DenseCheck(s, TractorTrailerModel(s.vehicle), lambda, 10);
+    const DenseCheckResult d =
+        DenseCheck(s, TractorTrailerModel(s.vehicle), StackedCoefficients(plan.coefficients), 10);
     EXPECT_EQ(d.max_penetration, 0) << "speed x" << factor << ": " << d.worst;
   }
 }

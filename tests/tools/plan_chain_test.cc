@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pathwarp/planner/dense_check.h"
+#include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/solver.h"
 #include "pathwarp/planner/vehicle_model.h"
 #include "pathwarp/tools/input_error.h"
@@ -154,10 +155,8 @@ void ExpectPaperChainConverges(const std::string& limits, const std::string& col
   ASSERT_FALSE(plan.attempts.empty());
   EXPECT_EQ(plan.attempts[0].seed, "from:" + limits);  // the limits result was tried first
   std::printf("  first attempt: %s\n", plan.attempts[0].message.c_str());
-  const Eigen::MatrixXd& c = plan.coefficients;
-  Eigen::VectorXd lambda(c.size());
-  for (int i = 0; i < c.rows(); ++i) lambda.segment(i * c.cols(), c.cols()) = c.row(i).transpose();
-  const DenseCheckResult d = DenseCheck(scenario, TractorTrailerModel(scenario.vehicle), lambda);
+  const DenseCheckResult d = DenseCheck(scenario, TractorTrailerModel(scenario.vehicle),
+                                        StackedCoefficients(plan.coefficients));
   EXPECT_TRUE(d.CollisionFree()) << d.worst << " / bound " << d.min_clearance_bound;
   EXPECT_LE(d.max_limit_excursion, scenario.planner.tolerance);
 }

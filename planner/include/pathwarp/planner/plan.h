@@ -101,6 +101,16 @@ struct Plan {
   Eigen::MatrixXd feasible_states;
 };
 
+// The solver's parameter vector lambda of Fourier coefficients m x (2K+1)
+// (as Plan::coefficients): input-major, input i's coefficients at
+// i (2K+1) .. i (2K+1) + 2K. Allocates the result.
+inline Eigen::VectorXd StackedCoefficients(const Eigen::MatrixXd& coefficients) {
+  Eigen::VectorXd lambda(coefficients.size());
+  for (Eigen::Index i = 0; i < coefficients.rows(); ++i)
+    lambda.segment(i * coefficients.cols(), coefficients.cols()) = coefficients.row(i).transpose();
+  return lambda;
+}
+
 }  // namespace pathwarp
 
 #endif  // PATHWARP_PLANNER_PLAN_H_
