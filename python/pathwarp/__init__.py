@@ -254,17 +254,22 @@ def validate(plan, samples=None, seed=None, jobs=1, output=None, shard=None, sce
     return Validation(_json.loads(text))
 
 
-def batch(paths, jobs=0, output=None, baseline=None, report=True):
+def batch(paths, jobs=0, output=None, baseline=None, report=True, optimize=False):
     """Plans and replays every scenario file in `paths` (files or folders of *.yaml) on
     `jobs` threads (0: all cores), as `pathwarp batch`. With `output`, writes
     summary.json, summary.csv and (report=True) a folder per scenario and report.html
     there. Returns summary.json's object as a dict: {"passed", "scenarios": [row, ...]},
-    plus "regressions" (one line each) when a `baseline` file is given."""
+    plus "regressions" (one line each) when a `baseline` file is given.
+    optimize=True optimizes every plan as `pathwarp batch --optimize` does; each row whose
+    plan ran the optimization has "cost": {"before", "after"}."""
     if isinstance(paths, (str, _os.PathLike)):
         paths = [paths]
+    if not isinstance(optimize, bool):
+        raise TypeError(f"batch(): optimize: expected True or False, got {optimize!r}")
     summary, regressions = _core.batch([str(p) for p in paths], int(jobs),
                                        "" if output is None else str(output),
-                                       "" if baseline is None else str(baseline), bool(report))
+                                       "" if baseline is None else str(baseline), bool(report),
+                                       optimize)
     result = _json.loads(summary)
     if baseline is not None:
         result["regressions"] = regressions

@@ -238,7 +238,7 @@ py::list History(const Plan& p) {
 std::pair<std::string, std::vector<std::string>> BatchToJson(const std::vector<std::string>& paths,
                                                              int jobs, const std::string& output,
                                                              const std::string& baseline_path,
-                                                             bool report) {
+                                                             bool report, bool optimize) {
   if (jobs < 0) throw std::invalid_argument("jobs: expected 0 or more");
   const std::vector<std::string> files = CollectScenarioFiles(paths);
   Baseline baseline;
@@ -253,6 +253,7 @@ std::pair<std::string, std::vector<std::string>> BatchToJson(const std::vector<s
     BatchOptions options;
     options.jobs = jobs;
     if (report) options.output_dir = output;
+    if (optimize) options.adjust = [](Scenario* s) { EnableObjective(&s->planner.objective); };
     rows = RunBatch(files, options);
     summary = BatchSummaryJson(rows);
     if (have_baseline) {
@@ -397,7 +398,7 @@ void BindFunctions(py::module_& m) {
       py::arg("plan_path"));
 
   m.def("batch", &BatchToJson, py::arg("paths"), py::arg("jobs"), py::arg("output"),
-        py::arg("baseline"), py::arg("report"));
+        py::arg("baseline"), py::arg("report"), py::arg("optimize") = false);
 
   m.def("validate", &ValidateToJson, py::arg("plan"), py::arg("scenario"), py::arg("plan_path"),
         py::arg("samples"), py::arg("seed"), py::arg("jobs"), py::arg("shard"), py::arg("output"),

@@ -74,6 +74,20 @@ def test_render_writes_a_video_and_stills(tmp_path, car_plan):
     assert not (tmp_path / "x.mp4").exists()
 
 
+def test_batch_optimize_runs_the_optimization_on_every_plan(tmp_path):
+    plain = pathwarp.batch([CAR], jobs=1)
+    assert "cost" not in plain["scenarios"][0]
+    result = pathwarp.batch([CAR], jobs=1, optimize=True)
+    cost = result["scenarios"][0]["cost"]
+    # as pathwarp plan --optimize: the default weights, whose sum is the cost at the start
+    # (up to the floors of terms that are near zero there)
+    assert 1.0 < cost["before"] <= 1.75
+    assert cost["after"] <= cost["before"]
+    assert result["scenarios"][0]["verdict"] == "feasible"
+    with pytest.raises(TypeError, match="optimize: expected True or False"):
+        pathwarp.batch([CAR], optimize="yes")
+
+
 def test_batch_and_report(tmp_path):
     out = tmp_path / "batch"
     result = pathwarp.batch([CAR], jobs=1, output=str(out))

@@ -12,6 +12,7 @@
 
 #include "pathwarp/tools/input_error.h"
 #include "pathwarp/tools/plan_chain.h"
+#include "pathwarp/tools/plan_io.h"
 #include "tools/car_scenario.h"
 #include "tools/temp_dir.h"
 
@@ -103,6 +104,61 @@ TEST(RunBatchTest, RowsInFileOrderWithErrorsAndChains) {
   for (int i : {3, 4}) {
     EXPECT_EQ(rows[i].status, "error");
     EXPECT_NE(rows[i].error.find("cycle of initial guesses"), std::string::npos) << rows[i].error;
+  }
+}
+
+// BatchOptions::adjust (batch --optimize): every scenario runs the
+// optimization stage, and a scenario whose `from` is in the batch starts from
+// that scenario's optimized plan
+TEST(RunBatchTest, AdjustmentReachesEveryScenarioAndChainsStartFromItsPlans) {
+  TempDir dir;
+  // forward, then back: a plan with a cusp that the descent shortens
+  const std::string a = dir.Write("a.yaml", Car("[{until: 0.5, speed: 30, steering_rate: 0.5}, "
+                                                "{until: 1.0, speed: -10, steering_rate: -0.5}]"));
+  const std::string b = dir.Write("b.yaml", Car("{from: a}"));
+  BatchOptions options;
+  options.jobs = 2;
+  options.output_dir = (dir.path() / "out").string();
+  int adjusted = 0;
+  std::mutex mutex;
+  options.adjust = [&](Scenario* s) {
+    std::lock_guard<std::mutex> lock(mutex);
+    ++adjusted;
+    s->planner.objective.length = 1;
+    s->planner.objective.restarts = 0;
+    s->planner.objective.time_budget = 600;  // no clock: the descent stops on its own criteria
+  };
+  const std::vector<BatchRow> rows = RunBatch({a, b}, options);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_GE(adjusted, 2);
+  for (const BatchRow& r : rows) {
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    EXPECT_TRUE(r.optimized) << r.scenario;
+    EXPECT_DOUBLE_EQ(r.cost_before, 1.0) << r.scenario;  // the length weight: 1 at the start
+    EXPECT_LT(r.cost_after, r.cost_before) << r.scenario;
+  }
+  const Plan plan_a = ReadPlanJson((dir.path() / "out" / "a" / "plan.json").string());
+  const Plan plan_b = ReadPlanJson((dir.path() / "out" / "b" / "plan.json").string());
+  // a's optimization moved its plan; b's feasibility-only plan is a's optimized one (the
+  // same start and goal: the refinement keeps it), not a's feasibility-only one
+  EXPECT_GT((plan_a.coefficients - plan_a.feasible_coefficients).norm(), 1e-3);
+  EXPECT_LT((plan_b.feasible_coefficients - plan_a.coefficients).norm(), 1e-6);
+  // the summary records the stage's cost, as plan.json does
+  const nlohmann::json summary = nlohmann::json::parse(BatchSummaryJson(rows));
+  EXPECT_DOUBLE_EQ(summary["scenarios"][0]["cost"]["before"].get<double>(), 1.0);
+
+  // without the adjustment neither runs the stage, and the summary has no cost
+  const std::vector<BatchRow> plain = RunBatch({a, b}, {});
+  for (const BatchRow& r : plain) EXPECT_FALSE(r.optimized) << r.scenario;
+  EXPECT_FALSE(nlohmann::json::parse(BatchSummaryJson(plain))["scenarios"][0].contains("cost"));
+
+  // an adjustment that leaves a scenario invalid is each row's error, naming the file
+  options.adjust = [](Scenario* s) { s->planner.objective.length = -1; };
+  const std::vector<BatchRow> bad = RunBatch({a, b}, options);
+  for (size_t i = 0; i < bad.size(); ++i) {
+    EXPECT_EQ(bad[i].status, "error");
+    EXPECT_NE(bad[i].error.find(i == 0 ? a : b), std::string::npos) << bad[i].error;
+    EXPECT_NE(bad[i].error.find("planner.objective"), std::string::npos) << bad[i].error;
   }
 }
 

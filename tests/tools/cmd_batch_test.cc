@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -63,6 +64,33 @@ TEST(CmdBatch, UpdateBaselineNeedsABaselineFile) {
   const Result r = RunBatchCli(car + " --update-baseline", tmp);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("--update-baseline needs --baseline FILE"), std::string::npos) << r.err;
+}
+
+// --optimize runs the optimization stage on every scenario, with the default
+// weights, as plan --optimize does
+TEST(CmdBatch, OptimizeRunsTheStageOnEveryScenario) {
+  TempDir tmp;
+  tmp.Write("s/car.yaml", kCar);
+  tmp.Write("s/car2.yaml", kCar);
+  const std::string folder = (tmp.path() / "s").string();
+  const std::string out = (tmp.path() / "out").string();
+  Result r = RunBatchCli(folder + " -j 2 --no-report -o " + out, tmp);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(Read(std::filesystem::path(out) / "summary.json").find("\"cost\""), std::string::npos);
+  r = RunBatchCli(folder + " -j 2 --no-report --optimize -o " + out, tmp);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const nlohmann::json json =
+      nlohmann::json::parse(Read(std::filesystem::path(out) / "summary.json"));
+  ASSERT_EQ(json["scenarios"].size(), 2u);
+  for (const nlohmann::json& row : json["scenarios"]) {
+    ASSERT_TRUE(row.contains("cost")) << row.dump();
+    // the default weights sum to 1.75; a term whose value on the
+    // feasibility-only plan is below its floor starts below its weight
+    const double before = row["cost"]["before"].get<double>();
+    EXPECT_GT(before, 1.0) << row.dump();
+    EXPECT_LE(before, 1.75) << row.dump();
+    EXPECT_LE(row["cost"]["after"].get<double>(), before) << row.dump();
+  }
 }
 
 TEST(CmdBatch, ABadFileIsARowAndTheBaselineNamesItsRegression) {

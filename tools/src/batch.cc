@@ -54,8 +54,9 @@ struct Task {
 };
 
 Plan PlanTask(const std::string& file, const Task& task, const Task* source,
-              const std::string& source_file) {
-  if (source == nullptr || !source->have_plan) return PlanScenarioFile(file);
+              const std::string& source_file, const BatchOptions& options) {
+  if (source == nullptr || !source->have_plan)
+    return PlanScenarioFile(file, nullptr, options.adjust);
   // the `from` scenario was planned in this batch: start from its plan
   const Eigen::MatrixXd guess = GuessFromPlan(
       source->plan, task.scenario, "the plan of " + source_file, "planner.initial_guess.from");
@@ -80,6 +81,9 @@ void FillPlanFigures(const Plan& plan, BatchRow* row) {
   row->solve_time_ms = s.solve_time_ms;
   row->end_point_error = s.end_point_error;
   row->max_violation = s.max_violation;
+  row->optimized = plan.optimization.ran;
+  row->cost_before = plan.optimization.before.cost;
+  row->cost_after = plan.optimization.after.cost;
 }
 
 // writes a scenario's output files; a failure becomes the row's error
@@ -101,7 +105,7 @@ void RunTask(const std::vector<std::string>& files, std::vector<Task>& tasks, in
   Task& task = tasks[i];
   try {
     const Task* source = task.depends_on >= 0 ? &tasks[task.depends_on] : nullptr;
-    Plan plan = PlanTask(files[i], task, source, source ? files[task.depends_on] : "");
+    Plan plan = PlanTask(files[i], task, source, source ? files[task.depends_on] : "", options);
     FillPlanFigures(plan, row);
     const std::string out =
         options.output_dir.empty() ? "" : (fs::path(options.output_dir) / row->scenario).string();
@@ -141,14 +145,20 @@ void RunTask(const std::vector<std::string>& files, std::vector<Task>& tasks, in
 }
 
 // loads every file first: bad files become rows with an error
-void LoadTasks(const std::vector<std::string>& files, std::vector<Task>* tasks,
-               std::vector<BatchRow>* rows) {
+void LoadTasks(const std::vector<std::string>& files, const BatchOptions& options,
+               std::vector<Task>* tasks, std::vector<BatchRow>* rows) {
   for (size_t i = 0; i < files.size(); ++i) {
     BatchRow& row = (*rows)[i];
     row.file = files[i];
     row.scenario = fs::path(files[i]).stem().string();
     try {
-      (*tasks)[i].scenario = LoadScenario(files[i]);
+      Scenario& scenario = (*tasks)[i].scenario;
+      scenario = LoadScenario(files[i]);
+      if (options.adjust) {
+        options.adjust(&scenario);
+        if (std::string e = ValidateScenario(scenario); !e.empty())
+          throw InputError(files[i], "", e);
+      }
       (*tasks)[i].loaded = true;
       row.scenario = (*tasks)[i].scenario.name;
     } catch (const std::exception& e) {
@@ -292,7 +302,7 @@ std::vector<BatchRow> RunBatch(const std::vector<std::string>& files, const Batc
   const int n = static_cast<int>(files.size());
   std::vector<BatchRow> rows(n);
   std::vector<Task> tasks(n);
-  LoadTasks(files, &tasks, &rows);
+  LoadTasks(files, options, &tasks, &rows);
   LinkTasks(files, &tasks);
   RunTasks(files, options, &tasks, &rows);
   return rows;

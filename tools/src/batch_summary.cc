@@ -33,6 +33,9 @@ std::string BatchSummaryJson(const std::vector<BatchRow>& rows) {
     s["solve_time_ms"] = r.planned ? JsonNumber(r.solve_time_ms) : Json(nullptr);
     s["end_point_error"] = r.planned ? JsonNumber(r.end_point_error) : Json(nullptr);
     s["max_violation"] = r.planned ? JsonNumber(r.max_violation) : Json(nullptr);
+    // as plan.json's: only when planner.objective's stage ran
+    if (r.optimized)
+      s["cost"] = {{"before", JsonNumber(r.cost_before)}, {"after", JsonNumber(r.cost_after)}};
     s["replayed"] = r.replayed;
     s["tracking_error_m"] = r.replayed ? JsonNumber(r.tracking_error_m) : Json(nullptr);
     s["final_error_m"] = r.replayed ? JsonNumber(r.final_error_m) : Json(nullptr);

@@ -1,5 +1,5 @@
 // pathwarp batch PATH... [-j N] [-o DIR] [--baseline FILE] [--update-baseline] [--shard I/N]
-//                [--no-report]
+//                [--no-report] [--optimize]
 #include <unistd.h>
 
 #include <cstdio>
@@ -30,8 +30,9 @@ struct BatchCliOptions {
   std::string output_dir = "out/batch";
   std::string baseline;
   bool update_baseline = false;
-  std::string shard;   // "I/N": only that block of the scenario files
-  bool report = true;  // per-scenario folders and DIR/report.html
+  std::string shard;      // "I/N": only that block of the scenario files
+  bool report = true;     // per-scenario folders and DIR/report.html
+  bool optimize = false;  // planner.objective on, as pathwarp plan --optimize
 };
 
 // progress on stderr: a bar redrawn in place on a terminal, else one line per scenario
@@ -93,6 +94,7 @@ std::vector<BatchRow> RunWithProgress(const BatchCliOptions& options,
   BatchOptions batch;
   batch.jobs = options.jobs;
   if (options.report) batch.output_dir = options.output_dir;
+  if (options.optimize) batch.adjust = OptimizeAdjustment();
 #ifdef PATHWARP_HAVE_SIM
   const ScopedMujocoWarningHandler warnings(MujocoWarningToStderr);  // restored on return
 #endif
@@ -202,6 +204,9 @@ Command AddBatchCommand(CLI::App& app) {
   sub->add_option("--shard", options->shard,
                   "Run only block I of N of the scenario files (1-based); combine the folders "
                   "with pathwarp merge");
+  sub->add_flag("--optimize", options->optimize,
+                "Run the optimization stage on every scenario, as pathwarp plan --optimize "
+                "(a scenario's planner.objective weights, else the defaults)");
   sub->add_flag("!--no-report", options->report,
                 "Skip the per-scenario folders (plan, figures, report.json, series.csv, replay "
                 "still) and DIR/report.html");

@@ -31,7 +31,7 @@ struct PlanOptions {
 int RunPlan(const PlanOptions& options) {
   Scenario scenario;
   std::function<void(Scenario*)> adjust;
-  if (options.optimize) adjust = [](Scenario* s) { EnableObjective(&s->planner.objective); };
+  if (options.optimize) adjust = OptimizeAdjustment();
   const Plan plan = PlanScenarioFile(options.scenario, &scenario, adjust);
 
   // write the files

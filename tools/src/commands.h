@@ -8,6 +8,8 @@
 #include <iostream>
 #include <string>
 
+#include "pathwarp/planner/scenario.h"
+
 namespace pathwarp::cli {
 
 // Exit codes (INTERFACES.md section 2).
@@ -21,6 +23,12 @@ inline constexpr int kExitInternal = 3;    // anything else
 inline int WithoutSim(const char* command) {
   std::cerr << "pathwarp " << command << ": built without MuJoCo (PATHWARP_BUILD_SIM=OFF)\n";
   return kExitInternal;
+}
+
+// --optimize of plan and batch: planner.objective on, with the scenario's own
+// weights when it has any, else DefaultObjectiveWeights() (EnableObjective)
+inline std::function<void(Scenario*)> OptimizeAdjustment() {
+  return [](Scenario* s) { EnableObjective(&s->planner.objective); };
 }
 
 // The check of a seed option (validate --seed, replay --sample): an integer

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/scenario.h"
 #include "pathwarp/tools/baseline.h"
 #include "pathwarp/tools/batch_row.h"
 #include "pathwarp/tools/batch_summary.h"
@@ -32,6 +33,13 @@ struct BatchOptions {
   // report.json, series.csv, replay still) go to output_dir/<scenario name>/;
   // a file that cannot be written becomes the row's error
   std::string output_dir;
+  // when set, changes every scenario of the batch after it is loaded and
+  // before it is planned (a scenario it leaves invalid is that row's error),
+  // as PlanScenarioFile's `adjust` (plan_chain.h): `pathwarp batch
+  // --optimize`. A scenario whose {from: X} is in the batch starts from X's
+  // plan as made here (adjusted too); a `from` scenario outside the batch is
+  // planned as its file says.
+  std::function<void(Scenario*)> adjust;
   // called after each scenario finished (`done` of `total`), from one thread
   // at a time (any worker)
   std::function<void(const BatchRow& row, int done, int total)> on_done;

@@ -28,6 +28,9 @@ struct BatchRow {
   double solve_time_ms = 0;
   double end_point_error = 0;
   double max_violation = 0;
+  // planner.objective's stage ran (plan.json's cost): its cost before and after
+  bool optimized = false;
+  double cost_before = 0, cost_after = 0;
 
   // replay (SI)
   bool replayed = false;
