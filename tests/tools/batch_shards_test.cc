@@ -35,6 +35,11 @@ std::vector<BatchRow> Rows(int n) {
     r.collisions = i == 2 ? 0 : i % 2;
     r.feasible = i % 2 == 0;
     r.verdict = r.replayed ? (r.feasible ? "feasible" : "infeasible: collision") : "";
+    if (i % 3 == 1) {  // planner.objective's stage ran (batch --optimize)
+      r.optimized = true;
+      r.cost_before = 1.75;
+      r.cost_after = 1.25 + 0.01 * i;
+    }
     if (i == 4) {
       r = BatchRow{};
       r.file = "s/bad.yaml";
@@ -99,6 +104,19 @@ TEST(BatchShards, BadFilesNameTheKey) {
   EXPECT_NE(error_of(R"({"format": "x"})").find("format"), std::string::npos);
   EXPECT_NE(error_of(R"({"format": "pathwarp-batch/1", "scenarios": [{"file": 3}]})")
                 .find("scenarios[0].file"),
+            std::string::npos);
+  const std::string row =
+      R"({"file": "a.yaml", "scenario": "a", "error": null, "status": "converged",
+          "iterations": 1, "solve_time_ms": 1, "end_point_error": 0, "max_violation": 0,
+          "replayed": false, "tracking_error_m": null, "final_error_m": null, "slip_mps": null,
+          "collisions": null, "feasible": false, "verdict": "", "passed": false, )";
+  EXPECT_EQ(error_of(R"({"format": "pathwarp-batch/1", "scenarios": [)" + row + R"("cost": 3}]})"),
+            tmp.path().string() +
+                "/summary.json: scenarios[0].cost: expected an object "
+                "{before, after}");
+  EXPECT_NE(error_of(R"({"format": "pathwarp-batch/1", "scenarios": [)" + row +
+                     R"("cost": {"before": 1}}]})")
+                .find("scenarios[0].cost.after: missing"),
             std::string::npos);
 }
 

@@ -205,8 +205,17 @@ TEST(SummaryTest, JsonCsvAndTable) {
   const std::string csv = BatchSummaryCsv(rows);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "file,scenario,status,iterations,solve_time_ms,end_point_error,max_violation,"
-            "tracking_error_m,final_error_m,slip_mps,collisions,feasible,verdict,passed,error");
+            "tracking_error_m,final_error_m,slip_mps,collisions,feasible,verdict,passed,error,"
+            "cost_before,cost_after");
   EXPECT_NE(csv.find("\"x, \"\"y\"\".yaml\",x,error,"), std::string::npos) << csv;
+  // the optimization stage's cost: the last two columns, empty when it did not run
+  EXPECT_NE(csv.find(",x.yaml: units: expected inch or m,,\n"), std::string::npos) << csv;
+  BatchRow optimized = Row("o");
+  optimized.optimized = true;
+  optimized.cost_before = 1.75;
+  optimized.cost_after = 1.25;
+  const std::string optimized_csv = BatchSummaryCsv({optimized});
+  EXPECT_EQ(optimized_csv.substr(optimized_csv.size() - 11), ",1.75,1.25\n") << optimized_csv;
 
   const std::string table = BatchSummaryTable(rows);
   EXPECT_NE(table.find("error: " + failed.error), std::string::npos) << table;

@@ -112,6 +112,12 @@ BatchSummary ReadBatchSummaryJson(const std::string& path) {
     row.collisions = r.Int(e, "collisions", w);
     row.feasible = r.Bool(e, "feasible", w);
     row.verdict = r.String(e, "verdict", w);
+    if (e.contains("cost")) {  // only when planner.objective's stage ran
+      if (!e["cost"].is_object()) r.Fail(w + "cost", "expected an object {before, after}");
+      row.optimized = true;
+      row.cost_before = r.Double(e["cost"], "before", w + "cost.");
+      row.cost_after = r.Double(e["cost"], "after", w + "cost.");
+    }
     s.rows.push_back(row);
   }
   return s;

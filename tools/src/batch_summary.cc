@@ -61,7 +61,8 @@ std::string BatchSummaryCsv(const std::vector<BatchRow>& rows) {
   auto number = [](bool set, double v) { return set ? FormatNumber(v, "%.17g") : std::string(); };
   std::ostringstream out;
   out << "file,scenario,status,iterations,solve_time_ms,end_point_error,max_violation,"
-         "tracking_error_m,final_error_m,slip_mps,collisions,feasible,verdict,passed,error\n";
+         "tracking_error_m,final_error_m,slip_mps,collisions,feasible,verdict,passed,error,"
+         "cost_before,cost_after\n";
   for (const BatchRow& r : rows) {
     out << field(r.file) << ',' << field(r.scenario) << ',' << field(r.status) << ','
         << (r.planned ? std::to_string(r.iterations) : "") << ','
@@ -70,7 +71,8 @@ std::string BatchSummaryCsv(const std::vector<BatchRow>& rows) {
         << ',' << number(r.replayed, r.final_error_m) << ',' << number(r.replayed, r.slip_mps)
         << ',' << (r.replayed ? std::to_string(r.collisions) : "") << ','
         << (r.feasible ? "true" : "false") << ',' << field(r.verdict) << ','
-        << (r.Passed() ? "true" : "false") << ',' << field(r.error) << '\n';
+        << (r.Passed() ? "true" : "false") << ',' << field(r.error) << ','
+        << number(r.optimized, r.cost_before) << ',' << number(r.optimized, r.cost_after) << '\n';
   }
   return out.str();
 }
