@@ -114,6 +114,42 @@ TEST(HtmlReportTest, OneEscapedRowPerScenarioColouredByOutcome) {
   EXPECT_EQ(html.find("<script"), std::string::npos);
 }
 
+// the optimization stage's cost (batch --optimize): read back, and a column
+// only when some plan ran it
+TEST(HtmlReportTest, ShowsTheOptimizedCostWhenAPlanRanTheStage) {
+  TempDir tmp;
+  std::vector<BatchRow> rows = Rows();
+  tmp.Write("summary.json", BatchSummaryJson(rows));
+  EXPECT_EQ(BatchReportHtml(tmp.path().string()).find("optimized cost"), std::string::npos);
+  rows[0].optimized = true;
+  rows[0].cost_before = 1.75;
+  rows[0].cost_after = 1.25;
+  const std::string path = tmp.Write("summary.json", BatchSummaryJson(rows));
+  const std::vector<BatchRow> back = ReadBatchSummary(path);
+  ASSERT_EQ(back.size(), rows.size());
+  EXPECT_TRUE(back[0].optimized);
+  EXPECT_DOUBLE_EQ(back[0].cost_before, 1.75);
+  EXPECT_DOUBLE_EQ(back[0].cost_after, 1.25);
+  EXPECT_FALSE(back[1].optimized);
+  const std::string html = BatchReportHtml(tmp.path().string());
+  EXPECT_EQ(Count(html, "<th>optimized cost</th>"), 1);
+  EXPECT_EQ(Count(html, "<td>1.75 &rarr; 1.25</td>"), 1);
+  const std::string bad =
+      tmp.Write("summary.json",
+                std::string(R"({"format": "pathwarp-batch/1", "scenarios": [)") +
+                    R"({"file": "x.yaml", "scenario": "x", "error": null, "status": "e",)" +
+                    R"( "iterations": null, "solve_time_ms": null, "end_point_error": null,)" +
+                    R"( "max_violation": null, "replayed": false, "tracking_error_m": null,)" +
+                    R"( "final_error_m": null, "slip_mps": null, "collisions": null,)" +
+                    R"( "feasible": false, "verdict": "", "cost": [1, 2]}]})");
+  try {
+    ReadBatchSummary(bad);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "scenarios[0].cost");
+  }
+}
+
 TEST(HtmlReportTest, EmbedsFiguresPlotsSeriesAndLinksVideos) {
   TempDir tmp;
   tmp.Write("summary.json", BatchSummaryJson({Rows()[0]}));

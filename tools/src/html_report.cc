@@ -577,7 +577,7 @@ std::string TotalsHtml(const std::vector<BatchRow>& rows, const Baseline* baseli
 
 // one row of the summary table, coloured by its verdict
 std::string SummaryRowHtml(const BatchRow& row, const Baseline* baseline,
-                           const BaselineComparison& comparison) {
+                           const BaselineComparison& comparison, bool cost_column) {
   std::vector<const Regression*> regressions;
   for (const Regression& r : comparison.regressions) {
     if (r.scenario == row.scenario) regressions.push_back(&r);
@@ -596,6 +596,12 @@ std::string SummaryRowHtml(const BatchRow& row, const Baseline* baseline,
   html += "<td>" + (row.replayed ? Format(1e3 * row.final_error_m) : "&ndash;") + "</td>";
   html += "<td>" + (row.replayed ? Format(1e3 * row.slip_mps) : "&ndash;") + "</td>";
   html += "<td>" + (row.replayed ? std::to_string(row.collisions) : "&ndash;") + "</td>";
+  if (cost_column) {
+    html += "<td>" +
+            (row.optimized ? Format(row.cost_before) + " &rarr; " + Format(row.cost_after)
+                           : std::string("&ndash;")) +
+            "</td>";
+  }
   html += BaselineCell(row, baseline, regressions);
   return html + "</tr>\n";
 }
@@ -607,9 +613,13 @@ std::string SummaryTableHtml(const std::vector<BatchRow>& rows, const Baseline* 
       "<table id=\"summary\"><thead><tr><th>scenario</th><th>verdict</th><th>planner</th>"
       "<th>iterations</th><th>solve time (ms)</th><th>tracking error (mm)</th>"
       "<th>final error (mm)</th><th>slip (mm/s)</th><th>collisions</th>";
+  // the optimization stage's cost (planner.objective, batch --optimize), when any plan ran it
+  const bool cost_column =
+      std::any_of(rows.begin(), rows.end(), [](const BatchRow& r) { return r.optimized; });
+  if (cost_column) html += "<th>optimized cost</th>";
   if (baseline) html += "<th>against the baseline</th>";
   html += "</tr></thead><tbody>\n";
-  for (const BatchRow& row : rows) html += SummaryRowHtml(row, baseline, comparison);
+  for (const BatchRow& row : rows) html += SummaryRowHtml(row, baseline, comparison, cost_column);
   html += "</tbody></table>\n";
   if (baseline && !comparison.notes.empty()) {
     html += "<ul class=\"note\">";
@@ -653,6 +663,15 @@ std::vector<BatchRow> ReadBatchSummary(const std::string& path) {
     row.collisions = r.Integer(s, "collisions", key + ".collisions").value_or(0);
     row.feasible = r.Bool(s, "feasible", key + ".feasible");
     row.verdict = r.Text(s, "verdict", key + ".verdict");
+    if (s.contains("cost")) {  // only when planner.objective's stage ran
+      const Json& cost = s["cost"];
+      if (!cost.is_object()) r.Fail(key + ".cost", "expected an object {before, after}");
+      const std::optional<double> before = r.Real(cost, "before", key + ".cost.before");
+      const std::optional<double> after = r.Real(cost, "after", key + ".cost.after");
+      row.optimized = before.has_value() && after.has_value();
+      row.cost_before = before.value_or(NAN);
+      row.cost_after = after.value_or(NAN);
+    }
     rows.push_back(std::move(row));
   }
   return rows;
