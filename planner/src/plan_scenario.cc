@@ -179,8 +179,7 @@ Plan PlanScenario(const Scenario& s, const Eigen::MatrixXd* initial_coefficients
                                   std::to_string(initial_coefficients->rows()) + " x " +
                                   std::to_string(initial_coefficients->cols()));
     }
-    given.resize(m * M);
-    for (int i = 0; i < m; ++i) given.segment(i * M, M) = initial_coefficients->row(i).transpose();
+    given = StackedCoefficients(*initial_coefficients);
   }
 
   // seed, refine, verify

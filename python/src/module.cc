@@ -253,7 +253,7 @@ std::pair<std::string, std::vector<std::string>> BatchToJson(const std::vector<s
     BatchOptions options;
     options.jobs = jobs;
     if (report) options.output_dir = output;
-    if (optimize) options.adjust = [](Scenario* s) { EnableObjective(&s->planner.objective); };
+    if (optimize) options.adjust = OptimizeAdjustment();
     rows = RunBatch(files, options);
     summary = BatchSummaryJson(rows);
     if (have_baseline) {

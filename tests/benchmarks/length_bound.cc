@@ -16,10 +16,29 @@ double WrapAngle(double a) { return std::remainder(a, 2 * M_PI); }
 // past this an angle's tangent bounds nothing useful (and the model is singular at 90 degrees)
 constexpr double kMaxAngle = 1.5;
 
+// the shortest path between two poses with curvature at most kappa (>= 0):
+// the Reeds-Shepp distance, or the straight distance where kappa is (nearly)
+// zero and the radius would be infinite (still a lower bound)
+double ShortestLength(const Pose2& a, const Pose2& b, double kappa) {
+  return kappa > 1e-9 ? ReedsSheppDistance(a, b, 1 / kappa) : std::hypot(b.x - a.x, b.y - a.y);
+}
+
+void CheckEnvelope(const AngleEnvelope& e) {
+  for (const auto& [name, angle] : {std::pair<const char*, double>{"steering", e.steering},
+                                    {"jackknife", e.jackknife},
+                                    {"trailer_steering", e.trailer_steering}}) {
+    if (!(angle >= 0))  // NaN too; INFINITY is allowed
+      throw std::invalid_argument(std::string("AngleEnvelope.") + name +
+                                  ": expected an angle >= 0 or INFINITY, got " +
+                                  std::to_string(angle));
+  }
+}
+
 }  // namespace
 
 std::vector<TrailerSpeedFactors> TrailerSpeeds(const VehicleGeometry& vehicle,
                                                const AngleEnvelope& envelope) {
+  CheckEnvelope(envelope);
   std::vector<TrailerSpeedFactors> out;
   if (!(envelope.steering < kMaxAngle) || vehicle.trailers.empty()) return out;
   const double kappa0 = std::tan(envelope.steering) / vehicle.tractor.wheelbase;
@@ -55,6 +74,7 @@ LengthBound PathLengthBound(const VehicleGeometry& vehicle, const Eigen::VectorX
   if (from.size() != model.num_states() || to.size() != model.num_states() || !from.allFinite() ||
       !to.allFinite())
     throw std::invalid_argument("PathLengthBound: states of the wrong size or not finite");
+  CheckEnvelope(envelope);
   auto pose = [&](const Eigen::VectorXd& x, int body) {
     Eigen::Vector2d p;
     double h = 0;
@@ -74,8 +94,8 @@ LengthBound PathLengthBound(const VehicleGeometry& vehicle, const Eigen::VectorX
   const double kappa0 = envelope.steering < kMaxAngle
                             ? std::tan(envelope.steering) / vehicle.tractor.wheelbase
                             : INFINITY;
-  r.tractor = std::isfinite(kappa0) ? ReedsSheppDistance(a0, b0, 1 / kappa0)
-                                    : std::hypot(b0.x - a0.x, b0.y - a0.y);
+  r.tractor =
+      std::isfinite(kappa0) ? ShortestLength(a0, b0, kappa0) : std::hypot(b0.x - a0.x, b0.y - a0.y);
   r.length = r.tractor;
   r.by = "tractor";
   r.arguments.push_back({"tractor", r.tractor});
@@ -90,7 +110,7 @@ LengthBound PathLengthBound(const VehicleGeometry& vehicle, const Eigen::VectorX
         name + " pose");
     // |P_k'| <= |V_k| for an unsteered trailer, the one kind with a curvature bound
     if (std::isfinite(f[k - 1].curvature))
-      consider(ReedsSheppDistance(a, b, 1 / f[k - 1].curvature) / f[k - 1].hitch, name + " path");
+      consider(ShortestLength(a, b, f[k - 1].curvature) / f[k - 1].hitch, name + " path");
   }
   return r;
 }

@@ -17,10 +17,12 @@
 //   trailer K path  an unsteered trailer behind unsteered bodies has an axle
 //                   path of curvature |tan(psi_k)| / l_k, psi_k the angle of
 //                   its hitch's velocity to its axis, at most the jackknife
-//                   angle plus atan(|d_k| kappa_{k-1}); below 90 degrees the
+//                   angle plus atan(|d_k| kappa_{k-1}); below 1.5 rad the
 //                   trailer's path is at least the Reeds-Shepp distance at
 //                   that radius, and it moves at most |V_k| <= G'_k times the
-//                   tractor's speed.
+//                   tractor's speed. (Angles of 1.5 rad or more bound nothing
+//                   here: the tractor argument is then the straight
+//                   distance, and the trailers' arguments stop.)
 // The speed factors, with V_k the velocity of trailer k's hitch (a distance
 // d_k behind the preceding axle) and s_k = sqrt(|P_k'|^2 + l_k^2 w_k^2):
 //   |V_1| <= sqrt(1 + (d_1 tan(phi) / L)^2) v_0 (P_0' along the tractor's
@@ -65,8 +67,10 @@ struct LengthBound {
 // The speed factors of trailer k (1-based, index k - 1) within an envelope,
 // per unit of the tractor's rear-axle speed v_0 at every state within it:
 // |V_k| <= hitch v_0, s_k <= speed v_0, and the curvature of its axle path at
-// most `curvature` (INFINITY: no bound). Trailers behind a steerable one
-// whose wheel angle is unbounded get no entry (the vector ends there).
+// most `curvature` (INFINITY: no bound). The vector ends before the first
+// steerable trailer when envelope.trailer_steering is 1.5 rad or more, and is
+// empty when envelope.steering is (no factor is finite then). Throws
+// std::invalid_argument for a negative or NaN envelope angle.
 struct TrailerSpeedFactors {
   double hitch = 0, speed = 0, curvature = INFINITY;
 };
@@ -75,7 +79,8 @@ std::vector<TrailerSpeedFactors> TrailerSpeeds(const VehicleGeometry& vehicle,
 
 // The bound between states `from` and `to` (scenario.vehicle's state
 // vectors) for scenario.vehicle within `envelope`. Throws
-// std::invalid_argument for states of the wrong size or non-finite entries.
+// std::invalid_argument for states of the wrong size or non-finite entries,
+// and for a negative or NaN envelope angle.
 LengthBound PathLengthBound(const VehicleGeometry& vehicle, const Eigen::VectorXd& from,
                             const Eigen::VectorXd& to, const AngleEnvelope& envelope);
 

@@ -199,19 +199,29 @@ TEST(PathLengthBound, SpeedFactorsBoundEveryState) {
   }
 }
 
-// driving straight back and forth in a line, every argument is exact or below
+// driving straight ahead with a trailer in line: within the envelope of that
+// path (no steering, no hitch angle) every argument is exact; within a wider
+// one each stays below the length
 TEST(PathLengthBound, IsExactForAStraightPath) {
   const VehicleGeometry v = Vehicle({Trailer(1.0, 5)});
   Eigen::VectorXd start = Eigen::VectorXd::Zero(4 + 1);
   Eigen::MatrixXd c = Eigen::MatrixXd::Zero(2, 3);
   c(0, 0) = 12;  // constant speed, no steering: 12 units straight ahead
   const PathTrace t = TracePath(ScenarioOf(v, start), c, 1001);
-  AngleEnvelope e;
-  e.steering = 0.5;
-  e.jackknife = 0.5;
-  const LengthBound b = PathLengthBound(v, start, t.end, e);
   EXPECT_NEAR(t.length, 12, 1e-9);
-  EXPECT_NEAR(b.length, 12, 1e-9);
+  EXPECT_EQ(t.peaks.steering, 0);
+  EXPECT_EQ(t.peaks.jackknife, 0);
+  const LengthBound exact = PathLengthBound(v, start, t.end, t.peaks);
+  ASSERT_EQ(exact.arguments.size(), 3u);  // tractor, trailer 1 pose, trailer 1 path
+  for (const LengthBound::Argument& a : exact.arguments) EXPECT_NEAR(a.length, 12, 1e-9) << a.name;
+  AngleEnvelope wide;
+  wide.steering = 0.5;
+  wide.jackknife = 0.5;
+  const LengthBound below = PathLengthBound(v, start, t.end, wide);
+  ASSERT_EQ(below.arguments.size(), 3u);
+  EXPECT_NEAR(below.arguments[0].length, 12, 1e-9);  // the tractor's: straight is shortest
+  for (const LengthBound::Argument& a : below.arguments) EXPECT_LE(a.length, 12 + 1e-9) << a.name;
+  EXPECT_LT(below.arguments[1].length, 12);  // the hitch may move faster than the tractor
 }
 
 // a quarter circle of the tractor at the steering limit: the Reeds-Shepp
@@ -233,13 +243,20 @@ TEST(PathLengthBound, IsExactForATurnAtTheSteeringLimit) {
   EXPECT_EQ(b.by, "tractor");
 }
 
-TEST(PathLengthBound, RejectsStatesOfTheWrongSize) {
+TEST(PathLengthBound, RejectsStatesOfTheWrongSizeAndBadEnvelopes) {
   const VehicleGeometry v = Vehicle({Trailer(1.0, 5)});
   EXPECT_THROW(PathLengthBound(v, Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(5), {}),
                std::invalid_argument);
   Eigen::VectorXd nan = Eigen::VectorXd::Zero(5);
   nan[0] = NAN;
   EXPECT_THROW(PathLengthBound(v, Eigen::VectorXd::Zero(5), nan, {}), std::invalid_argument);
+  // an envelope angle below zero (or NaN) would shrink the bound's angles
+  AngleEnvelope negative;
+  negative.jackknife = -0.1;
+  EXPECT_THROW(PathLengthBound(v, Eigen::VectorXd::Zero(5), Eigen::VectorXd::Zero(5), negative),
+               std::invalid_argument);
+  negative.jackknife = NAN;
+  EXPECT_THROW(TrailerSpeeds(v, negative), std::invalid_argument);
 }
 
 }  // namespace

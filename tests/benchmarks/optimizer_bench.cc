@@ -16,13 +16,14 @@
 //              with trailers, each trailer's motion over the speed factors
 //              of its hitches ("by" names the argument; "tractor bound" is
 //              the tractor's alone); obstacles only add constraints. The
-//              envelope: the steering limit (limits.steering; else the
-//              optimizer's envelope, the larger of the physical range and the
-//              feasibility-only plan's peak), limits.jackknife (none without
-//              it), limits.trailer_steering or the trailers' physical range,
-//              each at least both plans' measured peaks, so that the bound
-//              holds for both. "room" is 1 - bound / length before: the most
-//              any such plan could shorten the feasibility-only one
+//              envelope: the optimizer's (path_optimizer.cc, EnvelopeCaps):
+//              each angle's scenario limit, else the larger of the vehicle's
+//              physical range and the feasibility-only plan's peak; each at
+//              least both plans' measured peaks (the limits hold only to
+//              within the tolerance), so that the bound holds for both plans
+//              and for any the descent could reach within that envelope.
+//              "room" is 1 - bound / length before: the most any such plan
+//              could shorten the feasibility-only one
 //   duration   the optimized plan at the scenario's simulation.max_speed,
 //              with one constant scale (peak driven-wheel speed at
 //              max_speed) and with the time-optimal schedule under the same
@@ -132,22 +133,24 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay,
   const PathTrace after = TracePath(s, plan.coefficients);
   row.length_before = before.length;
   row.length_after = after.length;
-  // the envelope: the scenario's limits (the steering's, else the
-  // optimizer's envelope: the larger of the physical range and the
-  // feasibility-only plan's peak; a steerable trailer's wheel angle, else its
-  // physical range) and at least both plans' measured peaks
-  AngleEnvelope e;
-  e.steering = s.limits.steering ? *s.limits.steering
-                                 : std::max(s.vehicle.tractor.max_steering, before.peaks.steering);
-  e.steering = std::max({e.steering, before.peaks.steering, after.peaks.steering});
-  if (s.limits.jackknife)
-    e.jackknife = std::max({*s.limits.jackknife, before.peaks.jackknife, after.peaks.jackknife});
+  // the envelope of the optimizer (EnvelopeCaps in path_optimizer.cc): each
+  // angle's scenario limit, else the larger of the vehicle's physical range
+  // (where it gives one) and the feasibility-only plan's peak; and at least
+  // both plans' measured peaks, which the limits bind only to within the
+  // tolerance
   double trailer_range = 0;
   for (const TrailerGeometry& t : s.vehicle.trailers)
     trailer_range = std::max(trailer_range, t.max_steering);
-  if (s.limits.trailer_steering || trailer_range > 0)
-    e.trailer_steering = std::max({s.limits.trailer_steering.value_or(0.0), trailer_range,
-                                   before.peaks.trailer_steering, after.peaks.trailer_steering});
+  const auto envelope = [](const std::optional<double>& limit, double range, double before_peak,
+                           double after_peak) {
+    return std::max({limit ? *limit : std::max(range, before_peak), before_peak, after_peak});
+  };
+  AngleEnvelope e;
+  e.steering = envelope(s.limits.steering, s.vehicle.tractor.max_steering, before.peaks.steering,
+                        after.peaks.steering);
+  e.jackknife = envelope(s.limits.jackknife, 0, before.peaks.jackknife, after.peaks.jackknife);
+  e.trailer_steering = envelope(s.limits.trailer_steering, trailer_range,
+                                before.peaks.trailer_steering, after.peaks.trailer_steering);
   const LengthBound bound = PathLengthBound(s.vehicle, s.start, s.goal, e);
   row.bound = bound.length;
   row.bound_by = bound.by;

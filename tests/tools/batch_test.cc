@@ -160,6 +160,19 @@ TEST(RunBatchTest, AdjustmentReachesEveryScenarioAndChainsStartFromItsPlans) {
     EXPECT_NE(bad[i].error.find(i == 0 ? a : b), std::string::npos) << bad[i].error;
     EXPECT_NE(bad[i].error.find("planner.objective"), std::string::npos) << bad[i].error;
   }
+
+  // when only the source fails, its dependent does not fall back on the
+  // source's file: its row names the source that failed in this batch
+  options.adjust = [](Scenario* s) {
+    if (s->name == "a") s->planner.objective.length = -1;
+  };
+  const std::vector<BatchRow> source_failed = RunBatch({b, a}, options);
+  EXPECT_NE(source_failed[1].error.find("planner.objective"), std::string::npos)
+      << source_failed[1].error;
+  EXPECT_EQ(source_failed[0].status, "error");
+  EXPECT_EQ(source_failed[0].error,
+            b + ": planner.initial_guess.from: the scenario it starts from, " + a +
+                ", failed in this batch (see its row)");
 }
 
 TEST(RunBatchTest, RejectsInvalidOptions) {

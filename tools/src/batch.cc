@@ -55,8 +55,12 @@ struct Task {
 
 Plan PlanTask(const std::string& file, const Task& task, const Task* source,
               const std::string& source_file, const BatchOptions& options) {
-  if (source == nullptr || !source->have_plan)
-    return PlanScenarioFile(file, nullptr, options.adjust);
+  if (source == nullptr) return PlanScenarioFile(file, nullptr, options.adjust);
+  if (!source->have_plan) {
+    throw InputError(
+        file, "planner.initial_guess.from",
+        "the scenario it starts from, " + source_file + ", failed in this batch (see its row)");
+  }
   // the `from` scenario was planned in this batch: start from its plan
   const Eigen::MatrixXd guess = GuessFromPlan(
       source->plan, task.scenario, "the plan of " + source_file, "planner.initial_guess.from");
@@ -177,13 +181,18 @@ void LinkTasks(const std::vector<std::string>& files, std::vector<Task>* tasks_i
   for (int i = 0; i < n; ++i) {
     if (!tasks[i].loaded || tasks[i].scenario.planner.initial_guess.from_scenario.empty()) continue;
     const auto it = index.find(Identity(InitialGuessScenarioPath(tasks[i].scenario)));
-    if (it != index.end() && tasks[it->second].loaded) tasks[i].depends_on = it->second;
+    if (it != index.end()) tasks[i].depends_on = it->second;  // failed to load: an error later
   }
-  // a cycle of `from` references: leave it to PlanScenarioFile, which names it
+  // a cycle of `from` references: leave it to PlanScenarioFile, which names
+  // it (every task on the cycle found first, then unlinked)
+  std::vector<bool> on_cycle(n, false);
   for (int i = 0; i < n; ++i) {
     int j = tasks[i].depends_on;
     for (int steps = 0; j >= 0 && j != i && steps < n; ++steps) j = tasks[j].depends_on;
-    if (j == i) tasks[i].depends_on = -1;
+    on_cycle[i] = j == i;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (on_cycle[i]) tasks[i].depends_on = -1;
   }
   for (int i = 0; i < n; ++i) {
     if (tasks[i].depends_on >= 0) tasks[tasks[i].depends_on].dependents.push_back(i);
@@ -207,10 +216,12 @@ void RunTasks(const std::vector<std::string>& files, const BatchOptions& options
     ++pending;
     if (tasks[i].depends_on < 0) ready.push_back(i);
   }
-  // rows that failed to load are done at once
+  // rows that failed to load are done at once; their dependents are ready
+  // (to report that their source failed)
   for (int i = 0; i < n; ++i) {
     if (tasks[i].loaded) continue;
     ++done;
+    for (int k : tasks[i].dependents) ready.push_back(k);
     if (options.on_done) options.on_done(rows[i], done, n);
   }
 

@@ -8,7 +8,7 @@
 #include <iostream>
 #include <string>
 
-#include "pathwarp/planner/scenario.h"
+#include "pathwarp/tools/plan_chain.h"
 
 namespace pathwarp::cli {
 
@@ -23,12 +23,6 @@ inline constexpr int kExitInternal = 3;    // anything else
 inline int WithoutSim(const char* command) {
   std::cerr << "pathwarp " << command << ": built without MuJoCo (PATHWARP_BUILD_SIM=OFF)\n";
   return kExitInternal;
-}
-
-// --optimize of plan and batch: planner.objective on, with the scenario's own
-// weights when it has any, else DefaultObjectiveWeights() (EnableObjective)
-inline std::function<void(Scenario*)> OptimizeAdjustment() {
-  return [](Scenario* s) { EnableObjective(&s->planner.objective); };
 }
 
 // The check of a seed option (validate --seed, replay --sample): an integer

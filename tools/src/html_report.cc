@@ -668,7 +668,7 @@ std::vector<BatchRow> ReadBatchSummary(const std::string& path) {
       if (!cost.is_object()) r.Fail(key + ".cost", "expected an object {before, after}");
       const std::optional<double> before = r.Real(cost, "before", key + ".cost.before");
       const std::optional<double> after = r.Real(cost, "after", key + ".cost.after");
-      row.optimized = before.has_value() && after.has_value();
+      row.optimized = true;
       row.cost_before = before.value_or(NAN);
       row.cost_after = after.value_or(NAN);
     }

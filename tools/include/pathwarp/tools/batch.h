@@ -37,8 +37,11 @@ struct BatchOptions {
   // before it is planned (a scenario it leaves invalid is that row's error),
   // as PlanScenarioFile's `adjust` (plan_chain.h): `pathwarp batch
   // --optimize`. A scenario whose {from: X} is in the batch starts from X's
-  // plan as made here (adjusted too); a `from` scenario outside the batch is
-  // planned as its file says.
+  // plan as made here (adjusted too); a `from` scenario outside the batch
+  // (with --shard: outside the shard) is planned as its file says. Called
+  // once per file before any planning, and again on worker threads (several
+  // at once, each on its own copy) where PlanScenarioFile reloads a file: it
+  // must be thread-safe and change a scenario the same way every time.
   std::function<void(Scenario*)> adjust;
   // called after each scenario finished (`done` of `total`), from one thread
   // at a time (any worker)
@@ -56,7 +59,8 @@ std::vector<std::string> CollectScenarioFiles(const std::vector<std::string>& pa
 // Plans and replays every file, on options.jobs threads; one row per file in
 // the order of `files`. A scenario whose initial guess is {from: X}, with X
 // among `files`, starts from the plan made for X in this batch (and is run
-// after it); otherwise PlanScenarioFile plans its chain itself. Problems with
+// after it; when X failed, its row is an error naming X); otherwise
+// PlanScenarioFile plans its chain itself. Problems with
 // one scenario become that row's error, never an exception. Throws
 // std::invalid_argument for invalid options.
 std::vector<BatchRow> RunBatch(const std::vector<std::string>& files,

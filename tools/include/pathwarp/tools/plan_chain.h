@@ -29,6 +29,13 @@ namespace pathwarp {
 Plan PlanScenarioFile(const std::string& path, Scenario* scenario = nullptr,
                       const std::function<void(Scenario*)>& adjust = {});
 
+// The adjustment of --optimize (pathwarp plan and batch, Python's optimize=):
+// planner.objective on, with the scenario's own weights when it has any, else
+// DefaultObjectiveWeights() (EnableObjective). Stateless, so thread-safe.
+inline std::function<void(Scenario*)> OptimizeAdjustment() {
+  return [](Scenario* s) { EnableObjective(&s->planner.objective); };
+}
+
 }  // namespace pathwarp
 
 #endif  // PATHWARP_TOOLS_PLAN_CHAIN_H_
