@@ -49,6 +49,15 @@ from . import _core  # noqa: E402
 Scenario = _core.Scenario
 Plan = _core.Plan
 
+
+def _flag(function, name, value):
+    """`value` as a bool when it is True or False (numpy's booleans too); TypeError naming
+    the function and argument otherwise (an int or a string is no flag)."""
+    import numpy
+    if isinstance(value, (bool, numpy.bool_)):
+        return bool(value)
+    raise TypeError(f"{function}(): {name}: expected True or False, got {value!r}")
+
 __all__ = ["Scenario", "Plan", "Report", "Validation", "plan", "replay", "render", "validate",
            "batch", "report"]
 
@@ -174,9 +183,7 @@ def plan(scenario, optimize=False):
     the span during which the GIL was released."""
     if not isinstance(scenario, _core.Scenario):
         raise TypeError(f"plan(): expected a pathwarp.Scenario, got {type(scenario).__name__}")
-    if not isinstance(optimize, bool):
-        raise TypeError(f"plan(): optimize: expected True or False, got {optimize!r}")
-    p, start, end = _core.plan(scenario, optimize)
+    p, start, end = _core.plan(scenario, _flag("plan", "optimize", optimize))
     p._scenario = scenario  # replay() and render() use it
     p.solve_interval = (start, end)
     return p
@@ -264,12 +271,10 @@ def batch(paths, jobs=0, output=None, baseline=None, report=True, optimize=False
     plan ran the optimization has "cost": {"before", "after"}."""
     if isinstance(paths, (str, _os.PathLike)):
         paths = [paths]
-    if not isinstance(optimize, bool):
-        raise TypeError(f"batch(): optimize: expected True or False, got {optimize!r}")
     summary, regressions = _core.batch([str(p) for p in paths], int(jobs),
                                        "" if output is None else str(output),
                                        "" if baseline is None else str(baseline), bool(report),
-                                       optimize)
+                                       _flag("batch", "optimize", optimize))
     result = _json.loads(summary)
     if baseline is not None:
         result["regressions"] = regressions

@@ -65,6 +65,12 @@ def test_plan_optimize_runs_the_optimization_as_the_command_line_does(tmp_path):
     assert "optimization" not in json.loads(pathwarp.plan(s).to_json())
     with pytest.raises(TypeError, match="optimize"):
         pathwarp.plan(s, optimize="yes")
+    with pytest.raises(TypeError, match="optimize"):
+        pathwarp.plan(s, optimize=1)
+    # numpy's booleans are flags too (e.g. a mask element)
+    flagged = json.loads(pathwarp.plan(s, optimize=np.bool_(True)).to_json())
+    assert flagged["cost"]["before"] == p["cost"]["before"]
+    assert "cost" not in json.loads(pathwarp.plan(s, optimize=np.False_).to_json())
 
 
 def test_plan_equals_the_command_line_plan(tmp_path):
