@@ -20,13 +20,13 @@
 # virtual machines libFuzzer's once-a-second release of freed memory to the OS, with its
 # TLB flushes and the page faults after it, took a third of fuzz_mesh_stl's time;
 # docs/reliability.md).
-#   tools/fuzz_long.sh 420 [scenario plan_json baseline_json mesh_ply mesh_stl mesh_obj]
+#   tools/fuzz_long.sh 420 [scenario plan_json baseline_json summary_json mesh_ply mesh_stl mesh_obj]
 #   FUZZ_RUNS=10200000 FUZZ_CHUNK=1000000 tools/fuzz_long.sh 9000 scenario
 set -u
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 secs="${1:?usage: tools/fuzz_long.sh SECONDS [TARGET...]}"
 shift
-[ $# -gt 0 ] || set -- scenario plan_json baseline_json mesh_ply mesh_stl mesh_obj
+[ $# -gt 0 ] || set -- scenario plan_json baseline_json summary_json mesh_ply mesh_stl mesh_obj
 # the options of tools/sanitize.sh
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1${FUZZ_ASAN_OPTIONS:+:$FUZZ_ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$top/tools/sanitizers/lsan.supp:print_suppressions=0"

@@ -1,5 +1,5 @@
 # libFuzzer targets (PATHWARP_BUILD_FUZZERS, clang): the readers of
-# scenarios, plans and baselines, and mesh import (OBJ, STL, PLY) with the
+# scenarios, plans, baselines and batch summaries, and mesh import (OBJ, STL, PLY) with the
 # footprint. Seeds: tests/fuzz/corpus/<target>/. CTest label `fuzz` runs
 # each target for a fixed number of inputs from a fixed seed
 # (PATHWARP_FUZZ_SEED): the same inputs on every machine, so that CI's
@@ -42,10 +42,11 @@ endfunction()
 # runs: inputs per target, about 25 s each with the whole suite running
 # beside it on 2 cores (10 s measured: scenario 20 000, plan_json 50 000,
 # baseline_json 59 000, mesh_stl 28 000, mesh_ply 38 000; mesh_obj 25 000 since our
-# OBJ reader, 650 through assimp's)
+# OBJ reader, 650 through assimp's; summary_json: 100 000 in 16 s on an idle machine)
 pathwarp_add_fuzzer(fuzz_scenario fuzz_scenario.cc pathwarp::tools scenario 50000)
 pathwarp_add_fuzzer(fuzz_plan_json fuzz_plan_json.cc pathwarp::tools plan_json 120000)
 pathwarp_add_fuzzer(fuzz_baseline_json fuzz_baseline_json.cc pathwarp::tools baseline_json 140000)
+pathwarp_add_fuzzer(fuzz_summary_json fuzz_summary_json.cc pathwarp::tools summary_json 100000)
 if(PATHWARP_BUILD_SIM)
   foreach(format obj stl ply)
     set(runs 90000)
