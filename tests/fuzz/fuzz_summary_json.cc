@@ -1,14 +1,13 @@
-// Fuzz target: the readers of a batch's summary.json (pathwarp merge of
-// --shard folders, ReadBatchSummaryJson; pathwarp report, ReadBatchSummary),
-// and the summaries written back from what they read. Any input either reads
-// or is rejected with InputError.
+// Fuzz target: the reader of a batch's summary.json (ReadBatchSummaryJson:
+// pathwarp merge of --shard folders, and pathwarp report through
+// ReadBatchSummary), and the summaries written back from what it reads. Any
+// input either reads or is rejected with InputError.
 #include <cstddef>
 #include <cstdint>
 
 #include "fuzz_input.h"
 #include "pathwarp/tools/batch.h"
 #include "pathwarp/tools/batch_shards.h"
-#include "pathwarp/tools/html_report.h"
 #include "pathwarp/tools/input_error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -18,10 +17,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     (void)pathwarp::BatchSummaryJson(s.rows);
     (void)pathwarp::BatchSummaryCsv(s.rows);
     (void)pathwarp::BatchSummaryTable(s.rows);
-  } catch (const pathwarp::InputError&) {
-  }
-  try {
-    (void)pathwarp::BatchSummaryJson(pathwarp::ReadBatchSummary(path));
   } catch (const pathwarp::InputError&) {
   }
   return 0;

@@ -14,6 +14,13 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 // typed reads: a missing or mistyped key is an InputError naming it
+// a JSON value for a message: its text, cut after 40 characters
+std::string Shown(const Json& v) {
+  std::string text = v.dump();
+  if (text.size() > 40) text = text.substr(0, 40) + "...";
+  return text;
+}
+
 class Reader {
  public:
   explicit Reader(std::string path) : path_(std::move(path)) {}
@@ -27,25 +34,25 @@ class Reader {
   double Double(const Json& j, const std::string& key, const std::string& where) const {
     const Json& v = Get(j, key, where);
     if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
-    if (!v.is_number()) Fail(where + key, "expected a number");
+    if (!v.is_number()) Fail(where + key, "expected a number or null, got " + Shown(v));
     return v.get<double>();
   }
   int Int(const Json& j, const std::string& key, const std::string& where) const {
     const Json& v = Get(j, key, where);
     if (v.is_null()) return 0;
-    if (!v.is_number_integer()) Fail(where + key, "expected an integer");
+    if (!v.is_number_integer()) Fail(where + key, "expected an integer or null, got " + Shown(v));
     return v.get<int>();
   }
   std::string String(const Json& j, const std::string& key, const std::string& where,
                      bool nullable = false) const {
     const Json& v = Get(j, key, where);
     if (nullable && v.is_null()) return "";
-    if (!v.is_string()) Fail(where + key, "expected a string");
+    if (!v.is_string()) Fail(where + key, "expected a string, got " + Shown(v));
     return v.get<std::string>();
   }
   bool Bool(const Json& j, const std::string& key, const std::string& where) const {
     const Json& v = Get(j, key, where);
-    if (!v.is_boolean()) Fail(where + key, "expected true or false");
+    if (!v.is_boolean()) Fail(where + key, "expected true or false, got " + Shown(v));
     return v.get<bool>();
   }
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
@@ -80,7 +87,7 @@ BatchSummary ReadBatchSummaryJson(const std::string& path) {
   }
   const Reader r(path);
   if (r.String(j, "format", "") != "pathwarp-batch/1") {
-    r.Fail("format", "expected \"pathwarp-batch/1\"");
+    r.Fail("format", "expected \"pathwarp-batch/1\", got " + Shown(j["format"]));
   }
   BatchSummary s;
   if (j.contains("shard")) {

@@ -15,6 +15,7 @@
 
 #include "pathwarp/planner/format_number.h"
 #include "pathwarp/tools/atomic_file.h"
+#include "pathwarp/tools/batch_shards.h"
 #include "pathwarp/tools/input_error.h"
 #include "pathwarp/tools/scenario_outputs.h"
 #include "pathwarp/tools/text_file.h"
@@ -24,8 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-
-constexpr const char* kSummaryFormat = "pathwarp-batch/1";
 
 // ---------------------------------------------------------------------------
 // text helpers
@@ -131,47 +130,6 @@ Json ReadJson(const fs::path& file) {
 
 // ---------------------------------------------------------------------------
 // summary.json
-
-class SummaryReader {
- public:
-  explicit SummaryReader(std::string path) : path_(std::move(path)) {}
-
-  [[noreturn]] void Fail(const std::string& key, const std::string& problem) const {
-    throw InputError(path_, key, problem);
-  }
-  const Json& Member(const Json& o, const std::string& name, const std::string& key) const {
-    const auto it = o.find(name);
-    if (it == o.end()) Fail(key, "missing");
-    return *it;
-  }
-  std::optional<double> Real(const Json& o, const std::string& name, const std::string& key) const {
-    const Json& j = Member(o, name, key);
-    if (j.is_null()) return std::nullopt;
-    if (!j.is_number()) Fail(key, "expected a number or null, got " + std::string(j.type_name()));
-    return j.get<double>();
-  }
-  std::optional<int> Integer(const Json& o, const std::string& name, const std::string& key) const {
-    const Json& j = Member(o, name, key);
-    if (j.is_null()) return std::nullopt;
-    if (!j.is_number_integer()) Fail(key, "expected an integer or null, got " + j.dump());
-    return j.get<int>();
-  }
-  std::string Text(const Json& o, const std::string& name, const std::string& key,
-                   bool nullable = false) const {
-    const Json& j = Member(o, name, key);
-    if (nullable && j.is_null()) return "";
-    if (!j.is_string()) Fail(key, "expected a string, got " + std::string(j.type_name()));
-    return j.get<std::string>();
-  }
-  bool Bool(const Json& o, const std::string& name, const std::string& key) const {
-    const Json& j = Member(o, name, key);
-    if (!j.is_boolean()) Fail(key, "expected true or false, got " + j.dump());
-    return j.get<bool>();
-  }
-
- private:
-  std::string path_;
-};
 
 // ---------------------------------------------------------------------------
 // plots
@@ -632,49 +590,7 @@ std::string SummaryTableHtml(const std::vector<BatchRow>& rows, const Baseline* 
 }  // namespace
 
 std::vector<BatchRow> ReadBatchSummary(const std::string& path) {
-  const SummaryReader r(path);
-  const Json j = ReadJson(path);
-  if (!j.is_object()) r.Fail("", "expected a JSON object");
-  if (r.Text(j, "format", "format") != kSummaryFormat) {
-    r.Fail("format", std::string("expected \"") + kSummaryFormat + "\", got " + j["format"].dump());
-  }
-  const Json& list = r.Member(j, "scenarios", "scenarios");
-  if (!list.is_array()) r.Fail("scenarios", "expected a list");
-  std::vector<BatchRow> rows;
-  for (size_t i = 0; i < list.size(); ++i) {
-    const std::string key = "scenarios[" + std::to_string(i) + "]";
-    const Json& s = list[i];
-    if (!s.is_object()) r.Fail(key, "expected an object");
-    BatchRow row;
-    row.file = r.Text(s, "file", key + ".file");
-    row.scenario = r.Text(s, "scenario", key + ".scenario");
-    row.error = r.Text(s, "error", key + ".error", true);
-    row.status = r.Text(s, "status", key + ".status");
-    const std::optional<int> iterations = r.Integer(s, "iterations", key + ".iterations");
-    row.planned = iterations.has_value();
-    row.iterations = iterations.value_or(0);
-    row.solve_time_ms = r.Real(s, "solve_time_ms", key + ".solve_time_ms").value_or(NAN);
-    row.end_point_error = r.Real(s, "end_point_error", key + ".end_point_error").value_or(NAN);
-    row.max_violation = r.Real(s, "max_violation", key + ".max_violation").value_or(NAN);
-    row.replayed = r.Bool(s, "replayed", key + ".replayed");
-    row.tracking_error_m = r.Real(s, "tracking_error_m", key + ".tracking_error_m").value_or(NAN);
-    row.final_error_m = r.Real(s, "final_error_m", key + ".final_error_m").value_or(NAN);
-    row.slip_mps = r.Real(s, "slip_mps", key + ".slip_mps").value_or(NAN);
-    row.collisions = r.Integer(s, "collisions", key + ".collisions").value_or(0);
-    row.feasible = r.Bool(s, "feasible", key + ".feasible");
-    row.verdict = r.Text(s, "verdict", key + ".verdict");
-    if (s.contains("cost")) {  // only when planner.objective's stage ran
-      const Json& cost = s["cost"];
-      if (!cost.is_object()) r.Fail(key + ".cost", "expected an object {before, after}");
-      const std::optional<double> before = r.Real(cost, "before", key + ".cost.before");
-      const std::optional<double> after = r.Real(cost, "after", key + ".cost.after");
-      row.optimized = true;
-      row.cost_before = before.value_or(NAN);
-      row.cost_after = after.value_or(NAN);
-    }
-    rows.push_back(std::move(row));
-  }
-  return rows;
+  return ReadBatchSummaryJson(path).rows;  // batch_shards.h: the one reader of summary.json
 }
 
 std::string BatchReportHtml(const std::string& dir) {
