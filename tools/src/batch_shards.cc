@@ -13,7 +13,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-// typed reads: a missing or mistyped key is an InputError naming it
 // a JSON value for a message: its text, cut after 40 characters
 std::string Shown(const Json& v) {
   std::string text = v.dump();
@@ -21,6 +20,7 @@ std::string Shown(const Json& v) {
   return text;
 }
 
+// typed reads: a missing or mistyped key is an InputError naming it
 class Reader {
  public:
   explicit Reader(std::string path) : path_(std::move(path)) {}
