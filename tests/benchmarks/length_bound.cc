@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/path_integrator.h"
 #include "pathwarp/planner/plan.h"
 #include "pathwarp/planner/reeds_shepp.h"
@@ -11,16 +12,16 @@
 namespace pathwarp::bench {
 namespace {
 
-double WrapAngle(double a) { return std::remainder(a, 2 * M_PI); }
-
 // past this an angle's tangent bounds nothing useful (and the model is singular at 90 degrees)
 constexpr double kMaxAngle = 1.5;
 
 // the shortest path between two poses with curvature at most kappa (>= 0):
 // the Reeds-Shepp distance, or the straight distance where kappa is (nearly)
-// zero and the radius would be infinite (still a lower bound)
+// zero or infinite and the radius would be infinite or zero (a lower bound
+// still)
 double ShortestLength(const Pose2& a, const Pose2& b, double kappa) {
-  return kappa > 1e-9 ? ReedsSheppDistance(a, b, 1 / kappa) : std::hypot(b.x - a.x, b.y - a.y);
+  return kappa > 1e-9 && std::isfinite(kappa) ? ReedsSheppDistance(a, b, 1 / kappa)
+                                              : std::hypot(b.x - a.x, b.y - a.y);
 }
 
 void CheckEnvelope(const AngleEnvelope& e) {
@@ -94,11 +95,9 @@ LengthBound PathLengthBound(const VehicleGeometry& vehicle, const Eigen::VectorX
   const double kappa0 = envelope.steering < kMaxAngle
                             ? std::tan(envelope.steering) / vehicle.tractor.wheelbase
                             : INFINITY;
-  r.tractor =
-      std::isfinite(kappa0) ? ShortestLength(a0, b0, kappa0) : std::hypot(b0.x - a0.x, b0.y - a0.y);
-  r.length = r.tractor;
+  r.tractor = ShortestLength(a0, b0, kappa0);
   r.by = "tractor";
-  r.arguments.push_back({"tractor", r.tractor});
+  consider(r.tractor, "tractor");
   const std::vector<TrailerSpeedFactors> f = TrailerSpeeds(vehicle, envelope);
   for (int k = 1; k <= static_cast<int>(f.size()); ++k) {
     const TrailerGeometry& t = vehicle.trailers[k - 1];
