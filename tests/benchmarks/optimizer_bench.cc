@@ -29,6 +29,18 @@
 //              max_speed) and with the time-optimal schedule under the same
 //              max_speed, max_acceleration = max_speed / 1 s and
 //              max_steering_rate = 1 rad/s (unless the scenario sets them)
+//   reference  with --reference N: a near-optimal reference for the length,
+//              the global search (hybrid_astar.h) at heuristic weight 1,
+//              length costs only (forward and reverse alike, a small charge
+//              per cusp), a finer lattice than the planner's (cells 0.15
+//              widths, 120 headings, 7 steering values, primitives 0.3
+//              widths), no analytic expansion (the first Reeds-Shepp shot
+//              to reach the goal would end it), stopped after N expansions
+//              (not a clock: the rows repeat on any machine). It solves an
+//              easier problem than the planner: its steering may jump
+//              between primitives and it ends within 0.25 widths and
+//              0.1 rad of the goal. "reference change" is its path's length
+//              against the feasibility-only plan's
 //   feasible   the exact dense check (factor 10) of both plans: no
 //              penetration, limits within the tolerance; with --replay
 //              (randomized and shipped problems) also the MuJoCo replay of
@@ -37,7 +49,7 @@
 //              constant scale)
 // Usage: pathwarp_optimizer_bench [--seed S] [--per-family N] [--budget SECONDS]
 //                                 [--objective NAME=W,...] [--restarts N] [--scenarios DIR]
-//                                 [--replay]
+//                                 [--replay] [--reference EXPANSIONS]
 //                                 [--output FILE.md] [--only NAME,...] [--figures DIR]
 // (default objective: length=1,trailer_length=0.5,cusps=0.2,steering_effort=0.05;
 // --only: just the randomized problems of these names, e.g. wall-003;
@@ -58,6 +70,7 @@
 #include "bench_stats.h"
 #include "length_bound.h"
 #include "pathwarp/planner/dense_check.h"
+#include "pathwarp/planner/hybrid_astar.h"
 #include "pathwarp/planner/plan_scenario.h"
 #include "pathwarp/planner/vehicle_model.h"
 #include "pathwarp/sim/mjcf_builder.h"
@@ -87,7 +100,31 @@ struct Row {
   std::string stop;    // why the optimization stopped
   std::string start;   // the start the optimized plan descended from
   std::string replay;  // the replay's verdict (--replay)
+  // the reference search (--reference): its path's length, NaN when it
+  // found none (then reference_note says why)
+  double reference_length = NAN;
+  std::string reference_note;
 };
+
+// the reference search's settings (see the top), stopped after `expansions`
+HybridAStarOptions ReferenceSearchOptions(int expansions) {
+  HybridAStarOptions o;
+  o.cell_per_width = 0.15;
+  o.heading_bins = 120;
+  o.steering_values = 7;
+  o.step_per_width = 0.3;
+  o.reverse_cost = 1.0;
+  o.switch_per_width = 0.2;
+  o.steering_change_per_width = 0.02;
+  o.steering_cost = 0;
+  o.heuristic_weight = 1.0;
+  o.goal_position_per_width = 0.25;
+  o.goal_angle_tolerance = 0.1;
+  o.expansion_interval = 0;
+  o.max_expansions = expansions;
+  o.time_limit_s = 1e6;  // the expansions end it
+  return o;
+}
 
 bool DenseFeasible(const Scenario& s, const Eigen::MatrixXd& coefficients) {
   const DenseCheckResult d =
@@ -102,7 +139,7 @@ void SetScheduleLimits(Scenario* s) {
   if (!(sim.max_steering_rate > 0)) sim.max_steering_rate = 1.0;
 }
 
-Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay,
+Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay, int reference,
             const std::string& figures_dir) {
   Row row;
   row.name = s.name;
@@ -158,6 +195,15 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay,
   const bool feasible =
       DenseFeasible(s, plan.feasible_coefficients) && DenseFeasible(s, plan.coefficients);
   row.verdict = feasible ? "solved" : "dense";
+  if (reference > 0) {
+    const HybridAStarResult r =
+        HybridAStar(s, TractorTrailerModel(s.vehicle), ReferenceSearchOptions(reference)).Search();
+    if (r.found)
+      row.reference_length = r.length;
+    else
+      row.reference_note = r.message;
+    std::cerr << "  reference search: " << r.message << "\n";
+  }
   if (!figures_dir.empty())
     WritePlanFigures(s, plan, (std::filesystem::path(figures_dir) / s.name).string());
 
@@ -191,16 +237,21 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay,
   return row;
 }
 
-std::string Table(const std::string& title, const std::vector<Row>& rows, bool replay) {
+std::string Table(const std::string& title, const std::vector<Row>& rows, bool replay,
+                  bool reference) {
   std::ostringstream o;
   o << "### " << title << "\n\n";
   o << "| problem | verdict | search length | length before | after | change | bound | by | "
        "tractor bound | room | "
        "cusps before | after | start | steps | optimize ms | stopped | constant s | schedule s | "
        "change |"
-    << (replay ? " replay |" : "") << "\n";
+    << (reference ? " reference | reference change |" : "") << (replay ? " replay |" : "") << "\n";
   o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-    << (replay ? "---|" : "") << "\n";
+    << (reference ? "---|---|" : "") << (replay ? "---|" : "") << "\n";
+  // the reference search's rows (solved, reference found): its change and
+  // the optimized plan's on the same problems
+  std::vector<double> reference_change, optimized_change;
+  int optimized_shorter = 0, reference_fifth = 0;
   std::vector<double> length_change, duration_change, before, after, constant, schedule, room, gap;
   int solved = 0, replay_feasible = 0, little_room = 0;
   for (const Row& r : rows) {
@@ -235,6 +286,17 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
     } else {
       o << " | | | | | | | | | | | | | | | | | |";
     }
+    if (reference) {
+      const double rc = r.reference_length / r.length_before - 1;
+      o << " | " << (std::isfinite(r.reference_length) ? Fmt(r.reference_length, "%.4g") : "none")
+        << " | " << (r.length_before > 0 ? Fmt(100 * rc, "%+.1f %%") : "-");
+      if (r.verdict == "solved" && std::isfinite(rc)) {
+        reference_change.push_back(rc);
+        optimized_change.push_back(r.length_after / r.length_before - 1);
+        if (r.length_after <= r.reference_length) ++optimized_shorter;
+        if (rc <= -0.2) ++reference_fifth;
+      }
+    }
     if (replay) o << " | " << r.replay;
     o << " |\n";
   }
@@ -250,6 +312,14 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
     << " above it); duration constant scale " << Fmt(Median(constant), "%.2f") << " s -> schedule "
     << Fmt(Median(schedule), "%.2f") << " s (median change per problem "
     << Fmt(100 * Median(duration_change), "%+.1f %%") << ")";
+  if (reference) {
+    o << "; the reference search found a path on " << reference_change.size() << " of " << solved
+      << ": a median " << Fmt(100 * Median(reference_change), "%+.1f %%")
+      << " per problem against the feasibility-only plan (20 % or more shorter on "
+      << reference_fifth << "), the optimized plans "
+      << Fmt(100 * Median(optimized_change), "%+.1f %%")
+      << " on the same problems, and no longer than the reference on " << optimized_shorter;
+  }
   if (replay) {
     o << "; in MuJoCo, " << replay_feasible << " of " << solved
       << " replay feasible in all three (the optimized plan under the schedule and at the constant "
@@ -259,17 +329,40 @@ std::string Table(const std::string& title, const std::vector<Row>& rows, bool r
   return o.str();
 }
 
+int Usage(int code) {
+  (code ? std::cerr : std::cout)
+      << "Usage: pathwarp_optimizer_bench [--seed S] [--per-family N] [--budget SECONDS]\n"
+         "         [--objective NAME=W,...] [--restarts N] [--scenarios DIR] [--replay]\n"
+         "         [--reference EXPANSIONS] [--output FILE.md] [--only NAME,...] [--figures DIR]\n"
+         "The optimization stage and the time schedule on the randomized problems\n"
+         "(--per-family per family, default 4; 0: none) and on the scenarios of DIR:\n"
+         "a Markdown table per set on stdout (and in FILE.md), progress on stderr.\n"
+         "  --budget      planner.objective.time_budget (default 2 s)\n"
+         "  --objective   the weights (default length=1,trailer_length=0.5,cusps=0.2,\n"
+         "                steering_effort=0.05; a scenario's own objective is kept)\n"
+         "  --restarts    planner.objective.restarts (default 2)\n"
+         "  --replay      also replay in MuJoCo (the optimized plan under the schedule\n"
+         "                and at the constant scale, the feasibility-only plan)\n"
+         "  --reference   a near-optimal reference search of that many expansions\n"
+         "                (e.g. 4000000: minutes per trailer problem)\n"
+         "  --only        just the randomized problems of these names\n"
+         "  --figures     each plan's path and angle figures in DIR/NAME/\n";
+  return code;
+}
+
 int Main(int argc, char** argv) {
   TuneAllocator();  // as the pathwarp executables (pathwarp/tools/allocator.h)
   uint64_t seed = 1;
   int per_family = 4;
   std::string scenarios_dir, output, only, figures_dir;
   bool replay = false;
+  int reference = 0;  // --reference: the reference search's expansions (0: none)
   ObjectiveSettings objective = DefaultObjectiveWeights();
   int restarts = objective.restarts;
   objective.time_budget = 2;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--help" || a == "-h") return Usage(0);
     auto value = [&]() -> std::string {
       if (i + 1 >= argc) {
         std::cerr << a << ": expected a value\n";
@@ -277,14 +370,26 @@ int Main(int argc, char** argv) {
       }
       return argv[++i];
     };
+    // the value as a number in [lo, hi] (an integer when `integer`), else exit 1
+    auto number = [&](double lo, double hi, bool integer) {
+      const std::string v = value();
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(x >= lo && x <= hi) || (integer && x != std::floor(x))) {
+        std::cerr << a << ": expected " << (integer ? "an integer" : "a number") << " from " << lo
+                  << " to " << hi << ", got \"" << v << "\"\n";
+        std::exit(1);
+      }
+      return x;
+    };
     if (a == "--seed") {
-      seed = std::stoull(value());
+      seed = static_cast<uint64_t>(number(0, 1e15, true));
     } else if (a == "--per-family") {
-      per_family = std::stoi(value());
+      per_family = static_cast<int>(number(0, 100000, true));
     } else if (a == "--budget") {
-      objective.time_budget = std::stod(value());
+      objective.time_budget = number(1e-3, 1e6, false);
     } else if (a == "--restarts") {
-      restarts = std::stoi(value());
+      restarts = static_cast<int>(number(0, kMaxObjectiveRestarts, true));
     } else if (a == "--objective") {
       // NAME=WEIGHT,...: replaces the default weights
       std::istringstream list(value());
@@ -292,7 +397,14 @@ int Main(int argc, char** argv) {
       for (std::string item; std::getline(list, item, ',');) {
         const size_t eq = item.find('=');
         const std::string name = item.substr(0, eq);
-        const double w = eq == std::string::npos ? 1.0 : std::stod(item.substr(eq + 1));
+        char* end = nullptr;
+        const std::string text = eq == std::string::npos ? "1" : item.substr(eq + 1);
+        const double w = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !(w >= 0 && w <= kMaxObjectiveWeight)) {
+          std::cerr << "--objective: " << name << ": expected a weight from 0 to "
+                    << kMaxObjectiveWeight << ", got \"" << text << "\"\n";
+          return 1;
+        }
         if (name == "length")
           objective.length = w;
         else if (name == "trailer_length")
@@ -314,6 +426,8 @@ int Main(int argc, char** argv) {
       scenarios_dir = value();
     } else if (a == "--replay") {
       replay = true;
+    } else if (a == "--reference") {
+      reference = static_cast<int>(number(1, 1e9, true));
     } else if (a == "--output") {
       output = value();
     } else if (a == "--figures") {
@@ -321,11 +435,8 @@ int Main(int argc, char** argv) {
     } else if (a == "--only") {
       only = "," + value() + ",";
     } else {
-      std::cerr
-          << "unknown argument " << a
-          << " (expected --seed, --per-family, --budget, --objective, --restarts, --scenarios, "
-             "--replay, --output, --only, --figures)\n";
-      return 1;
+      std::cerr << "unknown argument " << a << "\n";
+      return Usage(1);
     }
   }
   objective.restarts = restarts;
@@ -342,11 +453,11 @@ int Main(int argc, char** argv) {
     for (const GeneratedProblem& p : GenerateProblems(seed, per_family)) {
       if (!only.empty() && only.find("," + p.scenario.name + ",") == std::string::npos) continue;
       std::cerr << p.scenario.name << "\n";
-      rows.push_back(Measure(p.scenario, objective, replay, figures_dir));
+      rows.push_back(Measure(p.scenario, objective, replay, reference, figures_dir));
     }
     out << Table("Randomized problems (seed " + std::to_string(seed) + ", " +
                      std::to_string(per_family) + " per family)",
-                 rows, replay);
+                 rows, replay, reference > 0);
   }
   if (!scenarios_dir.empty()) {
     std::vector<std::filesystem::path> files;
@@ -356,9 +467,9 @@ int Main(int argc, char** argv) {
     std::vector<Row> rows;
     for (const auto& f : files) {
       std::cerr << f.filename().string() << "\n";
-      rows.push_back(Measure(LoadScenario(f.string()), objective, replay, figures_dir));
+      rows.push_back(Measure(LoadScenario(f.string()), objective, replay, reference, figures_dir));
     }
-    out << Table("Shipped scenarios", rows, replay);
+    out << Table("Shipped scenarios", rows, replay, reference > 0);
   }
   std::cout << out.str();
   if (!output.empty()) WriteFileAtomically(output, out.str());
