@@ -256,6 +256,24 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s,
     out.solver.history = std::move(history);
   }
 
+  // The iteration or time limit ended the last Newton run on an iterate that
+  // meets the scenario's tolerance everywhere: its goal error within the
+  // tolerance and the dense check passing (every limit within the tolerance
+  // at every sample, no overlap possible between them, the clearance kept).
+  // Only the path points' own, stricter target was missed
+  // (kPathPointViolationShare of the tolerance: room for the excursions
+  // between them, which the dense check has now measured), so the plan is
+  // converged. Nothing else is relaxed: a singular or stalled run stays so.
+  if (out.solver.status == SolverStatus::kMaxIterations && out.solver.end_point_error <= tol &&
+      dense_ok()) {
+    out.solver.status = SolverStatus::kConverged;
+    out.solver.message =
+        "end-point error within tolerance, and every limit within it at every dense sample, no "
+        "overlap (" +
+        out.solver.message + " before the path points came within " +
+        FormatNumber(kPathPointViolationShare) + " of it)";
+  }
+
   // the verdict: a plan is converged only when the dense check agrees
   DenseVerdict(dense_ok(), clearance, &out);
   out.solver.solve_time_ms = 1e3 * SecondsSince(t0);

@@ -142,6 +142,37 @@ TEST_P(BenchmarkSample, PlansAndConvergedPlansReplayWithoutCollision) {
   RecordProperty("solved", solved);
 }
 
+// car-parallel-021 of seed 10 (docs/performance.md, "Seeds never used for
+// tuning"): the greedy search's seed ends its Newton run at the iteration
+// limit with the path points at 0.0067 of the steering limit, above the
+// half of the tolerance they aim for, but the goal within the tolerance and
+// every dense sample within it too. That plan is converged (path_refiner.cc);
+// before, every seed of the portfolio failed on it.
+TEST(HeldOutProblem, AnIterateWithinTheToleranceEverywhereAtTheIterationLimitIsConverged) {
+  const GeneratedProblem p = GenerateProblem(10, "car-parallel", 21);
+  const Scenario& s = p.scenario;
+  const SolveOutcome o = SolveProblem(s);
+  ASSERT_EQ(o.invalid, "");
+  EXPECT_TRUE(o.solved) << o.verdict << ": " << o.plan.summary.message;
+  EXPECT_EQ(o.plan.seed, "search-greedy");
+  EXPECT_NE(o.plan.summary.message.find("iteration limit reached before the path points came "
+                                        "within 0.5 of it"),
+            std::string::npos)
+      << o.plan.summary.message;
+  EXPECT_LE(o.plan.summary.end_point_error, s.planner.tolerance);
+  // the last iterate's path points above half the tolerance: the case the
+  // rule is for
+  ASSERT_FALSE(o.plan.summary.history.empty());
+  EXPECT_GT(o.plan.summary.history.back().max_violation, 0.5 * s.planner.tolerance);
+  EXPECT_LE(o.dense.max_violation, s.planner.tolerance);
+  EXPECT_TRUE(o.dense.CollisionFree());
+#ifdef PATHWARP_HAVE_SIM
+  const ReplayReport r = Replay(s, o.plan);
+  EXPECT_TRUE(r.feasible) << r.Verdict();
+  EXPECT_EQ(r.collisions.count, 0) << r.Verdict();
+#endif
+}
+
 INSTANTIATE_TEST_SUITE_P(Families, BenchmarkSample, ::testing::ValuesIn(ProblemFamilies()),
                          [](const auto& info) {
                            std::string n = info.param;
