@@ -101,9 +101,8 @@ struct Row {
   std::string start;   // the start the optimized plan descended from
   std::string replay;  // the replay's verdict (--replay)
   // the reference search (--reference): its path's length, NaN when it
-  // found none (then reference_note says why)
+  // found none (its progress message on stderr says why)
   double reference_length = NAN;
-  std::string reference_note;
 };
 
 // the reference search's settings (see the top), stopped after `expansions`
@@ -198,10 +197,7 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay, int ref
   if (reference > 0) {
     const HybridAStarResult r =
         HybridAStar(s, TractorTrailerModel(s.vehicle), ReferenceSearchOptions(reference)).Search();
-    if (r.found)
-      row.reference_length = r.length;
-    else
-      row.reference_note = r.message;
+    if (r.found) row.reference_length = r.length;
     std::cerr << "  reference search: " << r.message << "\n";
   }
   if (!figures_dir.empty())
