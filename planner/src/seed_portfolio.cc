@@ -62,7 +62,7 @@ Eigen::VectorXd ShuttleSeed(const Scenario& s, const PathIntegrator& integrator,
 HybridAStarOptions SearchOptions(SeedKind kind, double time_limit_s) {
   HybridAStarOptions o;
   o.time_limit_s = std::max(time_limit_s, 1e-3);
-  if (kind == SeedKind::kSearchGreedy) {
+  if (kind == SeedKind::kSearchGreedy || kind == SeedKind::kSearchCautious) {
     o.cell_per_width = 0.4;
     o.heading_bins = 48;
     o.heuristic_weight = 3.0;
@@ -70,6 +70,7 @@ HybridAStarOptions SearchOptions(SeedKind kind, double time_limit_s) {
     o.goal_position_per_width = 0.6;
     o.goal_angle_tolerance = 0.25;
   }
+  if (kind == SeedKind::kSearchCautious) o.limit_backoff = kCautiousLimitBackoff;
   return o;
 }
 
@@ -97,7 +98,8 @@ Outcome RunSeed(const PathRefiner& refiner, SeedKind kind, const Eigen::VectorXd
       o.lambda = SegmentSeed(s, integrator);
       break;
     case SeedKind::kSearch:
-    case SeedKind::kSearchGreedy: {
+    case SeedKind::kSearchGreedy:
+    case SeedKind::kSearchCautious: {
       SearchSeed seed = MakeSearchSeed(refiner, SearchOptions(kind, 0.6 * time_limit_s));
       o.search = seed.search;
       if (!seed.search.found) {
@@ -161,7 +163,8 @@ struct Seeds {
 
   Outcome Run(int r, double time_limit_s) const {
     const SeedKind k = ranks[r];
-    const bool search = k == SeedKind::kSearch || k == SeedKind::kSearchGreedy;
+    const bool search =
+        k == SeedKind::kSearch || k == SeedKind::kSearchGreedy || k == SeedKind::kSearchCautious;
     return RunSeed(search && search_refiner ? *search_refiner : refiner, k, given, time_limit_s);
   }
 };
@@ -261,6 +264,8 @@ const char* SeedKindName(SeedKind kind) {
       return "back-forward";
     case SeedKind::kZero:
       return "zero";
+    case SeedKind::kSearchCautious:
+      return "search-cautious";
   }
   return "unknown";
 }
@@ -284,9 +289,12 @@ std::vector<SeedKind> SeedRanks(const Scenario& s, bool given) {
   // the greedy search first: on the randomized benchmark it solves as many
   // problems as the finer search (189 against 190 of 204) at about two
   // thirds of the CPU time
-  // (docs/performance.md); the finer search is the fallback
+  // (docs/performance.md); the finer search is the fallback. The cautious
+  // search comes last, so that it decides only where every other seed fails
+  // (on held-out seeds of that benchmark, where the others' paths end
+  // against the steering or jackknife limit; docs/performance.md)
   for (SeedKind k : {SeedKind::kSearchGreedy, SeedKind::kSearch, SeedKind::kForwardBack,
-                     SeedKind::kBackForward, SeedKind::kZero}) {
+                     SeedKind::kBackForward, SeedKind::kZero, SeedKind::kSearchCautious}) {
     ranks.push_back(k);
   }
   return ranks;

@@ -22,6 +22,7 @@
 
 #include "pathwarp/planner/dense_check.h"
 #include "pathwarp/planner/plan_scenario.h"
+#include "pathwarp/planner/seed_portfolio.h"
 #include "pathwarp/planner/vehicle_model.h"
 #include "problem_generator.h"
 #include "problem_solve.h"
@@ -164,6 +165,34 @@ TEST(HeldOutProblem, AnIterateWithinTheToleranceEverywhereAtTheIterationLimitIsC
   // rule is for
   ASSERT_FALSE(o.plan.summary.history.empty());
   EXPECT_GT(o.plan.summary.history.back().max_violation, 0.5 * s.planner.tolerance);
+  EXPECT_LE(o.dense.max_violation, s.planner.tolerance);
+  EXPECT_TRUE(o.dense.CollisionFree());
+#ifdef PATHWARP_HAVE_SIM
+  const ReplayReport r = Replay(s, o.plan);
+  EXPECT_TRUE(r.feasible) << r.Verdict();
+  EXPECT_EQ(r.collisions.count, 0) << r.Verdict();
+#endif
+}
+
+// wall-015 of seed 17 (docs/performance.md, "Seeds never used for tuning"):
+// every seed but the last ends at the iteration limit with the steering
+// past its limit (the damped steps lowering it by under a tenth of a percent
+// each); the search with the angle limits backed off further converges.
+TEST(HeldOutProblem, TheCautiousSearchSolvesWhatEveryOtherSeedLeavesAtTheSteeringLimit) {
+  const GeneratedProblem p = GenerateProblem(17, "wall", 15);
+  const Scenario& s = p.scenario;
+  const SolveOutcome o = SolveProblem(s);
+  ASSERT_EQ(o.invalid, "");
+  EXPECT_TRUE(o.solved) << o.verdict << ": " << o.plan.summary.message;
+  EXPECT_EQ(o.plan.seed, "search-cautious");
+  // every seed ran, and each one before it failed
+  ASSERT_EQ(o.plan.attempts.size(), SeedRanks(s, false).size());
+  for (size_t i = 0; i + 1 < o.plan.attempts.size(); ++i) {
+    EXPECT_NE(o.plan.attempts[i].status, SolverStatus::kConverged)
+        << o.plan.attempts[i].seed << ": " << o.plan.attempts[i].message;
+  }
+  EXPECT_EQ(o.plan.attempts.back().seed, "search-cautious");
+  EXPECT_LE(o.plan.summary.end_point_error, s.planner.tolerance);
   EXPECT_LE(o.dense.max_violation, s.planner.tolerance);
   EXPECT_TRUE(o.dense.CollisionFree());
 #ifdef PATHWARP_HAVE_SIM

@@ -229,14 +229,17 @@ TEST(SeedPortfolio, SearchSeedsUseTheSearchRefiner) {
 TEST(SeedPortfolio, RanksPutTheGivenGuessFirst) {
   Scenario s = Car();
   std::vector<SeedKind> r = SeedRanks(s, false);
-  ASSERT_EQ(r.size(), 5u);
+  ASSERT_EQ(r.size(), 6u);
   EXPECT_EQ(r[0], SeedKind::kSearchGreedy);
   EXPECT_EQ(r[1], SeedKind::kSearch);
-  EXPECT_EQ(r.back(), SeedKind::kZero);
+  EXPECT_EQ(r[4], SeedKind::kZero);
+  // the cautious search last: it decides only where every other seed fails
+  EXPECT_EQ(r.back(), SeedKind::kSearchCautious);
   s.planner.initial_guess.segments = {{1.0, 8, 0, {}}};
   EXPECT_EQ(SeedRanks(s, false)[0], SeedKind::kSegments);
   EXPECT_EQ(SeedRanks(s, true)[0], SeedKind::kGiven);
   EXPECT_STREQ(SeedKindName(SeedKind::kBackForward), "back-forward");
+  EXPECT_STREQ(SeedKindName(SeedKind::kSearchCautious), "search-cautious");
 }
 
 // The answer does not depend on the number of threads: the lowest-ranked
@@ -273,7 +276,7 @@ TEST(SeedPortfolio, NoSeedConvergedSaysWhatEachDid) {
   o.threads = 2;
   const PortfolioResult r = RunPortfolio(refiner, SeedRanks(s, false), nullptr, o);
   EXPECT_NE(r.refine.solver.status, SolverStatus::kConverged);
-  EXPECT_EQ(r.attempts.size(), 5u);
+  EXPECT_EQ(r.attempts.size(), 6u);
   EXPECT_EQ(r.refine.solver.message.rfind("no seed converged: search-greedy: ", 0), 0u)
       << r.refine.solver.message;
   EXPECT_EQ(r.refine.solver.message.find('\n'), std::string::npos);

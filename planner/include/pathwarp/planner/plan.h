@@ -90,7 +90,8 @@ struct Plan {
   // which seed the refinement started from: "given" (coefficients passed in;
   // the command-line tools name it "from:NAME" or "from_plan:FILE"),
   // "segments", "search", "search-greedy", "forward-back", "back-forward",
-  // "zero"; empty when nothing was refined (an infeasible start or goal)
+  // "zero", "search-cautious"; empty when nothing was refined (an infeasible
+  // start or goal)
   std::string seed;
   SearchReport search;
   std::vector<SeedAttempt> attempts;  // in rank order, the ones that ran

@@ -4,8 +4,11 @@
 //
 // Ranks: a guess the scenario gives (coefficients of an earlier plan, or
 // piecewise-constant segments) first; then the global search (Hybrid A*,
-// hybrid_astar.h, fitted by seed_fit.h), the same search greedier and
-// coarser, forward-then-back, back-then-forward, and zero inputs. Rank 0
+// hybrid_astar.h, fitted by seed_fit.h), greedy and coarse, then the same
+// search finer, forward-then-back, back-then-forward, zero inputs, and last
+// the greedy search again with its angle limits backed off further
+// (kCautiousLimitBackoff: for the paths whose fit Newton cannot pull back
+// inside a limit from the usual back-off). Rank 0
 // runs alone; when it does not converge the others run on a small thread
 // pool. The answer is deterministic: the lowest-ranked seed that converges
 // wins, whatever the thread timing (seeds ranked above a known success are
@@ -30,11 +33,12 @@ enum class SeedKind {
   kSearchGreedy,
   kForwardBack,
   kBackForward,
-  kZero
+  kZero,
+  kSearchCautious
 };
 
 // "given", "segments", "search", "search-greedy", "forward-back",
-// "back-forward", "zero"
+// "back-forward", "zero", "search-cautious"
 const char* SeedKindName(SeedKind kind);
 
 struct PortfolioOptions {
@@ -82,6 +86,10 @@ SearchSeed MakeSearchSeed(const PathRefiner& refiner, const HybridAStarOptions& 
 
 // The collision scale of the search seeds' refiner (RefineOptions).
 constexpr double kSearchSeedCollisionScale = 0.1;
+
+// The angle limits' back-off (rad) of the kSearchCautious seed's search
+// (HybridAStarOptions::limit_backoff; the other searches keep its default).
+constexpr double kCautiousLimitBackoff = 0.2;
 
 }  // namespace pathwarp
 
