@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "pathwarp/planner/dense_check.h"
 #include "pathwarp/planner/format_number.h"
 #include "pathwarp/planner/is_valid.h"
 #include "pathwarp/planner/path_problem.h"
@@ -46,6 +47,11 @@ constexpr int kMemory = 6;
 // how many blocking directions the descent keeps clear of
 constexpr int kMaxBlocking = 8;
 constexpr double kCuspFloor = 1, kSharpnessFloor = 0.01, kEffortFloor = 1, kPeakFloor = 1;
+// dense samples per path-point interval of the clearance certificate a trial
+// must keep (Descent::ClearanceOf): four times the refiner's, so that the
+// certificate's lower bound between samples, (c_j + c_j+1 - motion) / 2, is
+// within an eighth of the refiner's per-sample motion of the true clearance
+constexpr int kClearanceFactor = 40;
 
 double Smooth(double x2, double eps) { return std::sqrt(x2 + eps * eps) - eps; }
 
@@ -104,25 +110,77 @@ bool WorstEnvelopeExcess(const TractorTrailerModel& model, const Eigen::MatrixXd
   return found;
 }
 
-// the envelope of the plan with peaks `peaks`: no cap where the scenario
-// limits the angle (the refiner's verdict holds the limit), else the larger
-// of the peak and the vehicle's physical range when it gives one
+// the envelope of the plan with peaks `peaks`. A wheel angle (the steering,
+// a trailer's steering) keeps within the larger of its peak and its joint's
+// range: the vehicle's physical range when it gives one, else the scenario's
+// limit (as the replay's model builds the joint, sim/src/vehicle_layout.cc).
+// The refiner holds a limit only to within the tolerance, and a descent
+// along a limit would spend that tolerance: at a steerable trailer's inner
+// wheel 0.3 deg of bicycle angle past 30 deg is 2 deg past the joint's stop.
+// A hitch angle has no cap where the scenario limits it (the refiner's
+// verdict holds the limit), else its peak.
 Eigen::VectorXd EnvelopeCaps(const Scenario& s, const Eigen::VectorXd& peaks) {
   const int T = s.vehicle.num_trailers();
   Eigen::VectorXd caps = peaks;
-  const auto cap = [&](const std::optional<double>& limit, double physical, int i) {
-    if (limit) {
+  const auto wheel = [&](const std::optional<double>& limit, double physical, int i) {
+    const double range = physical > 0 ? physical : limit ? std::abs(*limit) : 0.0;
+    if (range > 0) {
+      caps[i] = std::max(caps[i], range);
+    } else if (limit) {
       caps[i] = std::numeric_limits<double>::infinity();
-    } else if (physical > 0) {
-      caps[i] = std::max(caps[i], physical);
     }
   };
-  cap(s.limits.steering, s.vehicle.tractor.max_steering, 0);
+  wheel(s.limits.steering, s.vehicle.tractor.max_steering, 0);
   for (int k = 1; k <= T; ++k) {
-    cap(s.limits.jackknife, 0, k);
-    cap(s.limits.trailer_steering, s.vehicle.trailers[k - 1].max_steering, T + k);
+    if (s.limits.jackknife) caps[k] = std::numeric_limits<double>::infinity();
+    wheel(s.limits.trailer_steering, s.vehicle.trailers[k - 1].max_steering, T + k);
   }
   return caps;
+}
+
+// The caps on each steerable trailer's wheels (TrailerWheelAngle; index k =
+// trailer k, +infinity where nothing caps them): the larger of the wheel
+// angle the reference needs at its path points and the Ackermann angle of the
+// inner wheel at the wheel angle's range (the physical one, else the limit).
+// That is what the replay's model makes the joint's stop, short of its margin
+// (sim/src/vehicle_layout.cc): the wheel-angle cap of EnvelopeCaps alone
+// leaves the wheels free to need more where the tractor's motion turns the
+// trailer (stt-dock-011: 35.8 deg at a wheel whose joint stops at 35.7, the
+// wheel angle within 30 deg).
+Eigen::VectorXd WheelCaps(const Scenario& s, const TractorTrailerModel& model,
+                          const Eigen::MatrixXd& reference_states, TrailerWheelWork* work) {
+  const int T = model.num_trailers();
+  Eigen::VectorXd caps = Eigen::VectorXd::Constant(T + 1, std::numeric_limits<double>::infinity());
+  for (int k = 1; k <= T; ++k) {
+    const TrailerGeometry& g = s.vehicle.trailers[k - 1];
+    const double range = g.max_steering > 0          ? g.max_steering
+                         : s.limits.trailer_steering ? std::abs(*s.limits.trailer_steering)
+                                                     : 0.0;
+    if (model.trailer_steering_index(k) < 0 || !(range > 0)) continue;
+    const double track = g.track > 0 ? g.track : s.vehicle.tractor.track;
+    const auto [inner, outer] = AckermannWheelAngles(g.length, track, range);
+    caps[k] = std::max(std::abs(inner), std::abs(outer));
+    for (int j = 0; j < reference_states.cols(); ++j)
+      caps[k] =
+          std::max(caps[k], TrailerWheelAngle(model, reference_states.col(j), k, track, work));
+  }
+  return caps;
+}
+
+// whether a steerable trailer's wheels need more than `caps` (WheelCaps) at a
+// path point of `states`
+bool WheelsOutside(const Scenario& s, const TractorTrailerModel& model,
+                   const Eigen::MatrixXd& states, const Eigen::VectorXd& caps,
+                   TrailerWheelWork* work) {
+  for (int k = 1; k < caps.size(); ++k) {
+    if (!std::isfinite(caps[k])) continue;
+    const TrailerGeometry& g = s.vehicle.trailers[k - 1];
+    const double track = g.track > 0 ? g.track : s.vehicle.tractor.track;
+    for (int j = 0; j < states.cols(); ++j) {
+      if (TrailerWheelAngle(model, states.col(j), k, track, work) > caps[k] + 1e-9) return true;
+    }
+  }
+  return false;
 }
 
 // The cusp terms of path `d` into t->cusps and t->cusp_sharpness: the
@@ -197,8 +255,11 @@ void SteeringRateTerms(const PathIntegrator& integ, const PathData& d, double fe
 }
 
 using Clock = std::chrono::steady_clock;
-// OptimizePath's message when its start leaves the reference's envelope
+// OptimizePath's message when its start leaves the reference's envelope, or
+// comes closer to an obstacle than the trials may (Descent::clearance_floor)
 constexpr char kStartOutside[] = "the start leaves the reference's envelope";
+constexpr char kStartTooClose[] =
+    "the start comes closer to an obstacle than the reference and the required clearance";
 double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -261,6 +322,7 @@ struct Descent {
         trial(P),
         before_refine(P),
         scale(P),
+        wheel_work(refiner.model()),
         G(R, P),
         Gs(R, P),
         GGt(R, R),
@@ -271,9 +333,29 @@ struct Descent {
       scale.segment(i * M, M).setConstant(input_scale[i]);
     cost.Evaluate(reference, &ws);
     caps = EnvelopeCaps(refiner.scenario(), EnvelopePeaks(refiner.model(), ws.path.states));
+    wheel_caps = WheelCaps(refiner.scenario(), refiner.model(), ws.path.states, &wheel_work);
     current = cost.Evaluate(lambda, &ws, &grad);
     int angle = 0, point = 0;
-    start_outside = WorstEnvelopeExcess(refiner.model(), ws.path.states, caps, &angle, &point);
+    start_outside =
+        WorstEnvelopeExcess(refiner.model(), ws.path.states, caps, &angle, &point) ||
+        WheelsOutside(refiner.scenario(), refiner.model(), ws.path.states, wheel_caps, &wheel_work);
+    clearance_floor = std::min(refiner.RequiredClearance(), ClearanceOf(reference));
+    start_too_close = !start_outside && ClearanceOf(lambda) < clearance_floor;
+  }
+
+  // A lower bound on the distance of the bodies to the obstacles over the
+  // whole path of `coefficients`, in continuous time (DenseCheck's
+  // certificate on kClearanceFactor samples per interval; +infinity without
+  // obstacles). The refiner's verdict asks the required clearance only at
+  // its own samples, and between them only no overlap: a descent that
+  // presses a body against an obstacle corner ends with samples that keep
+  // the clearance on either side of a corner that passes within a
+  // millimetre, and the replay's tracking error hits it (car-parallel-028,
+  // docs/performance.md). So a trial keeps clearance_floor everywhere: the
+  // required clearance, or the reference's own clearance when it keeps less.
+  double ClearanceOf(const Eigen::VectorXd& coefficients) const {
+    return DenseCheck(refiner.scenario(), refiner.model(), coefficients, kClearanceFactor)
+        .min_clearance_bound;
   }
 
   // The direction into dir and its length: the quasi-Newton direction
@@ -344,7 +426,10 @@ struct Descent {
         PushNormalized(EnvelopeGradient(refiner.model(), ws.path, angle, point).cwiseProduct(scale),
                        kMaxBlocking, &blocking);
       }
-      if (t.cost < current.cost && !outside) {
+      if (t.cost < current.cost && !outside &&
+          !WheelsOutside(refiner.scenario(), refiner.model(), ws.path.states, wheel_caps,
+                         &wheel_work) &&
+          ClearanceOf(trial) >= clearance_floor) {
         Accept(t, rs, options, lambda, out);
         accepted = true;
       }
@@ -389,7 +474,11 @@ struct Descent {
   PathCostWorkspace ws;
   PathWorkspace pws;
   Eigen::VectorXd r, y, gs, dir, grad, trial_grad, trial, before_refine, scale, caps;
-  bool start_outside = false;  // the start itself leaves the reference's envelope
+  TrailerWheelWork wheel_work;
+  Eigen::VectorXd wheel_caps;    // WheelCaps of the reference
+  bool start_outside = false;    // the start itself leaves the reference's envelope
+  bool start_too_close = false;  // the start keeps less than clearance_floor
+  double clearance_floor = 0;    // ClearanceOf every accepted trial (see there)
   Eigen::MatrixXd G, Gs, GGt, A, AAt;
   std::vector<Eigen::VectorXd> blocking, memory_s, memory_y;
   ObjectiveTerms current;
@@ -582,8 +671,8 @@ OptimizeSummary OptimizePath(const PathRefiner& refiner, const ObjectiveSettings
   }
   Descent descent(refiner, cost, equalities, reference, *lambda, options.initial_step);
   out.before = descent.current;
-  if (descent.start_outside) {
-    out.message = kStartOutside;
+  if (descent.start_outside || descent.start_too_close) {
+    out.message = descent.start_outside ? kStartOutside : kStartTooClose;
     out.after = descent.current;
     out.time_ms = 1e3 * SecondsSince(t0);
     return out;
@@ -667,7 +756,7 @@ void RunOtherStart(const PathRefiner& refiner, const PathRefiner& near,
       r.summary.max_violation = rs.solver.max_violation;
     }
     r.record.message = r.summary.message;
-    if (r.summary.message != kStartOutside) {
+    if (r.summary.message != kStartOutside && r.summary.message != kStartTooClose) {
       r.record.descended = true;
       r.record.cost = r.summary.after.cost;
       r.record.accepted = r.summary.accepted;

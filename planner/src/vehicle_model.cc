@@ -1,8 +1,11 @@
 #include "pathwarp/planner/vehicle_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "pathwarp/planner/math_util.h"
 
 namespace pathwarp {
 namespace {
@@ -285,6 +288,41 @@ void TractorTrailerModel::BodyPoseJacobian(const Eigen::Ref<const Eigen::VectorX
   BodyFrames frames;
   FramesUpTo(x, body > 0 ? body : -1, &frames);
   BodyPoseJacobian(frames, body, dp_dx);
+}
+
+std::pair<double, double> AckermannWheelAngles(double wheelbase, double track, double phi) {
+  const double t = std::tan(phi);
+  const double lt = wheelbase * t;
+  return {std::atan2(lt, wheelbase - 0.5 * track * t), std::atan2(lt, wheelbase + 0.5 * track * t)};
+}
+
+TrailerWheelWork::TrailerWheelWork(const TractorTrailerModel& model)
+    : u(Eigen::VectorXd::Zero(model.num_inputs())),
+      xdot(model.num_states()),
+      dp(2, model.num_states()) {
+  u[0] = 1;  // body velocities at unit forward speed (the steering rates move no body)
+}
+
+double TrailerWheelAngle(const TractorTrailerModel& model,
+                         const Eigen::Ref<const Eigen::VectorXd>& x, int trailer, double track,
+                         TrailerWheelWork* work) {
+  model.Evaluate(x, work->u, work->xdot, nullptr, nullptr);
+  Eigen::Vector2d p_W;
+  double heading = 0;
+  model.BodyPose(x, trailer, &p_W, &heading, &work->dp);
+  const Eigen::Vector2d v_W = work->dp * work->xdot;
+  const double c = std::cos(heading), s = std::sin(heading);
+  const Eigen::Vector2d v_B(c * v_W.x() + s * v_W.y(), -s * v_W.x() + c * v_W.y());
+  const double w = work->xdot[model.heading_index(trailer)];
+  double worst = 0;
+  for (const double y : {0.5 * track, -0.5 * track}) {
+    // the wheel centre's velocity v_B + w z x (0, y), pointed forward-ish
+    double delta = std::atan2(v_B.y(), v_B.x() - w * y);
+    if (delta > 0.5 * kPi) delta -= kPi;
+    if (delta < -0.5 * kPi) delta += kPi;
+    worst = std::max(worst, std::abs(delta));
+  }
+  return worst;
 }
 
 }  // namespace pathwarp

@@ -191,12 +191,6 @@ VehicleLayout BuildLayout(const Scenario& s, const MjcfOptions& opt, const World
 
 }  // namespace internal
 
-std::pair<double, double> AckermannWheelAngles(double wheelbase, double track, double phi) {
-  const double t = std::tan(phi);
-  const double lt = wheelbase * t;
-  return {std::atan2(lt, wheelbase - 0.5 * track * t), std::atan2(lt, wheelbase + 0.5 * track * t)};
-}
-
 VehicleLayout MakeVehicleLayout(const Scenario& s, const MjcfOptions& opt) {
   return internal::BuildLayout(s, opt, internal::MakeWorld(s));
 }

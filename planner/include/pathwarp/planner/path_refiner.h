@@ -76,10 +76,12 @@ class PathRefiner {
   // most `max_iterations` when that is positive.
   RefineSummary Refine(Eigen::VectorXd* lambda, double time_limit_s, int max_iterations = 0) const;
 
+  // the clearance a converged plan keeps from every obstacle at every dense
+  // sample (scenario units; 0 without obstacles)
+  double RequiredClearance() const;
+
  private:
   SolverOptions Options(double time_limit_s, int max_iterations) const;
-  // the clearance a converged plan keeps from every obstacle (0 without)
-  double RequiredClearance() const;
   std::unique_ptr<PathProblem> MakeProblem(const PathIntegrator& integrator) const;
 
   const Scenario* scenario_;

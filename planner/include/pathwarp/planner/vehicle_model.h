@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pathwarp/planner/scenario.h"
@@ -154,6 +155,32 @@ class TractorTrailerModel final : public KinematicModel {
   int num_steerable_ = 0;
   int num_states_ = 4;
 };
+
+// Steering angles (rad, positive left) of the left and right wheels of an
+// axle that, with the instantaneous centre of rotation on the line through
+// the reference axle, corresponds to the bicycle-model angle phi:
+//   tan(delta) = L tan(phi) / (L -+ (track / 2) tan(phi))   (- left, + right)
+// so the inner wheel turns more: atan(L / (L / tan(phi) - track / 2)).
+// wheelbase L > 0, track >= 0 in any common length unit.
+std::pair<double, double> AckermannWheelAngles(double wheelbase, double track, double phi);
+
+// The angles (rad, within +-pi/2) that trailer k's (1-based, steerable)
+// wheels, at (0, +-track/2) in its axle frame, must point at so that they
+// roll without slip at state x: along each wheel centre's velocity, from the
+// trailer's axle velocity and yaw rate (the replay's wheel commands,
+// sim/wheel_commands.h). This is the Ackermann angle of the trailer's wheel
+// angle only when its hitch moves along its axis: otherwise the tractor's
+// motion turns the trailer too, and a wheel can need more than the Ackermann
+// angle of the wheel-angle limit. Returns the larger magnitude of the two.
+// Allocates nothing: the buffers are in `work` (TrailerWheelWork(model)).
+struct TrailerWheelWork {
+  explicit TrailerWheelWork(const TractorTrailerModel& model);
+  Eigen::VectorXd u, xdot;                      // unit forward speed; x'
+  Eigen::Matrix<double, 2, Eigen::Dynamic> dp;  // d(axle midpoint)/dx
+};
+double TrailerWheelAngle(const TractorTrailerModel& model,
+                         const Eigen::Ref<const Eigen::VectorXd>& x, int trailer, double track,
+                         TrailerWheelWork* work);
 
 }  // namespace pathwarp
 

@@ -47,6 +47,7 @@
 #include <vector>
 
 #include "pathwarp/planner/scenario.h"
+#include "pathwarp/planner/vehicle_model.h"
 
 namespace pathwarp {
 
@@ -86,13 +87,7 @@ struct MjcfOptions {
   bool IsValid(std::string* error = nullptr) const;
 };
 
-// Steering angles (rad, positive left) of the left and right wheels of an
-// axle that, with the instantaneous centre of rotation on the line through
-// the reference axle, corresponds to the bicycle-model angle phi:
-//   tan(delta) = L tan(phi) / (L -+ (track / 2) tan(phi))   (- left, + right)
-// so the inner wheel turns more: atan(L / (L / tan(phi) - track / 2)).
-// wheelbase L > 0, track >= 0 in any common length unit.
-std::pair<double, double> AckermannWheelAngles(double wheelbase, double track, double phi);
+// AckermannWheelAngles: pathwarp/planner/vehicle_model.h
 
 // One wheel of the generated model. Lengths in m.
 struct WheelLayout {
