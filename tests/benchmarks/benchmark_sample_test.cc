@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "pathwarp/planner/dense_check.h"
+#include "pathwarp/planner/path_refiner.h"
 #include "pathwarp/planner/plan_scenario.h"
 #include "pathwarp/planner/seed_portfolio.h"
 #include "pathwarp/planner/vehicle_model.h"
@@ -199,6 +200,75 @@ TEST(HeldOutProblem, TheCautiousSearchSolvesWhatEveryOtherSeedLeavesAtTheSteerin
   const ReplayReport r = Replay(s, o.plan);
   EXPECT_TRUE(r.feasible) << r.Verdict();
   EXPECT_EQ(r.collisions.count, 0) << r.Verdict();
+#endif
+}
+
+// The optimization stage on two problems of the benchmark whose optimized
+// plans, before the stage kept the clearance in continuous time and the
+// trailer wheels within their stops, failed their MuJoCo replay
+// (docs/performance.md, "The whole randomized benchmark in MuJoCo"). The
+// descent of the feasibility-only plan alone (restarts 0), with a budget it
+// does not reach, so that where it stops does not depend on the machine.
+Scenario Optimized(const char* family, int index) {
+  Scenario s = GenerateProblem(kSeed, family, index).scenario;
+  s.planner.objective = DefaultObjectiveWeights();
+  s.planner.objective.restarts = 0;
+  s.planner.objective.time_budget = 120;
+  s.planner.time_limit = 600;
+  return s;
+}
+
+// car-parallel-028: pressed against a parked car's corner, the plan's dense
+// samples kept the required clearance on either side of a corner that came
+// within a millimetre between them, and the replay's chassis hit it.
+TEST(OptimizedBenchmarkPlan, KeepsTheClearanceBetweenTheDenseSamples) {
+  const Scenario s = Optimized("car-parallel", 28);
+  const Plan plan = PlanScenario(s);
+  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
+  ASSERT_TRUE(plan.optimization.ran);
+  EXPECT_GT(plan.optimization.accepted, 0);
+  EXPECT_LT(plan.optimization.after.length, plan.optimization.before.length);
+  const TractorTrailerModel model(s.vehicle);
+  const double required = PathRefiner(s).RequiredClearance();
+  ASSERT_GT(required, 0);
+  // the certificate on 40 samples per interval: a lower bound in continuous time
+  const double before =
+      DenseCheck(s, model, StackedCoefficients(plan.feasible_coefficients), 40).min_clearance_bound;
+  const double after =
+      DenseCheck(s, model, StackedCoefficients(plan.coefficients), 40).min_clearance_bound;
+  EXPECT_GE(after, std::min(required, before));
+#ifdef PATHWARP_HAVE_SIM
+  const ReplayReport r = Replay(s, plan);
+  EXPECT_TRUE(r.feasible) << r.Verdict();
+  EXPECT_EQ(r.collisions.count, 0) << r.Verdict();
+#endif
+}
+
+// stt-dock-011: along the trailer's wheel-angle limit the descent had the
+// wheels need 35.8 deg where their joints stop at 35.7 (the tractor's motion
+// turns the trailer beyond the Ackermann angle of its wheel angle).
+TEST(OptimizedBenchmarkPlan, KeepsTheTrailerWheelsWithinTheirJointsStops) {
+  const Scenario s = Optimized("stt-dock", 11);
+  const Plan plan = PlanScenario(s);
+  ASSERT_EQ(plan.summary.status, SolverStatus::kConverged) << plan.summary.message;
+  ASSERT_TRUE(plan.optimization.ran);
+  EXPECT_GT(plan.optimization.accepted, 0);
+  const TractorTrailerModel model(s.vehicle);
+  TrailerWheelWork work(model);
+  const TrailerGeometry& g = s.vehicle.trailers[0];
+  ASSERT_TRUE(g.steerable);
+  const auto [left, right] = AckermannWheelAngles(g.length, g.track, g.max_steering);
+  double before = 0, after = 0;
+  for (int j = 0; j < plan.states.rows(); ++j) {
+    before = std::max(before, TrailerWheelAngle(model, plan.feasible_states.row(j).transpose(), 1,
+                                                g.track, &work));
+    after = std::max(after,
+                     TrailerWheelAngle(model, plan.states.row(j).transpose(), 1, g.track, &work));
+  }
+  EXPECT_LE(after, std::max({std::abs(left), std::abs(right), before}) + 1e-9);
+#ifdef PATHWARP_HAVE_SIM
+  const ReplayReport r = Replay(s, plan);
+  EXPECT_TRUE(r.feasible) << r.Verdict();
 #endif
 }
 

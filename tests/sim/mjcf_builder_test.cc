@@ -15,7 +15,10 @@
 
 #include "pathwarp/planner/math_util.h"
 #include "pathwarp/planner/scenario.h"
+#include "pathwarp/planner/vehicle_model.h"
 #include "pathwarp/sim/mujoco_model.h"
+#include "pathwarp/sim/reference_trajectory.h"
+#include "pathwarp/sim/wheel_commands.h"
 #include "planner/test_scenarios.h"
 #include "sim/mujoco_fixture.h"
 #include "tools/temp_dir.h"
@@ -636,6 +639,62 @@ TEST(AckermannWheelAngles, InnerWheelTurnsMoreAboutACommonCentre) {
   const auto [l2, r2] = AckermannWheelAngles(L, track, -0.4);
   EXPECT_NEAR(l1, -r2, 1e-15);
   EXPECT_NEAR(r1, -l2, 1e-15);
+}
+
+// The planner's TrailerWheelAngle (the optimizer caps it) is the angle the
+// replay commands a steerable trailer's wheels: WheelCommandMap on the
+// generated model, in metres, at random states; and the Ackermann angle of
+// the trailer's wheel angle where the hitch moves along the trailer's axis.
+TEST(TrailerWheelAngle, IsWhatTheReplayCommandsTheSteeredTrailerWheels) {
+  Scenario s = testing::PaperDockFree();
+  s.vehicle.trailers[0].steerable = true;
+  s.vehicle.trailers[0].max_steering = testing::Deg(30);
+  s.start = Eigen::VectorXd::Zero(6);
+  s.goal = Eigen::VectorXd::Zero(6);
+  const TractorTrailerModel model(s.vehicle);
+  const VehicleLayout layout = MakeVehicleLayout(s);
+  const WheelCommandMap map(layout);
+  WheelCommandData data = map.CreateData();
+  WheelCommands c;
+  TrailerWheelWork work(model);
+  const int a = model.trailer_steering_index(1);
+  ASSERT_GE(a, 0);
+  const double track = s.vehicle.trailers[0].track;
+  std::srand(7);
+  const auto uniform = [](double lo, double hi) {
+    return lo + (hi - lo) * std::rand() / static_cast<double>(RAND_MAX);
+  };
+  double largest_gap = 0;  // over the Ackermann angle of the wheel angle
+  for (int trial = 0; trial < 500; ++trial) {
+    Eigen::VectorXd x(6);
+    x << uniform(-50, 50), uniform(-50, 50), uniform(-0.5, 0.5), uniform(-3, 3), 0, 0;
+    x[model.heading_index(1)] = x[TractorTrailerModel::kHeading] + uniform(-0.8, 0.8);
+    x[a] = uniform(-0.55, 0.55);
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(model.num_inputs());
+    u[0] = 1;
+    map.Compute(StateToSi(x, layout.meters_per_unit), u, &data, &c);
+    double commanded = 0;
+    for (int i = 0; i < map.num_wheels(); ++i) {
+      if (map.wheels()[i].body == 1) commanded = std::max(commanded, std::abs(c.steer_angle[i]));
+    }
+    const double angle = TrailerWheelAngle(model, x, 1, track, &work);
+    ASSERT_NEAR(angle, commanded, 1e-9) << "trial " << trial;
+    const auto [left, right] = AckermannWheelAngles(s.vehicle.trailers[0].length, track, x[a]);
+    largest_gap = std::max(largest_gap, angle - std::max(std::abs(left), std::abs(right)));
+  }
+  // the tractor's motion turns the trailer too: the wheels can need more
+  // than the Ackermann angle (a cap on the wheel angle alone does not hold them)
+  EXPECT_GT(largest_gap, testing::Deg(1));
+
+  // tractor straight, every body aligned: the hitch moves along the
+  // trailer's axis, and the wheels take the Ackermann angles about it
+  for (const double alpha : {0.1, -0.3, 0.5}) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(6);
+    x[a] = alpha;
+    const auto [left, right] = AckermannWheelAngles(s.vehicle.trailers[0].length, track, alpha);
+    EXPECT_NEAR(TrailerWheelAngle(model, x, 1, track, &work),
+                std::max(std::abs(left), std::abs(right)), 1e-12);
+  }
 }
 
 }  // namespace
