@@ -110,30 +110,23 @@ bool WorstEnvelopeExcess(const TractorTrailerModel& model, const Eigen::MatrixXd
   return found;
 }
 
-// the envelope of the plan with peaks `peaks`. A wheel angle (the steering,
-// a trailer's steering) keeps within the larger of its peak and its joint's
-// range: the vehicle's physical range when it gives one, else the scenario's
-// limit (as the replay's model builds the joint, sim/src/vehicle_layout.cc).
-// The refiner holds a limit only to within the tolerance, and a descent
-// along a limit would spend that tolerance: at a steerable trailer's inner
-// wheel 0.3 deg of bicycle angle past 30 deg is 2 deg past the joint's stop.
-// A hitch angle has no cap where the scenario limits it (the refiner's
-// verdict holds the limit), else its peak.
+// the envelope of the plan with peaks `peaks`: no cap where the scenario
+// limits the angle (the refiner's verdict holds the limit), else the larger
+// of the peak and the vehicle's physical range when it gives one
 Eigen::VectorXd EnvelopeCaps(const Scenario& s, const Eigen::VectorXd& peaks) {
   const int T = s.vehicle.num_trailers();
   Eigen::VectorXd caps = peaks;
-  const auto wheel = [&](const std::optional<double>& limit, double physical, int i) {
-    const double range = physical > 0 ? physical : limit ? std::abs(*limit) : 0.0;
-    if (range > 0) {
-      caps[i] = std::max(caps[i], range);
-    } else if (limit) {
+  const auto cap = [&](const std::optional<double>& limit, double physical, int i) {
+    if (limit) {
       caps[i] = std::numeric_limits<double>::infinity();
+    } else if (physical > 0) {
+      caps[i] = std::max(caps[i], physical);
     }
   };
-  wheel(s.limits.steering, s.vehicle.tractor.max_steering, 0);
+  cap(s.limits.steering, s.vehicle.tractor.max_steering, 0);
   for (int k = 1; k <= T; ++k) {
-    if (s.limits.jackknife) caps[k] = std::numeric_limits<double>::infinity();
-    wheel(s.limits.trailer_steering, s.vehicle.trailers[k - 1].max_steering, T + k);
+    cap(s.limits.jackknife, 0, k);
+    cap(s.limits.trailer_steering, s.vehicle.trailers[k - 1].max_steering, T + k);
   }
   return caps;
 }
@@ -141,12 +134,13 @@ Eigen::VectorXd EnvelopeCaps(const Scenario& s, const Eigen::VectorXd& peaks) {
 // The caps on each steerable trailer's wheels (TrailerWheelAngle; index k =
 // trailer k, +infinity where nothing caps them): the larger of the wheel
 // angle the reference needs at its path points and the Ackermann angle of the
-// inner wheel at the wheel angle's range (the physical one, else the limit).
-// That is what the replay's model makes the joint's stop, short of its margin
-// (sim/src/vehicle_layout.cc): the wheel-angle cap of EnvelopeCaps alone
-// leaves the wheels free to need more where the tractor's motion turns the
-// trailer (stt-dock-011: 35.8 deg at a wheel whose joint stops at 35.7, the
-// wheel angle within 30 deg).
+// inner wheel at the wheel angle's range (the physical one, else the limit),
+// within the tolerance as every limit. The replay's model puts the joint's
+// stop at that Ackermann angle plus a margin (sim/src/vehicle_layout.cc).
+// The wheel angle's own limit does not hold the wheels: where the tractor's
+// motion turns the trailer they need more than its Ackermann angle
+// (stt-dock-011: 35.8 deg at a wheel whose joint stops at 35.7, the wheel
+// angle within 30 deg).
 Eigen::VectorXd WheelCaps(const Scenario& s, const TractorTrailerModel& model,
                           const Eigen::MatrixXd& reference_states, TrailerWheelWork* work) {
   const int T = model.num_trailers();
@@ -159,7 +153,7 @@ Eigen::VectorXd WheelCaps(const Scenario& s, const TractorTrailerModel& model,
     if (model.trailer_steering_index(k) < 0 || !(range > 0)) continue;
     const double track = g.track > 0 ? g.track : s.vehicle.tractor.track;
     const auto [inner, outer] = AckermannWheelAngles(g.length, track, range);
-    caps[k] = std::max(std::abs(inner), std::abs(outer));
+    caps[k] = std::max(std::abs(inner), std::abs(outer)) + s.planner.tolerance;
     for (int j = 0; j < reference_states.cols(); ++j)
       caps[k] =
           std::max(caps[k], TrailerWheelAngle(model, reference_states.col(j), k, track, work));

@@ -265,7 +265,11 @@ TEST(OptimizedBenchmarkPlan, KeepsTheTrailerWheelsWithinTheirJointsStops) {
     after = std::max(after,
                      TrailerWheelAngle(model, plan.states.row(j).transpose(), 1, g.track, &work));
   }
-  EXPECT_LE(after, std::max({std::abs(left), std::abs(right), before}) + 1e-9);
+  // the Ackermann angle of the stop, within the tolerance, or what the
+  // feasibility-only plan needed
+  EXPECT_LE(
+      after,
+      std::max(std::max(std::abs(left), std::abs(right)) + s.planner.tolerance, before) + 1e-9);
 #ifdef PATHWARP_HAVE_SIM
   const ReplayReport r = Replay(s, plan);
   EXPECT_TRUE(r.feasible) << r.Verdict();
