@@ -144,6 +144,20 @@ TEST_P(BenchmarkSample, PlansAndConvergedPlansReplayWithoutCollision) {
   RecordProperty("solved", solved);
 }
 
+// a held-out problem's plan: the goal and every dense sample within the
+// tolerance, no overlap possible, and (with MuJoCo) a feasible replay
+// without a collision
+void ExpectWithinTheToleranceEverywhereAndReplayed(const Scenario& s, const SolveOutcome& o) {
+  EXPECT_LE(o.plan.summary.end_point_error, s.planner.tolerance);
+  EXPECT_LE(o.dense.max_violation, s.planner.tolerance);
+  EXPECT_TRUE(o.dense.CollisionFree());
+#ifdef PATHWARP_HAVE_SIM
+  const ReplayReport r = Replay(s, o.plan);
+  EXPECT_TRUE(r.feasible) << r.Verdict();
+  EXPECT_EQ(r.collisions.count, 0) << r.Verdict();
+#endif
+}
+
 // car-parallel-021 of seed 10 (docs/performance.md, "Seeds never used for
 // tuning"): the greedy search's seed ends its Newton run at the iteration
 // limit with the path points at 0.0067 of the steering limit, above the
@@ -161,18 +175,11 @@ TEST(HeldOutProblem, AnIterateWithinTheToleranceEverywhereAtTheIterationLimitIsC
                                         "within 0.5 of it"),
             std::string::npos)
       << o.plan.summary.message;
-  EXPECT_LE(o.plan.summary.end_point_error, s.planner.tolerance);
   // the last iterate's path points above half the tolerance: the case the
   // rule is for
   ASSERT_FALSE(o.plan.summary.history.empty());
   EXPECT_GT(o.plan.summary.history.back().max_violation, 0.5 * s.planner.tolerance);
-  EXPECT_LE(o.dense.max_violation, s.planner.tolerance);
-  EXPECT_TRUE(o.dense.CollisionFree());
-#ifdef PATHWARP_HAVE_SIM
-  const ReplayReport r = Replay(s, o.plan);
-  EXPECT_TRUE(r.feasible) << r.Verdict();
-  EXPECT_EQ(r.collisions.count, 0) << r.Verdict();
-#endif
+  ExpectWithinTheToleranceEverywhereAndReplayed(s, o);
 }
 
 // wall-015 of seed 17 (docs/performance.md, "Seeds never used for tuning"):
@@ -193,14 +200,7 @@ TEST(HeldOutProblem, TheCautiousSearchSolvesWhatEveryOtherSeedLeavesAtTheSteerin
         << o.plan.attempts[i].seed << ": " << o.plan.attempts[i].message;
   }
   EXPECT_EQ(o.plan.attempts.back().seed, "search-cautious");
-  EXPECT_LE(o.plan.summary.end_point_error, s.planner.tolerance);
-  EXPECT_LE(o.dense.max_violation, s.planner.tolerance);
-  EXPECT_TRUE(o.dense.CollisionFree());
-#ifdef PATHWARP_HAVE_SIM
-  const ReplayReport r = Replay(s, o.plan);
-  EXPECT_TRUE(r.feasible) << r.Verdict();
-  EXPECT_EQ(r.collisions.count, 0) << r.Verdict();
-#endif
+  ExpectWithinTheToleranceEverywhereAndReplayed(s, o);
 }
 
 // The optimization stage on two problems of the benchmark whose optimized
