@@ -182,7 +182,7 @@ TEST(HeldOutProblem, AnIterateWithinTheToleranceEverywhereAtTheIterationLimitIsC
   ExpectWithinTheToleranceEverywhereAndReplayed(s, o);
 }
 
-// wall-015 of seed 17 (docs/performance.md, "Seeds never used for tuning"):
+// wall-015 of seed 17 (docs/performance.md, "Seeds 11 to 20, and a last seed"):
 // every seed but the last ends at the iteration limit with the steering
 // past its limit (the damped steps lowering it by under a tenth of a percent
 // each); the search with the angle limits backed off further converges.
