@@ -142,7 +142,7 @@ Eigen::VectorXd EnvelopeCaps(const Scenario& s, const Eigen::VectorXd& peaks) {
 // (stt-dock-011: 35.8 deg at a wheel whose joint stops at 35.7, the wheel
 // angle within 30 deg).
 Eigen::VectorXd WheelCaps(const Scenario& s, const TractorTrailerModel& model,
-                          const Eigen::MatrixXd& reference_states, TrailerWheelWork* work) {
+                          const Eigen::MatrixXd& reference_states, BodyMotionWork* work) {
   const int T = model.num_trailers();
   Eigen::VectorXd caps = Eigen::VectorXd::Constant(T + 1, std::numeric_limits<double>::infinity());
   for (int k = 1; k <= T; ++k) {
@@ -165,7 +165,7 @@ Eigen::VectorXd WheelCaps(const Scenario& s, const TractorTrailerModel& model,
 // path point of `states`
 bool WheelsOutside(const Scenario& s, const TractorTrailerModel& model,
                    const Eigen::MatrixXd& states, const Eigen::VectorXd& caps,
-                   TrailerWheelWork* work) {
+                   BodyMotionWork* work) {
   for (int k = 1; k < caps.size(); ++k) {
     if (!std::isfinite(caps[k])) continue;
     const TrailerGeometry& g = s.vehicle.trailers[k - 1];
@@ -334,7 +334,9 @@ struct Descent {
         WorstEnvelopeExcess(refiner.model(), ws.path.states, caps, &angle, &point) ||
         WheelsOutside(refiner.scenario(), refiner.model(), ws.path.states, wheel_caps, &wheel_work);
     clearance_floor = std::min(refiner.RequiredClearance(), ClearanceOf(reference));
-    start_too_close = !start_outside && ClearanceOf(lambda) < clearance_floor;
+    // (the reference itself keeps the floor by definition)
+    start_too_close =
+        !start_outside && lambda != reference && ClearanceOf(lambda) < clearance_floor;
   }
 
   // A lower bound on the distance of the bodies to the obstacles over the
@@ -468,7 +470,7 @@ struct Descent {
   PathCostWorkspace ws;
   PathWorkspace pws;
   Eigen::VectorXd r, y, gs, dir, grad, trial_grad, trial, before_refine, scale, caps;
-  TrailerWheelWork wheel_work;
+  BodyMotionWork wheel_work;
   Eigen::VectorXd wheel_caps;    // WheelCaps of the reference
   bool start_outside = false;    // the start itself leaves the reference's envelope
   bool start_too_close = false;  // the start keeps less than clearance_floor

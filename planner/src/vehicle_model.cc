@@ -296,31 +296,47 @@ std::pair<double, double> AckermannWheelAngles(double wheelbase, double track, d
   return {std::atan2(lt, wheelbase - 0.5 * track * t), std::atan2(lt, wheelbase + 0.5 * track * t)};
 }
 
-TrailerWheelWork::TrailerWheelWork(const TractorTrailerModel& model)
+BodyMotionWork::BodyMotionWork(const TractorTrailerModel& model)
     : u(Eigen::VectorXd::Zero(model.num_inputs())),
-      xdot(model.num_states()),
-      dp(2, model.num_states()) {
-  u[0] = 1;  // body velocities at unit forward speed (the steering rates move no body)
+      xdot(Eigen::VectorXd::Zero(model.num_states())),
+      dp(Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, model.num_states())) {
+  u[0] = 1;  // unit forward speed (the steering rates move no body)
+}
+
+void UnitSpeedRates(const TractorTrailerModel& model, const Eigen::Ref<const Eigen::VectorXd>& x,
+                    BodyMotionWork* work) {
+  model.Evaluate(x, work->u, work->xdot, nullptr, nullptr);
+}
+
+void BodyMotion(const TractorTrailerModel& model, const Eigen::Ref<const Eigen::VectorXd>& x,
+                int body, BodyMotionWork* work, Eigen::Vector2d* v_B, double* w) {
+  Eigen::Vector2d p_W;
+  double heading = 0;
+  model.BodyPose(x, body, &p_W, &heading, &work->dp);
+  const Eigen::Vector2d v_W = work->dp * work->xdot;
+  const double c = std::cos(heading), s = std::sin(heading);
+  *v_B = Eigen::Vector2d(c * v_W.x() + s * v_W.y(), -s * v_W.x() + c * v_W.y());
+  *w = work->xdot[model.heading_index(body)];
+}
+
+double RollingWheelAngle(const Eigen::Vector2d& v) {
+  double delta = std::atan2(v.y(), v.x());
+  if (delta > 0.5 * kPi) delta -= kPi;
+  if (delta < -0.5 * kPi) delta += kPi;
+  return delta;
 }
 
 double TrailerWheelAngle(const TractorTrailerModel& model,
                          const Eigen::Ref<const Eigen::VectorXd>& x, int trailer, double track,
-                         TrailerWheelWork* work) {
-  model.Evaluate(x, work->u, work->xdot, nullptr, nullptr);
-  Eigen::Vector2d p_W;
-  double heading = 0;
-  model.BodyPose(x, trailer, &p_W, &heading, &work->dp);
-  const Eigen::Vector2d v_W = work->dp * work->xdot;
-  const double c = std::cos(heading), s = std::sin(heading);
-  const Eigen::Vector2d v_B(c * v_W.x() + s * v_W.y(), -s * v_W.x() + c * v_W.y());
-  const double w = work->xdot[model.heading_index(trailer)];
+                         BodyMotionWork* work) {
+  Eigen::Vector2d v_B;
+  double w = 0;
+  UnitSpeedRates(model, x, work);
+  BodyMotion(model, x, trailer, work, &v_B, &w);
   double worst = 0;
   for (const double y : {0.5 * track, -0.5 * track}) {
-    // the wheel centre's velocity v_B + w z x (0, y), pointed forward-ish
-    double delta = std::atan2(v_B.y(), v_B.x() - w * y);
-    if (delta > 0.5 * kPi) delta -= kPi;
-    if (delta < -0.5 * kPi) delta += kPi;
-    worst = std::max(worst, std::abs(delta));
+    worst =
+        std::max(worst, std::abs(RollingWheelAngle(WheelVelocity(v_B, w, Eigen::Vector2d(0, y)))));
   }
   return worst;
 }

@@ -3,8 +3,6 @@
 #include <cmath>
 #include <vector>
 
-#include "pathwarp/planner/math_util.h"
-
 namespace pathwarp {
 namespace {}  // namespace
 
@@ -30,10 +28,7 @@ WheelCommandMap::WheelCommandMap(const VehicleLayout& layout)
 
 WheelCommandData WheelCommandMap::CreateData() const {
   WheelCommandData d;
-  d.xdot.setZero(model_.num_states());
-  d.u_unit.setZero(model_.num_inputs());
-  d.u_unit[0] = 1;
-  d.dp_dx.setZero(2, model_.num_states());
+  d.motion = BodyMotionWork(model_);
   return d;
 }
 
@@ -43,7 +38,7 @@ void WheelCommandMap::Compute(const Eigen::Ref<const Eigen::VectorXd>& x,
   out->steer_angle.resize(wheels_.size());
   out->spin_rate.resize(wheels_.size());
   // body velocities at unit forward speed: they do not depend on the other inputs
-  model_.Evaluate(x, data->u_unit, data->xdot, nullptr, nullptr);
+  UnitSpeedRates(model_, x, &data->motion);
   const BodyLayout& tractor = layout_->tractor;
   const auto [front_left, front_right] =
       AckermannWheelAngles(tractor.wheelbase, tractor.track, x[TractorTrailerModel::kSteering]);
@@ -55,27 +50,13 @@ void WheelCommandMap::Compute(const Eigen::Ref<const Eigen::VectorXd>& x,
     const Wheel& wheel = wheels_[i];
     if (wheel.body != body) {
       body = wheel.body;
-      Eigen::Vector2d p_W;
-      double heading = 0;
-      model_.BodyPose(x, body, &p_W, &heading, &data->dp_dx);
-      const Eigen::Vector2d v_W = data->dp_dx * data->xdot;
-      const double c = std::cos(heading), s = std::sin(heading);
-      v_B = Eigen::Vector2d(c * v_W.x() + s * v_W.y(), -s * v_W.x() + c * v_W.y());
-      w = data->xdot[model_.heading_index(body)];
+      BodyMotion(model_, x, body, &data->motion, &v_B, &w);
     }
     // the wheel centre's velocity in the body frame
-    const Eigen::Vector2d& p = wheel.layout->p_BW;
-    const Eigen::Vector2d v = v_B + w * Eigen::Vector2d(-p.y(), p.x());
+    const Eigen::Vector2d v = WheelVelocity(v_B, w, wheel.layout->p_BW);
     double delta = 0;
     if (!wheel.layout->steer_joint.empty()) {
-      if (body == 0) {
-        delta = wheel.layout->left ? front_left : front_right;
-      } else {
-        // along the wheel's velocity, the wheel pointing forward-ish
-        delta = std::atan2(v.y(), v.x());
-        if (delta > 0.5 * kPi) delta -= kPi;
-        if (delta < -0.5 * kPi) delta += kPi;
-      }
+      delta = body == 0 ? (wheel.layout->left ? front_left : front_right) : RollingWheelAngle(v);
     }
     out->steer_angle[i] = delta;
     out->spin_rate[i] =

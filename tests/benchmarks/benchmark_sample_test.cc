@@ -254,7 +254,7 @@ TEST(OptimizedBenchmarkPlan, KeepsTheTrailerWheelsWithinTheirJointsStops) {
   ASSERT_TRUE(plan.optimization.ran);
   EXPECT_GT(plan.optimization.accepted, 0);
   const TractorTrailerModel model(s.vehicle);
-  TrailerWheelWork work(model);
+  BodyMotionWork work(model);
   const TrailerGeometry& g = s.vehicle.trailers[0];
   ASSERT_TRUE(g.steerable);
   const auto [left, right] = AckermannWheelAngles(g.length, g.track, g.max_steering);

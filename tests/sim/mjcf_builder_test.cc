@@ -656,7 +656,7 @@ TEST(TrailerWheelAngle, IsWhatTheReplayCommandsTheSteeredTrailerWheels) {
   const WheelCommandMap map(layout);
   WheelCommandData data = map.CreateData();
   WheelCommands c;
-  TrailerWheelWork work(model);
+  BodyMotionWork work(model);
   const int a = model.trailer_steering_index(1);
   ASSERT_GE(a, 0);
   const double track = s.vehicle.trailers[0].track;

@@ -164,23 +164,42 @@ class TractorTrailerModel final : public KinematicModel {
 // wheelbase L > 0, track >= 0 in any common length unit.
 std::pair<double, double> AckermannWheelAngles(double wheelbase, double track, double phi);
 
-// The angles (rad, within +-pi/2) that trailer k's (1-based, steerable)
-// wheels, at (0, +-track/2) in its axle frame, must point at so that they
-// roll without slip at state x: along each wheel centre's velocity, from the
-// trailer's axle velocity and yaw rate (the replay's wheel commands,
-// sim/wheel_commands.h). This is the Ackermann angle of the trailer's wheel
-// angle only when its hitch moves along its axis: otherwise the tractor's
-// motion turns the trailer too, and a wheel can need more than the Ackermann
-// angle of the wheel-angle limit. Returns the larger magnitude of the two.
-// Allocates nothing: the buffers are in `work` (TrailerWheelWork(model)).
-struct TrailerWheelWork {
-  explicit TrailerWheelWork(const TractorTrailerModel& model);
+// Buffers of UnitSpeedRates and BodyMotion (default-constructed: empty, to
+// be assigned BodyMotionWork(model) before use).
+struct BodyMotionWork {
+  BodyMotionWork() = default;
+  explicit BodyMotionWork(const TractorTrailerModel& model);
   Eigen::VectorXd u, xdot;                      // unit forward speed; x'
   Eigen::Matrix<double, 2, Eigen::Dynamic> dp;  // d(axle midpoint)/dx
 };
+
+// How the bodies move at state x when the tractor drives at unit forward
+// speed: UnitSpeedRates puts x' into work->xdot; then BodyMotion gives body
+// b's (0: tractor, k: trailer k) axle-midpoint velocity in its own frame
+// (*v_B) and its yaw rate (*w). A wheel at p_BW in that frame moves at
+// v_B + w z x p_BW (WheelVelocity). Allocate nothing.
+void UnitSpeedRates(const TractorTrailerModel& model, const Eigen::Ref<const Eigen::VectorXd>& x,
+                    BodyMotionWork* work);
+void BodyMotion(const TractorTrailerModel& model, const Eigen::Ref<const Eigen::VectorXd>& x,
+                int body, BodyMotionWork* work, Eigen::Vector2d* v_B, double* w);
+inline Eigen::Vector2d WheelVelocity(const Eigen::Vector2d& v_B, double w,
+                                     const Eigen::Vector2d& p_BW) {
+  return v_B + w * Eigen::Vector2d(-p_BW.y(), p_BW.x());
+}
+// The angle (rad, within +-pi/2) a wheel moving at v (its body's frame)
+// points at to roll without slip: along v, pointing forward-ish.
+double RollingWheelAngle(const Eigen::Vector2d& v);
+
+// The larger magnitude of the angles that trailer k's (1-based, steerable)
+// wheels, at (0, +-track/2) in its axle frame, must point at so that they
+// roll without slip at state x: the replay's wheel commands
+// (sim/wheel_commands.h) come from the same functions. This is the Ackermann
+// angle of the trailer's wheel angle only when its hitch moves along its
+// axis: otherwise the tractor's motion turns the trailer too, and a wheel can
+// need more than the Ackermann angle of the wheel-angle limit.
 double TrailerWheelAngle(const TractorTrailerModel& model,
                          const Eigen::Ref<const Eigen::VectorXd>& x, int trailer, double track,
-                         TrailerWheelWork* work);
+                         BodyMotionWork* work);
 
 }  // namespace pathwarp
 

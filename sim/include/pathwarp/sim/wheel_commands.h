@@ -35,8 +35,7 @@ struct WheelCommands {
 
 // Scratch of WheelCommandMap::Compute (allocation-free after creation).
 struct WheelCommandData {
-  Eigen::VectorXd xdot, u_unit;
-  Eigen::Matrix<double, 2, Eigen::Dynamic> dp_dx;
+  BodyMotionWork motion;  // UnitSpeedRates' and BodyMotion's buffers
 };
 
 class WheelCommandMap {
