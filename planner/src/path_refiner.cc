@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "pathwarp/planner/body_geometry.h"
+#include "pathwarp/planner/elapsed.h"
 #include "pathwarp/planner/format_number.h"
 #include "pathwarp/planner/is_valid.h"
 
@@ -93,10 +94,7 @@ void AppendHistory(const std::vector<IterationRecord>& round,
   }
 }
 
-using Clock = std::chrono::steady_clock;
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 }  // namespace
 

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "pathwarp/planner/elapsed.h"
 #include "pathwarp/planner/format_number.h"
 #include "pathwarp/planner/hybrid_astar.h"
 #include "pathwarp/planner/is_valid.h"
@@ -19,10 +20,7 @@
 namespace pathwarp {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 // the piecewise-constant guess of the scenario's segments
 Eigen::VectorXd SegmentSeed(const Scenario& s, const PathIntegrator& integrator) {

@@ -16,7 +16,7 @@
 //              with trailers, each trailer's motion over the speed factors
 //              of its hitches ("by" names the argument; "tractor bound" is
 //              the tractor's alone); obstacles only add constraints. The
-//              envelope: the optimizer's (path_optimizer.cc, EnvelopeCaps):
+//              envelope: the optimizer's (path_envelope.h, EnvelopeCaps):
 //              each angle's scenario limit, else the larger of the vehicle's
 //              physical range and the feasibility-only plan's peak; each at
 //              least both plans' measured peaks (the limits hold only to
@@ -169,7 +169,7 @@ Row Measure(Scenario s, const ObjectiveSettings& objective, bool replay, int ref
   const PathTrace after = TracePath(s, plan.coefficients);
   row.length_before = before.length;
   row.length_after = after.length;
-  // the envelope of the optimizer (EnvelopeCaps in path_optimizer.cc): each
+  // the envelope of the optimizer (EnvelopeCaps in path_envelope.h): each
   // angle's scenario limit, else the larger of the vehicle's physical range
   // (where it gives one) and the feasibility-only plan's peak; and at least
   // both plans' measured peaks, which the limits bind only to within the

@@ -1,7 +1,7 @@
 // Global search benchmarks (hybrid_astar.h): one whole search on a shipped
 // scenario, with the seed stage's options and with the length-first ones of
 // the optimization's first other start (LengthSearchOptions(0, ...),
-// path_optimizer.h: reversing costs what driving forward does, a direction
+// optimization_stage.h: reversing costs what driving forward does, a direction
 // change half a width, the heuristic inflated 1.5x). Counters: expansions,
 // generated children, the path's length.
 // BM_SearchWithSetUp constructs the search in every iteration too (its
@@ -14,7 +14,7 @@
 #include <string>
 
 #include "pathwarp/planner/hybrid_astar.h"
-#include "pathwarp/planner/path_optimizer.h"
+#include "pathwarp/planner/optimization_stage.h"
 #include "pathwarp/planner/vehicle_model.h"
 #include "pathwarp/tools/scenario_loader.h"
 

@@ -105,7 +105,7 @@ inline constexpr double kMaxObjectiveWeight = 1e6;
 
 // planner.objective: what the optimization stage (path_optimizer.h) minimizes
 // once a plan is feasible. Each term is divided by its value on the
-// feasibility-only plan (floored, see path_optimizer.h), so the weights are
+// feasibility-only plan (floored, see path_cost.h), so the weights are
 // unitless shares; all weights 0 (the default) turns the stage off. The
 // steering-rate terms need a length term beside them (ValidateScenario): the
 // rates are per unit of normalized time, so on their own ever longer paths

@@ -77,7 +77,7 @@ PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedK
 // holding the refiner's linear equalities). `lambda` is empty when the search
 // found nothing (search.message says why); zero coefficients when the start
 // is already within the goal region. The portfolio's search seeds and the
-// optimization stage's other starts (path_optimizer.h) come from here.
+// optimization stage's other starts (optimization_stage.h) come from here.
 struct SearchSeed {
   SearchReport search;
   Eigen::VectorXd lambda;
