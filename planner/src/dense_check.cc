@@ -49,7 +49,11 @@ struct BodySample {
 struct Checker {
   Checker(const Scenario& s, const TractorTrailerModel& m, double clearance = 0,
           bool check_limits = true)
-      : scenario(s), model(m), clearance(clearance), check_limits(check_limits) {
+      : scenario(s),
+        model(m),
+        clearance(clearance),
+        floor(kClearanceBetweenSamplesShare * clearance),
+        check_limits(check_limits) {
     rects = BodyRectangles(s.vehicle);
     grown = rects;
     for (BodyRectangle& r : grown) {
@@ -140,6 +144,7 @@ struct Checker {
   const Scenario& scenario;
   const TractorTrailerModel& model;
   double clearance = 0;
+  double floor = 0;  // the bound an interval must reach to be certified
   bool check_limits = true;
   std::vector<BodyRectangle> rects, grown;
   std::vector<std::vector<Polygon>> parts;
@@ -220,15 +225,16 @@ struct OpenInterval {
 };
 
 // Lowers iv's bound by the interval (time t0 -> t1) between the body
-// samples prev and cur; opens it when that is not certified.
+// samples prev and cur; opens it when that does not certify `floor`.
 void BoundInterval(const std::vector<BodySample>& prev, const std::vector<BodySample>& cur,
-                   double t0, double t1, OpenInterval* iv, double* max_motion,
+                   double t0, double t1, double floor, OpenInterval* iv, double* max_motion,
                    bool* out_uncertified = nullptr) {
   for (size_t b = 0; b < prev.size(); ++b) {
     const IntervalBound ib = BoundBetween(prev[b], cur[b]);
     if (max_motion) *max_motion = std::max(*max_motion, ib.motion);
-    if (ib.bound < 0 || ib.turns_too_far) iv->open = true;
-    if ((ib.bound < 0 || ib.turns_too_far) && out_uncertified) *out_uncertified = true;
+    const bool uncertified = ib.bound < floor || ib.turns_too_far;
+    if (uncertified) iv->open = true;
+    if (uncertified && out_uncertified) *out_uncertified = true;
     if (ib.bound < iv->bound) {
       iv->bound = ib.bound;
       iv->time = 0.5 * (t0 + t1);
@@ -262,7 +268,8 @@ void RefineInterval(const Checker& checker, const Checker& collisions, const Pas
     for (int b = 0; b < bodies; ++b) checker.Sample(x, b, &cur[b]);
     if (i > iv->j * sub) {
       bool uncertified = false;
-      BoundInterval(prev, cur, pass.time(i - 1), pass.time(i), iv, &motion, &uncertified);
+      BoundInterval(prev, cur, pass.time(i - 1), pass.time(i), checker.floor, iv, &motion,
+                    &uncertified);
       if (uncertified) iv->uncertified.push_back(i - 1);
     }
     std::swap(prev, cur);
@@ -296,7 +303,8 @@ std::vector<OpenInterval> FirstPass(const Checker& checker, const Pass& first, i
       OpenInterval& iv = intervals[j - 1];
       iv.j = j - 1;
       iv.open = false;
-      BoundInterval(prev, cur, first.time(j - 1), first.time(j), &iv, &r->max_step_motion);
+      BoundInterval(prev, cur, first.time(j - 1), first.time(j), checker.floor, &iv,
+                    &r->max_step_motion);
       // an overlap measured at an end: nothing to refine
       for (int b = 0; b < bodies; ++b)
         if (prev[b].clearance < 0 || cur[b].clearance < 0) iv.open = false;

@@ -52,10 +52,15 @@ std::string DenseFinding(const DenseCheckResult& d, double clearance) {
     return d.worst + (d.max_penetration > 0 ? " overlapping by " : " violated by ") +
            FormatNumber(d.max_violation) + " at t = " + FormatNumber(d.worst_time);
   }
-  if (d.max_clearance_shortfall <= 0 && d.min_clearance_bound < 0) {
-    return d.bound_body + " possibly overlapping between samples (clearance bound " +
-           FormatNumber(d.min_clearance_bound) + " at t = " + FormatNumber(d.bound_time) +
-           " with " + std::to_string(d.finest_factor) + " samples per path interval)";
+  const double floor = kClearanceBetweenSamplesShare * clearance;
+  if (d.max_clearance_shortfall <= 0 && d.min_clearance_bound < floor) {
+    return d.bound_body +
+           (d.min_clearance_bound < 0
+                ? std::string(" possibly overlapping between samples")
+                : " possibly closer than " + FormatNumber(floor) + " between samples") +
+           " (clearance bound " + FormatNumber(d.min_clearance_bound) +
+           " at t = " + FormatNumber(d.bound_time) + " with " + std::to_string(d.finest_factor) +
+           " samples per path interval)";
   }
   return d.shortfall_body + " closer than the required clearance " + FormatNumber(clearance) +
          " by " + FormatNumber(d.max_clearance_shortfall) +
@@ -211,8 +216,11 @@ RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s,
   const double clearance = RequiredClearance();
   out.dense =
       DenseCheck(s, model_, *lambda, options_.dense_factor, &violating, limit_threshold, clearance);
+  // the samples keep the clearance, the path between them half of it
+  // (dense_check.h, kClearanceBetweenSamplesShare)
   auto dense_ok = [&] {
     return out.dense.CollisionFree() && out.dense.max_clearance_shortfall <= 0 &&
+           out.dense.min_clearance_bound >= kClearanceBetweenSamplesShare * clearance &&
            out.dense.max_limit_excursion <= tol;
   };
   if (out.solver.status == SolverStatus::kConverged && !dense_ok() &&

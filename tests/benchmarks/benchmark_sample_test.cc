@@ -158,14 +158,16 @@ void ExpectWithinTheToleranceEverywhereAndReplayed(const Scenario& s, const Solv
 #endif
 }
 
-// car-parallel-021 of seed 10 (docs/performance.md, "Seeds never used for
-// tuning"): the greedy search's seed ends its Newton run at the iteration
-// limit with the path points at 0.0067 of the steering limit, above the
-// half of the tolerance they aim for, but the goal within the tolerance and
-// every dense sample within it too. That plan is converged (path_refiner.cc);
-// before, every seed of the portfolio failed on it.
+// car-parallel-019 of seed 6: the greedy search's seed ends its Newton run
+// at the iteration limit with the path points above the half of the
+// tolerance they aim for, but the goal within the tolerance and every dense
+// sample within it too. That plan is converged (path_refiner.cc). The rule
+// came from car-parallel-021 of seed 10 (docs/performance.md, "Seeds never
+// used for tuning"), where every seed of the portfolio had failed; since the
+// refiner asks half the clearance between the dense samples as well, that
+// problem converges without it, and this one is where the rule decides.
 TEST(HeldOutProblem, AnIterateWithinTheToleranceEverywhereAtTheIterationLimitIsConverged) {
-  const GeneratedProblem p = GenerateProblem(10, "car-parallel", 21);
+  const GeneratedProblem p = GenerateProblem(6, "car-parallel", 19);
   const Scenario& s = p.scenario;
   const SolveOutcome o = SolveProblem(s);
   ASSERT_EQ(o.invalid, "");
@@ -200,6 +202,27 @@ TEST(HeldOutProblem, TheCautiousSearchSolvesWhatEveryOtherSeedLeavesAtTheSteerin
         << o.plan.attempts[i].seed << ": " << o.plan.attempts[i].message;
   }
   EXPECT_EQ(o.plan.attempts.back().seed, "search-cautious");
+  ExpectWithinTheToleranceEverywhereAndReplayed(s, o);
+}
+
+// car-parallel-001 (docs/performance.md, "The clearance between the dense
+// samples"): the feasibility-only plan kept the required clearance at every
+// dense sample, but passed a parked car's corner between two of them at
+// 4.2 mm, under half the 10.2 mm required. The refiner now asks half of it
+// between the samples too (kClearanceBetweenSamplesShare), and adds samples
+// where the certificate does not show it. Checked here on a grid 64 times as
+// fine as the path points, 6.4 times the refiner's finest.
+TEST(FeasibilityOnlyBenchmarkPlan, KeepsHalfTheClearanceBetweenTheDenseSamples) {
+  const Scenario s = GenerateProblem(kSeed, "car-parallel", 1).scenario;
+  const SolveOutcome o = SolveProblem(s);
+  ASSERT_EQ(o.invalid, "");
+  ASSERT_TRUE(o.solved) << o.verdict << ": " << o.plan.summary.message;
+  const double clearance = PathRefiner(s).RequiredClearance();
+  ASSERT_GT(clearance, 0);
+  const DenseCheckResult fine =
+      DenseCheck(s, TractorTrailerModel(s.vehicle), StackedCoefficients(o.plan.coefficients), 640);
+  EXPECT_GE(fine.min_clearance_bound, kClearanceBetweenSamplesShare * clearance)
+      << fine.bound_body << " at t = " << fine.bound_time;
   ExpectWithinTheToleranceEverywhereAndReplayed(s, o);
 }
 

@@ -189,5 +189,45 @@ TEST(DenseCheckBetweenPoints, TheCertificateFindsTheWallTheSamplesMiss) {
   EXPECT_LE(beside.min_clearance_bound, 5.0 + 1e-9);
 }
 
+// With a required clearance c the certificate must reach c / 2 between the
+// samples (kClearanceBetweenSamplesShare). The same fast run with a thin wall
+// 5 in beside the lane: on the path points alone (factor 1) no sample puts
+// the body beside the wall (the nearest are 23 in and 27 in from it), so
+// every sample keeps a c of 8 or 12; between them the body passes 5 in from
+// it. Half of 8 is certified on a finer grid; half of 12 cannot be, and the
+// samples around the wall go to the exchange method.
+TEST(DenseCheckBetweenPoints, WithAClearanceTheCertificateMustReachHalfOfIt) {
+  Scenario s = Car(4, 11);
+  s.collision_points = 16;
+  s.planner.rest_to_rest = false;
+  s.obstacles = {{{560, 16}, {562, 16}, {562, 40}, {560, 40}}};
+  const TractorTrailerModel model(s.vehicle);
+  const int M = 2 * s.planner.harmonics + 1;
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(M * model.num_inputs());
+  lambda[0] = 1000;
+  ASSERT_EQ(kClearanceBetweenSamplesShare, 0.5);
+  std::vector<int> violating;
+
+  const DenseCheckResult half_of_8 = DenseCheck(s, model, lambda, 1, &violating, 0, 8.0);
+  EXPECT_EQ(half_of_8.max_clearance_shortfall, 0);  // every sample keeps 8
+  EXPECT_TRUE(violating.empty());
+  EXPECT_GE(half_of_8.min_clearance_bound, 4.0);
+  EXPECT_LE(half_of_8.min_clearance_bound, 5.0 + 1e-9);
+  EXPECT_GT(half_of_8.finest_factor, 1);  // not certified on the path points alone
+
+  const DenseCheckResult half_of_12 = DenseCheck(s, model, lambda, 1, &violating, 0, 12.0);
+  EXPECT_EQ(half_of_12.max_clearance_shortfall, 0);  // every sample keeps 12
+  EXPECT_TRUE(half_of_12.CollisionFree());
+  EXPECT_LT(half_of_12.min_clearance_bound, 6.0);
+  // what the exchange method is given: the finest grid's samples around the
+  // times the body passes the wall (axle from x = 523 to 573)
+  ASSERT_FALSE(violating.empty());
+  for (int j : violating) {
+    const double t = static_cast<double>(j) / (half_of_12.finest_factor * 10);
+    EXPECT_GE(t, 0.5) << j;
+    EXPECT_LE(t, 0.6) << j;
+  }
+}
+
 }  // namespace
 }  // namespace pathwarp

@@ -5,7 +5,8 @@
 // body to an obstacle is 1-Lipschitz in the body's motion, so over an
 // interval whose body points move at most M the clearance stays above
 // (c_j + c_j+1 - M) / 2 (c_j, c_j+1 at its ends). Where that bound is not
-// positive the interval is sampled again on grids 2, 4, 8, ... times finer,
+// positive (with a required clearance: below kClearanceBetweenSamplesShare
+// of it) the interval is sampled again on grids 2, 4, 8, ... times finer,
 // until it is or the sample budget ends.
 #ifndef PATHWARP_PLANNER_DENSE_CHECK_H_
 #define PATHWARP_PLANNER_DENSE_CHECK_H_
@@ -48,6 +49,14 @@ struct DenseCheckResult {
   bool CollisionFree() const { return max_penetration <= 0 && min_clearance_bound >= 0; }
 };
 
+// With a required clearance c > 0 (DenseCheck's `clearance`) an interval is
+// certified only when its bound reaches this share of c: the samples keep c,
+// the continuous path at least half of it. Samples that keep c certify that
+// on a grid where the bodies move at most c between samples; a plan that
+// passes closer between its samples (a corner between two samples, each at
+// the clearance) gets samples added there by the exchange method.
+inline constexpr double kClearanceBetweenSamplesShare = 0.5;
+
 // Finer passes of the certificate, each twice as fine as the one before: as
 // many as keep a pass within kMaxDenseSamples samples (for the default 101
 // path points and factor 10: 4 passes, 160 samples per path interval), and
@@ -65,8 +74,9 @@ constexpr int kMaxDenseSamples = 20000;
 // `limit_threshold` (radians): the times at which the exchange method adds
 // constraint samples. With `clearance` > 0, also where a body comes closer
 // than that to an obstacle (judged on the first grid); and both ends of each
-// interval the certificate could not clear on the finest grid. Sorted, no
-// duplicates.
+// interval the certificate could not clear on the finest grid (clear: a
+// bound of at least 0 without `clearance`, else kClearanceBetweenSamplesShare
+// of it). Sorted, no duplicates.
 DenseCheckResult DenseCheck(const Scenario& scenario, const TractorTrailerModel& model,
                             const Eigen::VectorXd& lambda, int factor = 10,
                             std::vector<int>* violating = nullptr, double limit_threshold = 0,

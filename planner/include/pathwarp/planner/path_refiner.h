@@ -77,7 +77,8 @@ class PathRefiner {
   RefineSummary Refine(Eigen::VectorXd* lambda, double time_limit_s, int max_iterations = 0) const;
 
   // the clearance a converged plan keeps from every obstacle at every dense
-  // sample (scenario units; 0 without obstacles)
+  // sample, and kClearanceBetweenSamplesShare of it between them by the dense
+  // check's certificate (scenario units; 0 without obstacles)
   double RequiredClearance() const;
 
  private:
