@@ -1,7 +1,6 @@
 #include "pathwarp/planner/path_refiner.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -98,8 +97,6 @@ void AppendHistory(const std::vector<IterationRecord>& round,
     history->push_back(r);
   }
 }
-
-using Clock = SteadyClock;
 
 }  // namespace
 
@@ -202,7 +199,7 @@ SolverOptions PathRefiner::Options(double time_limit_s, int max_iterations) cons
 
 RefineSummary PathRefiner::Refine(Eigen::VectorXd* lambda, double time_limit_s,
                                   int max_iterations) const {
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   const Scenario& s = *scenario_;
   const double tol = s.planner.tolerance;
   RefineSummary out;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <mutex>
@@ -19,8 +18,6 @@
 
 namespace pathwarp {
 namespace {
-
-using Clock = SteadyClock;
 
 // the piecewise-constant guess of the scenario's segments
 Eigen::VectorXd SegmentSeed(const Scenario& s, const PathIntegrator& integrator) {
@@ -82,7 +79,7 @@ struct Outcome {
 
 Outcome RunSeed(const PathRefiner& refiner, SeedKind kind, const Eigen::VectorXd* given,
                 double time_limit_s) {
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   const Scenario& s = refiner.scenario();
   const PathIntegrator& integrator = refiner.integrator();
   Outcome o;
@@ -303,7 +300,7 @@ PortfolioResult RunPortfolio(const PathRefiner& refiner, const std::vector<SeedK
                              const PathRefiner* search_refiner) {
   CheckPortfolio(refiner, ranks, given, options, search_refiner);
   const Seeds seeds{refiner, search_refiner, ranks, given};
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   const int R = static_cast<int>(ranks.size());
   std::vector<Outcome> outcomes(R);
   auto left = [&] { return options.time_limit_s - SecondsSince(t0); };

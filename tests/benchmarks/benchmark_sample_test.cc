@@ -208,7 +208,8 @@ TEST(HeldOutProblem, TheCautiousSearchSolvesWhatEveryOtherSeedLeavesAtTheSteerin
 // car-parallel-001 (docs/performance.md, "The clearance between the dense
 // samples"): the feasibility-only plan kept the required clearance at every
 // dense sample, but passed a parked car's corner between two of them at
-// 4.2 mm, under half the 10.2 mm required. The refiner now asks half of it
+// 4.7 to 4.8 mm (the certificate on 2560 samples per path interval), under
+// half the 10.2 mm required. The refiner now asks half of it
 // between the samples too (kClearanceBetweenSamplesShare), and adds samples
 // where the certificate does not show it. Checked here on a grid 64 times as
 // fine as the path points, 6.4 times the refiner's finest.
