@@ -42,6 +42,33 @@ Eigen::MatrixXd SwingingSteering(const Scenario& s, double a, double b) {
   return lambda;
 }
 
+// A straight run fast enough that the tractor (48 in long) moves 100 in
+// between path points: rear axle at x = 1000 t, path point j at x = 100 j,
+// the body spanning [x - 11, x + 37] and y in [-11, 11]; `obstacle` is
+// checked with 16 collision points. Into *lambda: the run's coefficients.
+Scenario FastRun(const Polygon& obstacle, Eigen::VectorXd* lambda) {
+  Scenario s = Car(4, 11);
+  s.collision_points = 16;
+  s.planner.rest_to_rest = false;
+  s.obstacles = {obstacle};
+  const int M = 2 * s.planner.harmonics + 1;
+  *lambda = Eigen::VectorXd::Zero(M * s.vehicle.num_inputs());
+  (*lambda)[0] = 1000;
+  return s;
+}
+
+// every sample in `violating` (on the grid of `finest_factor` samples per
+// path interval of the 11 path points) at a time in [t0, t1]
+void ExpectViolatingWithin(const std::vector<int>& violating, int finest_factor, double t0,
+                           double t1) {
+  ASSERT_FALSE(violating.empty());
+  for (int j : violating) {
+    const double t = static_cast<double>(j) / (finest_factor * 10);
+    EXPECT_GE(t, t0) << j;
+    EXPECT_LE(t, t1) << j;
+  }
+}
+
 // A plan whose steering is within its limit at every path point (and whose
 // end point is the goal) but not in between: the solver converges at the
 // path points at once, and the dense check turns that into `stalled`, naming
@@ -106,17 +133,12 @@ TEST(DenseCheckBetweenPoints, SteeringPeakBetweenPathPointsEndsStalled) {
 // no path point puts the body. Checking the body at the path points only
 // (CheckState at each) finds nothing; the dense check finds the overlap.
 TEST(DenseCheckBetweenPoints, ThinObstacleBetweenPathPointsIsFoundOnlyByTheDenseCheck) {
-  Scenario s = Car(4, 11);
-  s.collision_points = 16;
-  s.planner.rest_to_rest = false;
-  // rear axle at x = 1000 t: path point j at x = 100 j, the body spans
-  // [x - 11, x + 37]; the wall at x in [560, 562] lies between j = 5 and 6
-  s.obstacles = {{{560, -30}, {562, -30}, {562, 30}, {560, 30}}};
+  // the wall at x in [560, 562] lies between path points 5 and 6
+  Eigen::VectorXd lambda;
+  Scenario s = FastRun({{560, -30}, {562, -30}, {562, 30}, {560, 30}}, &lambda);
   s.goal << 1000, 0, 0, 0;
   const TractorTrailerModel model(s.vehicle);
   const int M = 2 * s.planner.harmonics + 1;
-  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(M * model.num_inputs());
-  lambda[0] = 1000;
 
   // path points only
   const PathIntegrator integrator(model, s.planner.harmonics, s.planner.path_points, 2);
@@ -157,14 +179,9 @@ TEST(DenseCheckBetweenPoints, ThinObstacleBetweenPathPointsIsFoundOnlyByTheDense
 // 1): the samples miss it, but the certificate cannot clear the 100 in
 // intervals and samples them again, finer, until the overlap is found.
 TEST(DenseCheckBetweenPoints, TheCertificateFindsTheWallTheSamplesMiss) {
-  Scenario s = Car(4, 11);
-  s.collision_points = 16;
-  s.planner.rest_to_rest = false;
-  s.obstacles = {{{560, -30}, {562, -30}, {562, 30}, {560, 30}}};
+  Eigen::VectorXd lambda;
+  Scenario s = FastRun({{560, -30}, {562, -30}, {562, 30}, {560, 30}}, &lambda);
   const TractorTrailerModel model(s.vehicle);
-  const int M = 2 * s.planner.harmonics + 1;
-  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(M * model.num_inputs());
-  lambda[0] = 1000;
   std::vector<int> violating;
   const DenseCheckResult r = DenseCheck(s, model, lambda, 1, &violating);
   EXPECT_GT(r.max_penetration, 1.0);
@@ -173,12 +190,7 @@ TEST(DenseCheckBetweenPoints, TheCertificateFindsTheWallTheSamplesMiss) {
   EXPECT_LT(r.min_clearance_bound, 0);
   // reported on the finest grid, around the times the body spans the wall
   // (axle from x = 523 to 573: t from 0.523 to 0.573)
-  ASSERT_FALSE(violating.empty());
-  for (int j : violating) {
-    const double t = static_cast<double>(j) / (r.finest_factor * 10);
-    EXPECT_GE(t, 0.5) << j;
-    EXPECT_LE(t, 0.6) << j;
-  }
+  ExpectViolatingWithin(violating, r.finest_factor, 0.5, 0.6);
 
   // moved 5 in beside the lane the same samples certify a clearance
   s.obstacles = {{{560, 16}, {562, 16}, {562, 40}, {560, 40}}};
@@ -197,14 +209,9 @@ TEST(DenseCheckBetweenPoints, TheCertificateFindsTheWallTheSamplesMiss) {
 // it. Half of 8 is certified on a finer grid; half of 12 cannot be, and the
 // samples around the wall go to the exchange method.
 TEST(DenseCheckBetweenPoints, WithAClearanceTheCertificateMustReachHalfOfIt) {
-  Scenario s = Car(4, 11);
-  s.collision_points = 16;
-  s.planner.rest_to_rest = false;
-  s.obstacles = {{{560, 16}, {562, 16}, {562, 40}, {560, 40}}};
+  Eigen::VectorXd lambda;
+  const Scenario s = FastRun({{560, 16}, {562, 16}, {562, 40}, {560, 40}}, &lambda);
   const TractorTrailerModel model(s.vehicle);
-  const int M = 2 * s.planner.harmonics + 1;
-  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(M * model.num_inputs());
-  lambda[0] = 1000;
   ASSERT_EQ(kClearanceBetweenSamplesShare, 0.5);
   std::vector<int> violating;
 
@@ -221,12 +228,7 @@ TEST(DenseCheckBetweenPoints, WithAClearanceTheCertificateMustReachHalfOfIt) {
   EXPECT_LT(half_of_12.min_clearance_bound, 6.0);
   // what the exchange method is given: the finest grid's samples around the
   // times the body passes the wall (axle from x = 523 to 573)
-  ASSERT_FALSE(violating.empty());
-  for (int j : violating) {
-    const double t = static_cast<double>(j) / (half_of_12.finest_factor * 10);
-    EXPECT_GE(t, 0.5) << j;
-    EXPECT_LE(t, 0.6) << j;
-  }
+  ExpectViolatingWithin(violating, half_of_12.finest_factor, 0.5, 0.6);
 }
 
 }  // namespace
